@@ -1,7 +1,7 @@
 //! Acceptance tests of visual replay (issue 4): .rrd files are read back with rerun's own
 //! decoder and checked against the run they came from; PNG reports are checked as files.
 
-mod common;
+use crate::common;
 
 use fender::case::Case;
 use fender::law::BumperLaw;

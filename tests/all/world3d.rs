@@ -1,7 +1,7 @@
 //! The 3-D model: URDF loading and its errors, regression against the 1-D model, orientation
 //! effects, determinism and time-step convergence.
 
-mod common;
+use crate::common;
 
 use fender::case::Case;
 use fender::model::{simulate, Collision, SimOptions, Summary};

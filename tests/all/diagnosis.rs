@@ -163,8 +163,7 @@ fn blind_evaluation_on_concealed_effects() {
 #[test]
 fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    if !root.join("../shared/data/nhtsa-10146").is_dir() {
-        println!("skipping: ../shared not found");
+    if crate::common::nhtsa_dir().is_none() {
         return;
     }
     let case = root.join("models/cases/nhtsa-10146.toml");

@@ -1,7 +1,7 @@
 //! Recordings: readers (CSV, NHTSA EV5, ISO-MME), SAE J211 filtering, the paper's quantities,
 //! the consistency checks, derive-curve, Table 4 arithmetic and bad input.
 
-mod common;
+use crate::common;
 
 use fender::case::{Case, ChannelMap, Combine, RecordingFormat, RecordingSpec};
 use fender::recording::cfc::{cfc_filter, j211_corridor_db, Cfc};
@@ -13,22 +13,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The shared NHTSA 10146 folder, or `None` (with the skip message printed) when absent.
-fn nhtsa_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("FENDER_NHTSA_10146")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared/data/nhtsa-10146"));
-    if dir.join("v10146.EV5").exists() {
-        Some(dir)
-    } else {
-        println!("skipping: ../shared not found (NHTSA 10146 data; set FENDER_NHTSA_10146 to its folder)");
-        None
-    }
-}
+use common::{nhtsa_dir, repo};
 
 /// Runs a helper script under tests/python with `FENDER_PYTHON` (default `python3`). `None`
 /// when its Python package is missing, which fails the test when CI is set.

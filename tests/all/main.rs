@@ -1,0 +1,9 @@
+//! fender's integration tests, in one test binary (each binary links rapier and rerun, so one
+//! binary builds and links once). One module per subject.
+
+mod common;
+mod diagnosis;
+mod paper_model;
+mod recordings;
+mod replay;
+mod world3d;
