@@ -108,7 +108,7 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let recording = case.recording.as_ref().map(recording::load).transpose()?;
     let law = case.law_with(restitution_from(&case, recording.as_ref()))?;
-    let (summary, trace, replay) = match args.model {
+    let (summary, trace, replay, json) = match args.model {
         Model::OneD => {
             let options = SimOptions {
                 sample_dt_s: args.dt,
@@ -117,18 +117,20 @@ pub fn run(args: Args) -> Result<()> {
             let collision = Collision::from_case(&case);
             let sim = simulate(&collision, &law, &options)?;
             let replay = replay_1d(&sim, &collision);
-            (sim.summary, sim.trace, replay)
+            let json = sim.summary.to_json();
+            (sim.summary, sim.trace, replay, json)
         }
         Model::ThreeD => {
             let crash = Crash3d::from_case(&case)?;
             let rule = OrientationRule::for_case(&case)?;
             let sim = simulate_3d(&crash, &law, &rule, &args.suspension.options(args.dt))?;
-            (sim.summary, sim.trace, sim.replay)
+            let json = sim.to_json();
+            (sim.summary, sim.trace, sim.replay, json)
         }
     };
     print!("{}", summary_table(&case.name, &summary));
     if let Some(path) = &args.json {
-        super::write_json(path, &summary.to_json())?;
+        super::write_json(path, &json)?;
     }
     if args.visuals.any() {
         let mut run = RunView::new(&case.name, &trace)

@@ -1,29 +1,54 @@
-//! `BumperContact`: the bumper-system contact at the current poses, from parry support-map
-//! queries on the two bumper boxes.
+//! `BumperContact`: the contact between two sets of convex parts at their current poses, from
+//! parry's contact query.
 //!
-//! The system axis `n` is the bullet bumper's forward axis. The deformation is the
-//! interpenetration of the two shapes along `n`: χ = max over the bullet bumper of p·n minus
-//! min over the target bumper of p·n. With the faces just touching at t = 0 this is exactly the
-//! 1-D model's χ. The faces' overlap is the intersection of the two shapes' extents on the
-//! plane normal to `n` (along the bullet bumper's y and z axes); the contact point is the
-//! centre of that overlap, midway through the interpenetration.
+//! Every pair (one part of each side) is queried. Bumpers crush deep into each other (10–20 cm)
+//! compared with their height (12–24 cm), so the minimum-translation direction of the rigid
+//! shapes' interpenetration would turn vertical long before the bumpers really slide past each
+//! other. The normal is therefore taken where the undeformed surfaces meet: the first side's
+//! part is moved back along its forward axis until the two parts are 1 mm apart, and parry's
+//! contact query gives the normal between their closest points (a face normal when faces meet,
+//! an inclined normal when an edge or an inclined face meets the other part). Then:
+//! - the deformation is the interpenetration of the two parts' extents along that normal, at
+//!   the current poses (negative: the gap);
+//! - the faces' overlap is the intersection of the pair's extents across `n`, along a
+//!   "vertical" tangent (the world z made orthogonal to `n`) and a "lateral" one; the contact
+//!   point is the centre of that overlap, midway through the interpenetration.
+//!
+//! The pair with the largest deformation is the contact. With two aligned boxes whose faces
+//! meet along x this is exactly the 1-D model's χ, with the contact point at the centre of the
+//! overlapping face area.
 
 use rapier3d_f64::math::{Pose, Vector};
-use rapier3d_f64::parry::shape::{Cuboid, SupportMap};
+use rapier3d_f64::parry::query;
+use rapier3d_f64::parry::shape::Shape;
+
+/// One convex part at its world pose.
+#[derive(Clone, Copy)]
+pub struct PlacedPart<'a> {
+    /// The part's shape (a cuboid or a convex polyhedron).
+    pub shape: &'a dyn Shape,
+    /// Its pose in the world.
+    pub pose: Pose,
+}
+
+/// How far apart two parts may be and still be reported (their gap), m.
+const PREDICTION_M: f64 = 10.0;
 
 /// The bumper contact at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BumperContact {
-    /// Interpenetration along the system axis, m (negative: a gap).
+    /// Interpenetration along the normal, m (negative: a gap).
     pub deformation_m: f64,
-    /// Unit system axis (contact normal), from the bullet into the target.
+    /// Unit contact normal, from the first side (the bullet) into the second (the target).
     pub normal: Vector,
     /// Contact point: centre of the face overlap, midway through the interpenetration, m.
     pub point: Vector,
-    /// Overlap of the faces across the axis: width (along the bullet bumper's y), m.
+    /// Overlap of the faces across the normal, along the lateral tangent, m.
     pub overlap_width_m: f64,
-    /// Overlap of the faces across the axis: height (along the bullet bumper's z), m.
+    /// Overlap of the faces across the normal, along the vertical tangent, m.
     pub overlap_height_m: f64,
+    /// Indices of the parts that meet: (first side, second side).
+    pub parts: (usize, usize),
 }
 
 impl BumperContact {
@@ -32,45 +57,93 @@ impl BumperContact {
         self.overlap_width_m.max(0.0) * self.overlap_height_m.max(0.0)
     }
 
-    /// Computes the contact between the bullet bumper box and the target bumper box.
+    /// The contact between the parts `first` and the parts `second`, the first side moving
+    /// along `forward` (the bullet's forward axis); `None` when either side has no part or
+    /// every pair is farther apart than 10 m.
     pub fn between(
-        bullet_shape: &Cuboid,
-        bullet_pose: &Pose,
-        target_shape: &Cuboid,
-        target_pose: &Pose,
+        first: &[PlacedPart],
+        second: &[PlacedPart],
+        forward: Vector,
+    ) -> Option<BumperContact> {
+        let mut best: Option<BumperContact> = None;
+        for (i, a) in first.iter().enumerate() {
+            for (j, b) in second.iter().enumerate() {
+                let Some(n) = surface_normal(a, b, forward) else {
+                    continue;
+                };
+                let deformation = support(a, n) + support(b, -n);
+                if best.is_none_or(|c| deformation > c.deformation_m) {
+                    best = Some(Self::across(a, b, n, deformation, (i, j)));
+                }
+            }
+        }
+        best
+    }
+
+    /// The overlap of the two parts across `n`, with the given deformation.
+    fn across(
+        a: &PlacedPart,
+        b: &PlacedPart,
+        n: Vector,
+        deformation_m: f64,
+        parts: (usize, usize),
     ) -> BumperContact {
-        let rotation = bullet_pose.rotation;
-        let n = rotation * Vector::X;
-        let u = rotation * Vector::Y;
-        let w = rotation * Vector::Z;
-        // Support value h(d) = max p·d over the shape at its pose.
-        let hb = |d: Vector| bullet_shape.support_point(bullet_pose, d).dot(d);
-        let ht = |d: Vector| target_shape.support_point(target_pose, d).dot(d);
-        let bullet_front = hb(n);
-        let target_back = -ht(-n);
-        let interval = |h: &dyn Fn(Vector) -> f64, axis: Vector| (-h(-axis), h(axis));
+        let vertical = Vector::Z - n * n.z;
+        let w = if vertical.length() > 1e-9 {
+            vertical.normalize()
+        } else {
+            // A horizontal face (override): the vertical tangent is the bullet's forward axis.
+            (Vector::X - n * n.x).normalize()
+        };
+        let u = w.cross(n);
         let overlap = |axis: Vector| {
-            let (b0, b1) = interval(&hb, axis);
-            let (t0, t1) = interval(&ht, axis);
-            let (lo, hi) = (b0.max(t0), b1.min(t1));
+            let (a0, a1) = (-support(a, -axis), support(a, axis));
+            let (b0, b1) = (-support(b, -axis), support(b, axis));
+            let (lo, hi) = (a0.max(b0), a1.min(b1));
             (hi - lo, 0.5 * (lo + hi))
         };
         let (width, mid_u) = overlap(u);
         let (height, mid_w) = overlap(w);
-        let mid_n = 0.5 * (bullet_front + target_back);
+        let front = support(a, n);
+        let mid_n = front - 0.5 * deformation_m;
         BumperContact {
-            deformation_m: bullet_front - target_back,
+            deformation_m,
             normal: n,
             point: n * mid_n + u * mid_u + w * mid_w,
             overlap_width_m: width,
             overlap_height_m: height,
+            parts,
         }
     }
+}
+
+/// How far apart the parts are put to find the normal of their undeformed surfaces, m.
+const SURFACE_GAP_M: f64 = 1e-3;
+
+/// The maximum of p·d over a part at its pose, m.
+fn support(p: &PlacedPart, d: Vector) -> f64 {
+    p.shape
+        .as_support_map()
+        .map_or(0.0, |s| s.support_point(&p.pose, d).dot(d))
+}
+
+/// The normal from `a` into `b` where their undeformed surfaces meet: `a` moved back along
+/// `forward` until the parts are apart by about `SURFACE_GAP_M`, then the direction between
+/// their closest points.
+fn surface_normal(a: &PlacedPart, b: &PlacedPart, forward: Vector) -> Option<Vector> {
+    let along = support(a, forward) + support(b, -forward);
+    let mut back = a.pose;
+    back.translation -= forward * (along.max(0.0) + SURFACE_GAP_M);
+    query::contact(&back, a.shape, &b.pose, b.shape, PREDICTION_M)
+        .ok()
+        .flatten()
+        .map(|c| c.normal1)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rapier3d_f64::parry::shape::{ConvexPolyhedron, Cuboid};
 
     #[test]
     fn aligned_boxes_give_the_axial_interpenetration_and_the_overlap() {
@@ -78,11 +151,75 @@ mod tests {
         let t = Cuboid::new(Vector::new(0.1, 0.65, 0.06));
         let bp = Pose::from_translation(Vector::new(0.0, 0.0, 0.48));
         let tp = Pose::from_translation(Vector::new(0.17, 0.1, 0.50));
-        let c = BumperContact::between(&b, &bp, &t, &tp);
+        let c = BumperContact::between(
+            &[PlacedPart {
+                shape: &b,
+                pose: bp,
+            }],
+            &[PlacedPart {
+                shape: &t,
+                pose: tp,
+            }],
+            Vector::X,
+        )
+        .unwrap();
         assert!((c.deformation_m - 0.03).abs() < 1e-12);
+        assert!((c.normal - Vector::X).length() < 1e-12);
         assert!((c.overlap_height_m - 0.12).abs() < 1e-12);
         assert!((c.overlap_width_m - (0.75 + 0.55)).abs() < 1e-12);
         assert!((c.point.z - 0.50).abs() < 1e-12);
         assert!((c.point.x - 0.085).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_inclined_face_tilts_the_normal_and_a_gap_is_negative() {
+        // A wedge whose front face leans back (top recessed by 0.1 over 0.2 m of height).
+        let wedge = ConvexPolyhedron::from_convex_hull(&[
+            Vector::new(-0.1, -0.5, -0.1),
+            Vector::new(-0.1, 0.5, -0.1),
+            Vector::new(-0.1, -0.5, 0.1),
+            Vector::new(-0.1, 0.5, 0.1),
+            Vector::new(0.1, -0.5, -0.1),
+            Vector::new(0.1, 0.5, -0.1),
+            Vector::new(0.0, -0.5, 0.1),
+            Vector::new(0.0, 0.5, 0.1),
+        ])
+        .unwrap();
+        let block = Cuboid::new(Vector::new(0.1, 0.5, 0.05));
+        let at = |x: f64| PlacedPart {
+            shape: &block,
+            pose: Pose::from_translation(Vector::new(x, 0.0, 0.0)),
+        };
+        let w = PlacedPart {
+            shape: &wedge,
+            pose: Pose::IDENTITY,
+        };
+        let c = BumperContact::between(&[w], &[at(0.14)], Vector::X).unwrap();
+        // The face's outward normal is (2, 0, 1)/√5: forward and up.
+        assert!(c.normal.z > 0.4 && c.normal.x > 0.85, "{:?}", c.normal);
+        assert!(c.deformation_m > 0.0);
+        let gap = BumperContact::between(&[w], &[at(0.3)], Vector::X).unwrap();
+        assert!(gap.deformation_m < 0.0, "{}", gap.deformation_m);
+    }
+
+    #[test]
+    fn a_deep_crush_keeps_the_face_normal() {
+        // 13 cm of interpenetration of a 14 cm bar into a 12 cm one: still a push along x.
+        let b = Cuboid::new(Vector::new(0.1, 0.8, 0.07));
+        let t = Cuboid::new(Vector::new(0.1, 0.65, 0.06));
+        let c = BumperContact::between(
+            &[PlacedPart {
+                shape: &b,
+                pose: Pose::from_translation(Vector::new(0.0, 0.0, 0.5)),
+            }],
+            &[PlacedPart {
+                shape: &t,
+                pose: Pose::from_translation(Vector::new(0.07, 0.0, 0.5)),
+            }],
+            Vector::X,
+        )
+        .unwrap();
+        assert!((c.normal - Vector::X).length() < 1e-9, "{:?}", c.normal);
+        assert!((c.deformation_m - 0.13).abs() < 1e-9);
     }
 }

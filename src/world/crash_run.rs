@@ -1,39 +1,28 @@
-//! `simulate_3d`: runs one crash in the 3-D world and produces the same [`Summary`] and
-//! [`Trace`] channels as the 1-D model, plus a [`Replay`].
+//! `simulate_3d`: runs one crash in the 3-D world by phase — the world is built (settled on
+//! the suspension and placed at first contact, [`CrashWorld::new`]), the law is fitted to the
+//! orientation, the step phase runs ([`run_steps`]), and the run is summarised into the same
+//! [`Summary`] and [`Trace`] channels as the 1-D model, the 3-D results ([`Results3d`]) and a
+//! [`Replay`].
 
-use super::crash_world::{CrashWorld, Offsets, Suspension, VehicleBodies, WorldOptions};
+use super::crash_steps::{
+    run_steps, Override, StepRecord, StepSettings, COARSE_ITERATIONS, COARSE_STEP_S,
+};
+use super::crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions};
+use super::energy_ledger::EnergyLedger;
+use super::face_friction::DEFAULT_FACE_FRICTION;
 use super::orientation::OrientationRule;
-use super::vehicle::{BumperFace, Vehicle, VehicleBox};
+use super::vehicle::{BumperFace, Vehicle};
 use super::vehicle_catalog::{vehicle_for, BUCKS, TARGETS};
 use crate::case::Case;
 use crate::error::{Error, Result};
-use crate::law::{BumperLaw, LawState, ReboundRule};
+use crate::law::{BumperLaw, ReboundRule};
 use crate::model::summary::{Summary, STANDARD_GRAVITY};
 use crate::model::Collision;
-use crate::replay::{BodyTrack, BoxShape, ContactSample, Pose as ReplayPose, Replay};
-use crate::trace::{names, Trace};
-use rapier3d_f64::glamx::EulerRot;
-use rapier3d_f64::math::{Pose, Vector};
+use crate::replay::Replay;
+use crate::trace::Trace;
+use serde::Serialize;
 
-/// Extra trace channels of the 3-D model (the 1-D channels are all present too).
-pub mod channels {
-    /// Bullet chassis pitch from its initial attitude, degrees (+: nose down).
-    pub const BULLET_PITCH: &str = "bullet_pitch_deg";
-    /// Target chassis pitch from its initial attitude, degrees (+: nose down).
-    pub const TARGET_PITCH: &str = "target_pitch_deg";
-    /// Bullet chassis yaw from its initial heading, degrees (+: nose to the left).
-    pub const BULLET_YAW: &str = "bullet_yaw_deg";
-    /// Target chassis yaw from its initial heading, degrees (+: nose to the left).
-    pub const TARGET_YAW: &str = "target_yaw_deg";
-    /// Vertical (z) component of the bumper force on the target, N.
-    pub const VERTICAL_FORCE: &str = "vertical_force_n";
-    /// Current face overlap area relative to the matched orientation.
-    pub const OVERLAP_FRACTION: &str = "overlap_fraction";
-    /// Pitching moment of the bumper force about the bullet chassis centre of mass, N·m (+: nose down).
-    pub const BULLET_PITCH_MOMENT: &str = "bullet_pitch_moment_nm";
-    /// Pitching moment of the bumper force about the target chassis centre of mass, N·m (+: nose down).
-    pub const TARGET_PITCH_MOMENT: &str = "target_pitch_moment_nm";
-}
+pub use super::crash_recorder::channels;
 
 /// One crash for the 3-D model: the two vehicles, the impact speed and the orientation.
 #[derive(Debug, Clone)]
@@ -48,6 +37,10 @@ pub struct Crash3d {
     pub offsets: Offsets,
     /// Things the user should know about how the crash was set up (default vehicles, masses).
     pub notes: Vec<String>,
+    /// Coulomb friction between the bumper faces; `None` for the URDFs' value or the default.
+    pub face_friction: Option<f64>,
+    /// Brakes and rolling resistance of [bullet, target].
+    pub drivetrains: [Drivetrain; 2],
 }
 
 impl Crash3d {
@@ -79,7 +72,26 @@ impl Crash3d {
                 lateral_m: case.bullet.lateral_offset_m,
             },
             notes,
+            face_friction: None,
+            drivetrains: [Drivetrain::default(); 2],
         })
+    }
+
+    /// The face friction coefficient: the case's, else the larger of the two bumpers' URDF
+    /// values, else [`DEFAULT_FACE_FRICTION`].
+    pub fn face_friction(&self) -> f64 {
+        let from_urdf = [
+            self.bullet.front_bumper.face_friction,
+            self.target
+                .as_ref()
+                .and_then(|t| t.rear_bumper.face_friction),
+        ]
+        .into_iter()
+        .flatten()
+        .reduce(f64::max);
+        self.face_friction
+            .or(from_urdf)
+            .unwrap_or(DEFAULT_FACE_FRICTION)
     }
 
     /// The same crash with other offsets.
@@ -108,6 +120,11 @@ pub struct Options3d {
     pub sample_dt_s: f64,
     /// Trace length, s; `None` for max(0.3 s, 1.5 × pulse duration).
     pub duration_s: Option<f64>,
+    /// Time step once the bodies move freely after separation, s (`None`: keep the crash
+    /// step throughout).
+    pub coarse_step_s: Option<f64>,
+    /// Solver iterations per coarse step.
+    pub coarse_iterations: usize,
 }
 
 impl Default for Options3d {
@@ -116,6 +133,8 @@ impl Default for Options3d {
             world: WorldOptions::default(),
             sample_dt_s: 2e-4,
             duration_s: None,
+            coarse_step_s: Some(COARSE_STEP_S),
+            coarse_iterations: COARSE_ITERATIONS,
         }
     }
 }
@@ -134,17 +153,57 @@ impl Options3d {
     }
 }
 
+/// The 3-D results beyond the [`Summary`] (interchange version 2 fields and their details).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Results3d {
+    /// Signed vertical component of the contact force on the target when its magnitude peaks,
+    /// N (+: up).
+    pub vertical_force_target_n: f64,
+    /// Signed bullet pitch of largest magnitude from the attitude at first contact, degrees
+    /// (+: nose down).
+    pub pitch_bullet_deg: f64,
+    /// Signed target pitch of largest magnitude, degrees (+: nose down).
+    pub pitch_target_deg: f64,
+    /// One bumper riding over the other, or `None`.
+    #[serde(rename = "override")]
+    pub override_event: Option<Override>,
+    /// When the faces' overlap fell to zero during contact, s (`None`: it did not).
+    pub overlap_lost_s: Option<f64>,
+    /// Deepest interpenetration of the body shapes, m.
+    pub max_body_penetration_m: f64,
+    /// The face friction coefficient used.
+    pub face_friction: f64,
+    /// Relative error of the energy ledger.
+    pub energy_balance_error: f64,
+    /// The energy ledger.
+    pub energy: EnergyLedger,
+}
+
 /// The result of a 3-D run.
 #[derive(Debug, Clone)]
 pub struct Simulation3d {
     /// Headline results (the 1-D fields plus the 3-D ones).
     pub summary: Summary,
+    /// The 3-D results beyond the summary.
+    pub results: Results3d,
     /// The 1-D channels plus [`channels`].
     pub trace: Trace,
     /// Bodies and contact per trace sample.
     pub replay: Replay,
-    /// How many steps rapier offered the bumper pair and the hook switched its response off.
-    pub bumper_pair_filtered: usize,
+    /// Steps taken at the crash step and at the coarse step after separation.
+    pub steps: [usize; 2],
+}
+
+impl Simulation3d {
+    /// The JSON of the run: the summary's fields and the 3-D results.
+    pub fn to_json(&self) -> String {
+        let mut value = serde_json::to_value(&self.summary).expect("summary serialises");
+        let extra = serde_json::to_value(&self.results).expect("results serialise");
+        if let (Some(map), serde_json::Value::Object(more)) = (value.as_object_mut(), extra) {
+            map.extend(more);
+        }
+        serde_json::to_string_pretty(&value).expect("JSON serialises")
+    }
 }
 
 /// The overlap-area scaling assumption in words.
@@ -163,9 +222,6 @@ pub fn area_scaling_assumption(fraction: f64) -> String {
 /// Below this departure from 1 an overlap counts as exactly the measured one.
 const MATCHED_TOLERANCE: f64 = 1e-9;
 
-/// Longest crash the run will wait for before giving up, s.
-const MAX_TIME_S: f64 = 3.0;
-
 /// Runs `crash` with `law` in the 3-D world. `rule` says how the law follows the orientation.
 pub fn simulate_3d(
     crash: &Crash3d,
@@ -179,14 +235,43 @@ pub fn simulate_3d(
         crash.impact_speed_mps,
         crash.offsets,
         &options.world,
+        crash.drivetrains,
     );
-    let start = world.contact();
+    let (law, scale, area_fraction, mut warnings) = law_for_orientation(crash, law, rule, &world)?;
+    let settings = StepSettings {
+        scale,
+        face_friction: crash.face_friction(),
+        sample_dt_s: sample_interval(options, world.step_s()),
+        duration_s: options.duration_s,
+        coarse: options
+            .coarse_step_s
+            .map(|step| (step, options.coarse_iterations)),
+    };
+    let record = run_steps(&mut world, &law, &settings)?;
+    warnings.extend(crash.notes.iter().cloned());
+    let mut sim = summarise(crash, &law, &settings, &world, record, warnings);
+    sim.summary.overlap_fraction = Some(area_fraction);
+    Ok(sim)
+}
+
+/// The trace interval: the requested one rounded to a whole number of crash steps, s.
+fn sample_interval(options: &Options3d, step_s: f64) -> f64 {
+    ((options.sample_dt_s / step_s).round()).max(1.0) * step_s
+}
+
+/// The law at the crash's orientation, its force scale and the assumptions it makes.
+fn law_for_orientation(
+    crash: &Crash3d,
+    law: &BumperLaw,
+    rule: &OrientationRule,
+    world: &CrashWorld,
+) -> Result<(BumperLaw, f64, f64, Vec<String>)> {
     // The orientation of the crash is that of the design ride heights and the offsets (the
     // few-tenths-of-a-millimetre settling of the suspension does not change the system).
     let (offset_width, offset_height) = world.offset_overlap_m;
     let area_fraction = offset_width * offset_height / world.reference_overlap_area_m2;
     let width_fraction = offset_width / world.reference_overlap_width_m;
-    let mut warnings: Vec<String> = crash.notes.clone();
+    let mut warnings = Vec::new();
     let offset_given = crash.offsets.vertical_m != 0.0 || crash.offsets.lateral_m != 0.0;
     let (law, scale) = match rule {
         OrientationRule::AreaScaling => {
@@ -215,100 +300,48 @@ pub fn simulate_3d(
             }
         }
     };
-    if scale.is_nan() || scale <= 0.0 || start.overlap_area_m2() <= 0.0 {
+    if !scale.is_finite() {
         return Err(Error::Solver(format!(
-            "the bumper faces do not overlap at vertical offset {:.3} m, lateral offset {:.3} m: there is no bumper-to-bumper crash to simulate",
+            "the bumper overlap cannot be computed at vertical offset {} m, lateral offset {} m",
             crash.offsets.vertical_m, crash.offsets.lateral_m
         )));
     }
-    let step_s = world.step_s();
-    let sample_every = ((options.sample_dt_s / step_s).round() as usize).max(1);
-    let sample_dt = sample_every as f64 * step_s;
-    let plane_x = start.point.x;
-    let v_bullet0 = world.vehicle_velocity(&world.bullet).x;
-    let v_target0 = world.vehicle_velocity(&world.target).x;
-    let attitude0 = [
-        attitude(&world.chassis_pose(&world.bullet)),
-        attitude(&world.chassis_pose(&world.target)),
-    ];
-    let mut recorder = Recorder::default();
-    let mut state = LawState::new();
-    let mut peak = Peaks::default();
-    let mut separation: Option<(f64, f64, f64)> = None; // (t, v_bullet, v_target)
-    let mut loaded = false;
-    let mut previous = (0.0, start.deformation_m);
-    let mut step = 0usize;
-    loop {
-        let t = world.time_s();
-        let contact = world.contact();
-        let chi = contact.deformation_m;
-        let force = if contact.overlap_area_m2() > 0.0 {
-            scale * law.update(chi, &mut state)
-        } else {
-            0.0
-        };
-        if force > 0.0 {
-            loaded = true;
-        }
-        if chi > peak.deformation_m && separation.is_none() {
-            peak.deformation_m = chi;
-            peak.deformation_time_s = t;
-            peak.force_at_max_deformation_n = force;
-        }
-        peak.force_n = peak.force_n.max(force);
-        if loaded && force == 0.0 && separation.is_none() {
-            // Separation: the deformation crossed the permanent set within the last step.
-            let permanent = law
-                .rebound_branch(state.max_deformation())
-                .first_deformation();
-            let (t_prev, chi_prev) = previous;
-            let w = ((chi_prev - permanent) / (chi_prev - chi)).clamp(0.0, 1.0);
-            separation = Some((
-                t_prev + w * (t - t_prev),
-                world.vehicle_velocity(&world.bullet).x,
-                world.vehicle_velocity(&world.target).x,
-            ));
-        }
-        world.set_bumper_force(&contact, force);
-        let sampled = step.is_multiple_of(sample_every);
-        let chassis_v = [
-            world.chassis_velocity(&world.bullet).x,
-            world.chassis_velocity(&world.target).x,
-        ];
-        if sampled {
-            recorder.sample(&world, &contact, force, plane_x, &attitude0);
-        }
-        world.step();
-        let accel = [
-            (world.chassis_velocity(&world.bullet).x - chassis_v[0]) / step_s,
-            (world.chassis_velocity(&world.target).x - chassis_v[1]) / step_s,
-        ];
-        peak.accel_bullet = peak.accel_bullet.max(accel[0].abs());
-        peak.accel_target = peak.accel_target.max(accel[1].abs());
-        if sampled {
-            recorder.accel.push(accel);
-        }
-        previous = (t, chi);
-        step += 1;
-        let t_next = world.time_s();
-        match separation {
-            Some((t_sep, _, _)) => {
-                let end = options.duration_s.unwrap_or((1.5 * t_sep).max(0.3));
-                if t_next > end + 0.5 * sample_dt {
-                    break;
-                }
-            }
-            None if t_next > MAX_TIME_S => {
-                return Err(Error::Solver(format!(
-                    "the bumpers did not separate within {MAX_TIME_S} s of 3-D simulation"
-                )))
-            }
-            None => {}
-        }
+    if offset_width <= 0.0 {
+        return Err(Error::Solver(format!(
+            "the bumpers do not overlap sideways at lateral offset {:.3} m: the vehicles miss each other",
+            crash.offsets.lateral_m
+        )));
     }
-    let (t_sep, v_bullet_sep, v_target_sep) = separation.expect("loop ends after separation");
-    let d_max = peak.deformation_m;
+    if offset_height <= 0.0 {
+        warnings.push(format!(
+            "the bumpers miss each other at vertical offset {:.3} m: the {} bumper rides over and the bodies meet",
+            crash.offsets.vertical_m,
+            if crash.offsets.vertical_m > 0.0 { "bullet's" } else { "target's" }
+        ));
+    }
+    Ok((law, scale.max(0.0), area_fraction, warnings))
+}
+
+/// The summary, the 3-D results, the trace and the replay of a finished step phase.
+fn summarise(
+    crash: &Crash3d,
+    law: &BumperLaw,
+    settings: &StepSettings,
+    world: &CrashWorld,
+    record: StepRecord,
+    mut warnings: Vec<String>,
+) -> Simulation3d {
+    let (t_sep, v_bullet_sep, v_target_sep) = record.separation;
+    let (d_max, t_dmax, force_at_dmax) = record.max_deformation;
     warnings.extend(law.range_warning(d_max));
+    if let Some(o) = &record.override_event {
+        warnings.push(format!(
+            "override at {:.1} ms: the {}'s bumper rides over (bumpers {:+.1} cm apart in height); the bodies carry the rest of the crash with a stiff contact",
+            o.time_s * 1e3,
+            o.rider,
+            o.offset_m * 1e2
+        ));
+    }
     let overhang = bumper_overhang(&crash.bullet, BumperFace::Front)
         + crash
             .target
@@ -316,14 +349,17 @@ pub fn simulate_3d(
             .map_or(f64::INFINITY, |t| bumper_overhang(t, BumperFace::Rear));
     if d_max > overhang {
         warnings.push(format!(
-            "deformation {:.1} mm exceeds the bumpers' overhang beyond the bodies ({:.1} mm); body-to-body contact is not modelled",
+            "deformation {:.1} mm exceeds the bumpers' overhang beyond the bodies ({:.1} mm); the bodies then meet through a stiff contact, not a crush law",
             d_max * 1e3,
             overhang * 1e3
         ));
     }
     let collision = crash.collision();
     let branch = law.rebound_branch(d_max);
-    let peak_angles = recorder.peak_angles();
+    let scale = settings.scale;
+    let angles = record.recorder.extreme_angles();
+    let peak = |i: usize| angles[i].abs();
+    let [v_bullet0, v_target0] = record.initial_velocity;
     let summary = Summary {
         model: "3d".into(),
         delta_v_bullet_mps: v_bullet_sep - v_bullet0,
@@ -333,42 +369,61 @@ pub fn simulate_3d(
             v_target_sep - v_target0
         },
         max_deformation_m: d_max,
-        peak_force_n: peak.force_n,
+        peak_force_n: record.peak_force_n,
         pulse_duration_s: t_sep,
-        common_velocity_time_s: peak.deformation_time_s,
+        common_velocity_time_s: t_dmax,
         restitution: (v_target_sep - v_bullet_sep) / crash.impact_speed_mps,
         energy_absorbed_j: scale * law.energy_absorbed(d_max),
         impact_speed_mps: crash.impact_speed_mps,
         energy_returned_j: scale * branch.total_work(),
         energy_available_eq6_j: collision.energy_available(),
-        force_at_max_deformation_n: peak.force_at_max_deformation_n,
+        force_at_max_deformation_n: force_at_dmax,
         permanent_deformation_m: branch.first_deformation(),
-        peak_accel_bullet_g: peak.accel_bullet / STANDARD_GRAVITY,
+        peak_accel_bullet_g: record.peak_accel[0] / STANDARD_GRAVITY,
         peak_accel_target_g: if world.barrier {
             0.0
         } else {
-            peak.accel_target / STANDARD_GRAVITY
+            record.peak_accel[1] / STANDARD_GRAVITY
         },
         rebound_rule: match law.rule() {
             ReboundRule::RestitutionLine { .. } => "line".into(),
             ReboundRule::QsBranch => "qs".into(),
         },
         warnings,
-        peak_pitch_bullet_deg: Some(peak_angles[0]),
-        peak_pitch_target_deg: Some(peak_angles[1]),
-        peak_yaw_bullet_deg: Some(peak_angles[2]),
-        peak_yaw_target_deg: Some(peak_angles[3]),
-        peak_vertical_force_n: Some(recorder.peak_vertical_force()),
-        overlap_fraction: Some(area_fraction),
+        peak_pitch_bullet_deg: Some(peak(0)),
+        peak_pitch_target_deg: Some(peak(1)),
+        peak_yaw_bullet_deg: Some(peak(2)),
+        peak_yaw_target_deg: Some(peak(3)),
+        peak_vertical_force_n: Some(record.recorder.extreme_vertical_force().abs()),
+        overlap_fraction: None,
     };
-    let replay = recorder.replay(crash, &world, sample_dt);
-    let trace = recorder.trace(sample_dt);
-    Ok(Simulation3d {
+    let results = Results3d {
+        vertical_force_target_n: record.recorder.extreme_vertical_force(),
+        pitch_bullet_deg: angles[0],
+        pitch_target_deg: angles[1],
+        override_event: record.override_event,
+        overlap_lost_s: record.overlap_lost_s,
+        max_body_penetration_m: record.max_body_penetration_m,
+        face_friction: settings.face_friction,
+        energy_balance_error: record.ledger.balance_error(),
+        energy: record.ledger,
+    };
+    let dt = settings.sample_dt_s;
+    let replay = record.recorder.replay(
+        &crash.bullet,
+        crash.target.as_ref(),
+        crash.offsets.vertical_m,
+        world,
+        dt,
+    );
+    let trace = record.recorder.trace(dt);
+    Simulation3d {
         summary,
+        results,
         trace,
         replay,
-        bumper_pair_filtered: world.bumper_pair_filtered(),
-    })
+        steps: record.steps,
+    }
 }
 
 /// How far a bumper face sticks out beyond the body box, m.
@@ -381,208 +436,4 @@ fn bumper_overhang(vehicle: &Vehicle, face: BumperFace) -> f64 {
         BumperFace::Rear => (b.center_m[0] - b.half_extents_m[0]) - vehicle.rear_bumper.face_x_m(),
     }
     .max(0.0)
-}
-
-/// (pitch, yaw) of a pose, rad; pitch positive nose down (about +y), yaw positive to the left.
-fn attitude(pose: &Pose) -> [f64; 2] {
-    let (yaw, pitch, _roll) = pose.rotation.to_euler(EulerRot::ZYX);
-    [pitch, yaw]
-}
-
-#[derive(Debug, Default)]
-struct Peaks {
-    deformation_m: f64,
-    deformation_time_s: f64,
-    force_at_max_deformation_n: f64,
-    force_n: f64,
-    accel_bullet: f64,
-    accel_target: f64,
-}
-
-/// Samples collected during the run.
-#[derive(Debug, Default)]
-struct Recorder {
-    /// [bullet face x, target face x] relative to the contact plane, m.
-    faces: Vec<[f64; 2]>,
-    /// Chassis x-velocities, m/s.
-    velocity: Vec<[f64; 2]>,
-    /// Chassis x-accelerations over the following step, m/s².
-    accel: Vec<[f64; 2]>,
-    force: Vec<f64>,
-    deformation: Vec<f64>,
-    vertical_force: Vec<f64>,
-    overlap: Vec<f64>,
-    /// [bullet pitch, target pitch, bullet yaw, target yaw], degrees.
-    angles: Vec<[f64; 4]>,
-    /// Pitching moments about [bullet, target] chassis centres of mass, N·m.
-    moments: Vec<[f64; 2]>,
-    /// Poses of [bullet, target] chassis, then their wheels.
-    poses: Vec<Vec<Pose>>,
-    contacts: Vec<Option<ContactSample>>,
-}
-
-impl Recorder {
-    fn sample(
-        &mut self,
-        world: &CrashWorld,
-        contact: &super::BumperContact,
-        force: f64,
-        plane_x: f64,
-        attitude0: &[[f64; 2]; 2],
-    ) {
-        let half = contact.normal * (0.5 * contact.deformation_m);
-        self.faces.push([
-            (contact.point + half).x - plane_x,
-            (contact.point - half).x - plane_x,
-        ]);
-        self.velocity.push([
-            world.chassis_velocity(&world.bullet).x,
-            world.chassis_velocity(&world.target).x,
-        ]);
-        self.force.push(force);
-        self.deformation.push(contact.deformation_m);
-        let on_target = contact.normal * force;
-        self.vertical_force.push(on_target.z);
-        self.overlap
-            .push(contact.overlap_area_m2() / world.reference_overlap_area_m2);
-        let b = attitude(&world.chassis_pose(&world.bullet));
-        let t = attitude(&world.chassis_pose(&world.target));
-        self.angles.push([
-            (b[0] - attitude0[0][0]).to_degrees(),
-            (t[0] - attitude0[1][0]).to_degrees(),
-            (b[1] - attitude0[0][1]).to_degrees(),
-            (t[1] - attitude0[1][1]).to_degrees(),
-        ]);
-        let moment =
-            |v: &VehicleBodies, f: Vector| (contact.point - world.chassis_com(v)).cross(f).y;
-        self.moments.push([
-            moment(&world.bullet, -on_target),
-            moment(&world.target, on_target),
-        ]);
-        let mut poses = vec![
-            world.chassis_pose(&world.bullet),
-            world.chassis_pose(&world.target),
-        ];
-        poses.extend(world.wheel_poses(&world.bullet));
-        poses.extend(world.wheel_poses(&world.target));
-        self.poses.push(poses);
-        self.contacts.push((force > 0.0).then(|| ContactSample {
-            point_m: contact.point.to_array(),
-            normal: contact.normal.to_array(),
-            force_n: on_target.to_array(),
-            deformation_m: contact.deformation_m,
-        }));
-    }
-
-    fn peak_angles(&self) -> [f64; 4] {
-        let mut peaks = [0.0f64; 4];
-        for a in &self.angles {
-            for (p, v) in peaks.iter_mut().zip(a) {
-                *p = p.max(v.abs());
-            }
-        }
-        peaks
-    }
-
-    fn peak_vertical_force(&self) -> f64 {
-        self.vertical_force.iter().fold(0.0, |m, f| m.max(f.abs()))
-    }
-
-    fn trace(&self, dt: f64) -> Trace {
-        let col = |f: &dyn Fn(usize) -> f64| (0..self.force.len()).map(f).collect::<Vec<f64>>();
-        let mut trace = Trace::new(0.0, dt);
-        trace.set_channel(names::BULLET_POSITION, "m", col(&|i| self.faces[i][0]));
-        trace.set_channel(names::TARGET_POSITION, "m", col(&|i| self.faces[i][1]));
-        trace.set_channel(names::BULLET_VELOCITY, "m/s", col(&|i| self.velocity[i][0]));
-        trace.set_channel(names::TARGET_VELOCITY, "m/s", col(&|i| self.velocity[i][1]));
-        trace.set_channel(names::BULLET_ACCEL, "m/s^2", col(&|i| self.accel[i][0]));
-        trace.set_channel(names::TARGET_ACCEL, "m/s^2", col(&|i| self.accel[i][1]));
-        trace.set_channel(names::CONTACT_FORCE, "N", self.force.clone());
-        trace.set_channel(names::DEFORMATION, "m", self.deformation.clone());
-        trace.set_channel(channels::BULLET_PITCH, "deg", col(&|i| self.angles[i][0]));
-        trace.set_channel(channels::TARGET_PITCH, "deg", col(&|i| self.angles[i][1]));
-        trace.set_channel(channels::BULLET_YAW, "deg", col(&|i| self.angles[i][2]));
-        trace.set_channel(channels::TARGET_YAW, "deg", col(&|i| self.angles[i][3]));
-        trace.set_channel(channels::VERTICAL_FORCE, "N", self.vertical_force.clone());
-        trace.set_channel(channels::OVERLAP_FRACTION, "1", self.overlap.clone());
-        trace.set_channel(
-            channels::BULLET_PITCH_MOMENT,
-            "N*m",
-            col(&|i| self.moments[i][0]),
-        );
-        trace.set_channel(
-            channels::TARGET_PITCH_MOMENT,
-            "N*m",
-            col(&|i| self.moments[i][1]),
-        );
-        trace
-    }
-
-    fn replay(&self, crash: &Crash3d, world: &CrashWorld, dt: f64) -> Replay {
-        let times_s = (0..self.poses.len()).map(|i| i as f64 * dt).collect();
-        let to_replay = |p: &Pose| ReplayPose {
-            translation_m: p.translation.to_array(),
-            rotation_xyzw: p.rotation.to_array(),
-        };
-        let track = |name: String, boxes: Vec<BoxShape>, index: usize| BodyTrack {
-            name,
-            boxes,
-            poses: self.poses.iter().map(|p| to_replay(&p[index])).collect(),
-        };
-        let sprung = !world.bullet.wheels.is_empty() || !world.target.wheels.is_empty();
-        let mut bodies = vec![track(
-            "bullet".into(),
-            vehicle_boxes(&crash.bullet, crash.offsets.vertical_m, !sprung),
-            0,
-        )];
-        bodies.push(match &crash.target {
-            Some(t) => track("target".into(), vehicle_boxes(t, 0.0, !sprung), 1),
-            None => track("barrier".into(), vec![], 1),
-        });
-        let mut index = 2;
-        let mut add_wheels = |role: &str, v: Option<&Vehicle>, n: usize| {
-            for wheel in v.map_or(&[][..], |v| &v.wheels[..]).iter().take(n) {
-                let r = wheel.radius_m;
-                let shape = BoxShape {
-                    name: "wheel".into(),
-                    half_extents_m: [r, 0.1, r],
-                    center_m: [0.0; 3],
-                };
-                bodies.push(track(format!("{role}_{}", wheel.name), vec![shape], index));
-                index += 1;
-            }
-        };
-        add_wheels("bullet", Some(&crash.bullet), world.bullet.wheels.len());
-        add_wheels("target", crash.target.as_ref(), world.target.wheels.len());
-        Replay {
-            times_s,
-            bodies,
-            contacts: self.contacts.clone(),
-        }
-    }
-}
-
-/// The boxes drawn for a vehicle: body, bumpers and (when locked to the chassis) wheels.
-fn vehicle_boxes(vehicle: &Vehicle, front_raise_m: f64, with_wheels: bool) -> Vec<BoxShape> {
-    let shape = |name: &str, b: &VehicleBox, raise: f64| BoxShape {
-        name: name.into(),
-        half_extents_m: b.half_extents_m,
-        center_m: [b.center_m[0], b.center_m[1], b.center_m[2] + raise],
-    };
-    let mut boxes = vec![
-        shape("body", &vehicle.body, 0.0),
-        shape("front_bumper", &vehicle.front_bumper.shape, front_raise_m),
-        shape("rear_bumper", &vehicle.rear_bumper.shape, 0.0),
-    ];
-    if with_wheels {
-        for w in &vehicle.wheels {
-            let r = w.radius_m;
-            boxes.push(BoxShape {
-                name: w.name.clone(),
-                half_extents_m: [r, 0.1, r],
-                center_m: w.center_m,
-            });
-        }
-    }
-    boxes
 }

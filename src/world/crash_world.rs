@@ -1,12 +1,13 @@
 //! `CrashWorld`: the rapier3d-f64 world of one crash — ground, gravity, the two vehicles as rigid
-//! bodies (wheels on spring-damper suspension, or locked to the chassis), and the bumper pair
-//! whose only interaction is the bumper-system law.
+//! bodies (wheels on spring-damper suspension, or locked to the chassis) with their brakes and
+//! rolling resistance, and the bumper parts and body shapes, which rapier never sees: fender
+//! measures their contact at the current poses and applies the forces itself.
 
-use super::bumper_contact::BumperContact;
-use super::bumper_hook::BumperPairHook;
-use super::vehicle::{BumperFace, Vehicle, VehicleBox};
+use super::bumper_contact::{BumperContact, PlacedPart};
+use super::urdf_geometry::{local_points, part_rotation};
+use super::vehicle::{BumperFace, PartShape, Vehicle, VehicleBox};
 use crate::model::summary::STANDARD_GRAVITY;
-use rapier3d_f64::parry::shape::Cuboid;
+use rapier3d_f64::parry::shape::{ConvexPolyhedron, Cuboid, SharedShape};
 use rapier3d_f64::prelude::*;
 
 /// How the wheels are attached to the chassis.
@@ -35,11 +36,31 @@ pub struct WorldOptions {
     pub bullet_braked: bool,
 }
 
+/// Energy held by the world at one instant, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WorldEnergy {
+    /// Translational kinetic energy of the chassis bodies and the wheel bodies' centres.
+    pub translational_j: f64,
+    /// Rotational kinetic energy of the chassis bodies (pitch, roll, yaw).
+    pub rotational_j: f64,
+    /// Rotational kinetic energy of the wheels (spin).
+    pub wheels_j: f64,
+    /// Gravitational potential energy relative to first contact plus spring energy.
+    pub potential_j: f64,
+}
+
+impl WorldEnergy {
+    /// Kinetic plus potential energy, J.
+    pub fn total_j(&self) -> f64 {
+        self.translational_j + self.rotational_j + self.wheels_j + self.potential_j
+    }
+}
+
 impl Default for WorldOptions {
     fn default() -> Self {
         WorldOptions {
             suspension: Suspension::Sprung,
-            step_s: 1e-4,
+            step_s: 2e-4,
             tyre_friction: 0.9,
             target_braked: false,
             bullet_braked: false,
@@ -56,36 +77,72 @@ pub struct Offsets {
     pub lateral_m: f64,
 }
 
+/// Braking and rolling resistance of one vehicle, applied at its wheels.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Drivetrain {
+    /// Friction coefficient the brakes develop at the tyres (0: rolling free): the brake
+    /// torque at each wheel is `brake_mu` × its static load × tyre radius.
+    pub brake_mu: f64,
+    /// When the braking starts, relative to first contact, s (negative: before it).
+    pub brake_onset_s: f64,
+    /// Rolling-resistance coefficient: a force `rolling_resistance` × static load at each tyre's
+    /// contact patch, against the wheel's motion.
+    pub rolling_resistance: f64,
+}
+
+/// One wheel of a vehicle in the world.
+#[derive(Debug, Clone, Copy)]
+pub struct WheelBody {
+    /// The wheel body (sprung) or `None` when the wheel is locked to the chassis.
+    pub body: Option<RigidBodyHandle>,
+    /// Wheel centre in the vehicle frame at the design ride height, m.
+    pub center_m: Vector,
+    /// Tyre radius, m.
+    pub radius_m: f64,
+    /// Static tyre load (spring load plus the wheel's weight), N.
+    pub load_n: f64,
+    /// Suspension spring rate and damping, and the spring's rest target (sprung only).
+    pub spring: (f64, f64, f64),
+}
+
 /// The bodies of one vehicle in the world.
 #[derive(Debug, Clone)]
 pub struct VehicleBodies {
     /// The chassis body (carries body box and bumpers, and the wheels when locked).
     pub chassis: RigidBodyHandle,
+    /// The wheels.
+    pub wheel_bodies: Vec<WheelBody>,
     /// Wheel bodies with their tyre radius (sprung suspension only).
     pub wheels: Vec<(RigidBodyHandle, f64)>,
-    /// The bumper collider that meets the other vehicle.
-    pub bumper: ColliderHandle,
-    /// Its box.
-    pub bumper_shape: Cuboid,
+    /// The parts of the bumper that meets the other vehicle, with their poses on the chassis.
+    pub bumper_parts: Vec<(SharedShape, Pose)>,
+    /// The body shape, with its pose on the chassis (none for a barrier).
+    pub body_shape: Option<(SharedShape, Pose)>,
     /// Total mass of all its bodies, kg.
     pub mass_kg: f64,
+    /// Its brakes and rolling resistance.
+    pub drivetrain: Drivetrain,
 }
 
-/// Collision groups: bumpers meet only bumpers; bodies and wheels meet only the ground.
+/// Collision groups: bodies and wheels meet only the ground (bumpers are not rapier colliders).
 const GROUND: Group = Group::GROUP_1;
 const BODY: Group = Group::GROUP_2;
-const BUMPER: Group = Group::GROUP_3;
+
+/// Speed below which brake and rolling-resistance forces are regularised (scaled down
+/// linearly), m/s: a vehicle at rest is held, not pushed back.
+const TYRE_REGULARISATION_MPS: f64 = 0.02;
 
 /// Settling before the crash: time step and duration, s.
 const SETTLE_STEP_S: f64 = 1e-3;
 const SETTLE_TIME_S: f64 = 0.15;
 /// Solver substeps per crash step.
 const CRASH_SUBSTEPS: usize = 1;
+/// Gap between the bumpers while the bullet brakes before contact, m.
+const RUN_UP_GAP_M: f64 = 2.0;
 
 /// The world of one crash, positioned at first contact.
 pub struct CrashWorld {
     world: PhysicsWorld,
-    hook: BumperPairHook,
     /// The striking vehicle.
     pub bullet: VehicleBodies,
     /// The struck vehicle (a fixed body when it is a rigid barrier).
@@ -98,18 +155,23 @@ pub struct CrashWorld {
     pub reference_overlap_width_m: f64,
     /// Overlap (width, height) of the faces at the crash's offsets, design ride heights, m.
     pub offset_overlap_m: (f64, f64),
+    /// Height of the ground-level reference for potential energy: the world at first contact.
+    potential_zero_j: f64,
     time_s: f64,
 }
 
 impl CrashWorld {
     /// Builds the world: vehicles on the ground, settled under gravity, bumper faces just
-    /// touching, target at rest and the bullet at `impact_speed_mps`.
+    /// touching, target at rest and the bullet at `impact_speed_mps`. A bullet braking before
+    /// contact (`brake_onset_s` < 0) brakes for that long on its approach, so that its nose has
+    /// dipped when the faces touch.
     pub fn new(
         bullet: &Vehicle,
         target: Option<&Vehicle>,
         impact_speed_mps: f64,
         offsets: Offsets,
         options: &WorldOptions,
+        drivetrains: [Drivetrain; 2],
     ) -> CrashWorld {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -STANDARD_GRAVITY);
@@ -131,7 +193,7 @@ impl CrashWorld {
         // Bullet behind the origin with a 5 cm gap; placed exactly after settling.
         let bullet_front = bullet.front_bumper.face_x_m();
         let bullet_origin = Vector::new(-bullet_front - 0.05, offsets.lateral_m, 0.0);
-        let bullet_bodies = add_vehicle(
+        let mut bullet_bodies = add_vehicle(
             &mut world,
             bullet,
             BumperFace::Front,
@@ -140,10 +202,11 @@ impl CrashWorld {
             options,
             options.bullet_braked,
         );
+        bullet_bodies.drivetrain = drivetrains[0];
         let (target_bodies, barrier) = match target {
             Some(t) => {
                 let origin = Vector::new(-t.rear_bumper.face_x_m(), 0.0, 0.0);
-                let bodies = add_vehicle(
+                let mut bodies = add_vehicle(
                     &mut world,
                     t,
                     BumperFace::Rear,
@@ -152,6 +215,7 @@ impl CrashWorld {
                     options,
                     options.target_braked,
                 );
+                bodies.drivetrain = drivetrains[1];
                 (bodies, false)
             }
             None => (add_barrier(&mut world, &bullet.front_bumper.shape), true),
@@ -166,41 +230,61 @@ impl CrashWorld {
         offset_box.center_m[1] += offsets.lateral_m;
         offset_box.center_m[2] += offsets.vertical_m;
         let offset_overlap_m = matched_overlap(&offset_box, &target_box);
-        let hook = BumperPairHook::new(bullet_bodies.bumper, target_bodies.bumper);
         let mut crash = CrashWorld {
             world,
-            hook,
             bullet: bullet_bodies,
             target: target_bodies,
             barrier,
             reference_overlap_area_m2: reference_width * reference_height,
             reference_overlap_width_m: reference_width,
             offset_overlap_m,
+            potential_zero_j: 0.0,
             time_s: 0.0,
         };
         crash.settle();
-        crash.place_at_contact(impact_speed_mps);
         crash.world.integration_parameters.dt = options.step_s;
         // The crash step is already small: one solver substep per step (rapier's default of
         // four substeps would only divide an already converged step; see the convergence test).
         crash.world.integration_parameters.num_solver_iterations = CRASH_SUBSTEPS;
+        let approached = crash.approach(impact_speed_mps);
+        crash.place_at_contact(impact_speed_mps, approached);
+        crash.potential_zero_j = 0.0;
+        crash.potential_zero_j = crash.energy().potential_j;
         crash
     }
 
     /// Lets both vehicles come to rest on their wheels.
     fn settle(&mut self) {
+        let dt = self.world.integration_parameters.dt;
         self.world.integration_parameters.dt = SETTLE_STEP_S;
         self.world.integration_parameters.num_solver_iterations = 2;
         let steps = (SETTLE_TIME_S / SETTLE_STEP_S).round() as usize;
         for _ in 0..steps {
-            self.world.step_with_events(&self.hook, &());
+            self.world.step();
         }
+        self.world.integration_parameters.dt = dt;
     }
 
-    /// Stops every body, moves the bullet along x until the bumper faces just touch, and gives
-    /// the bullet its impact speed (wheels rolling without slip).
-    fn place_at_contact(&mut self, impact_speed_mps: f64) {
-        let gap = -self.contact().deformation_m;
+    /// When the bullet brakes before contact, runs its approach: it starts `RUN_UP_GAP_M`
+    /// behind, braking for −`brake_onset_s`, so that it arrives pitched on its suspension.
+    /// Returns whether there was an approach.
+    fn approach(&mut self, impact_speed_mps: f64) -> bool {
+        let onset = self.bullet.drivetrain.brake_onset_s;
+        if onset >= 0.0 || self.bullet.drivetrain.brake_mu <= 0.0 {
+            return false;
+        }
+        let speed = impact_speed_mps + self.bullet.drivetrain.brake_mu * STANDARD_GRAVITY * -onset;
+        self.stop_all();
+        self.shift_bullet(-(RUN_UP_GAP_M + speed * -onset), speed);
+        self.time_s = onset;
+        while self.time_s < -0.5 * self.step_s() {
+            self.apply_contact_forces(&[]);
+            self.step();
+        }
+        true
+    }
+
+    fn stop_all(&mut self) {
         let handles: Vec<RigidBodyHandle> = self
             .all_bodies(&self.bullet)
             .chain(self.all_bodies(&self.target))
@@ -210,16 +294,36 @@ impl CrashWorld {
             body.set_linvel(Vector::ZERO, true);
             body.set_angvel(Vector::ZERO, true);
         }
+    }
+
+    /// Moves every bullet body by `dx` along x and sets its forward speed to `speed` (wheels
+    /// rolling without slip), keeping the other velocity components (pitch and heave).
+    fn shift_bullet(&mut self, dx: f64, speed: f64) {
         for h in self.all_bodies(&self.bullet).collect::<Vec<_>>() {
             let body = &mut self.world.bodies[h];
             let mut pose = *body.position();
-            pose.translation += Vector::X * gap;
+            pose.translation += Vector::X * dx;
             body.set_position(pose, true);
-            body.set_linvel(Vector::X * impact_speed_mps, true);
+            let mut v = body.linvel();
+            v.x = speed;
+            body.set_linvel(v, true);
         }
         for &(h, radius) in &self.bullet.wheels {
-            self.world.bodies[h].set_angvel(Vector::Y * (impact_speed_mps / radius), true);
+            let body = &mut self.world.bodies[h];
+            let mut w = body.angvel();
+            w.y = speed / radius;
+            body.set_angvel(w, true);
         }
+    }
+
+    /// Moves the bullet along x until the bumper faces just touch, and gives it the impact
+    /// speed (wheels rolling without slip). Without an approach every body starts at rest.
+    fn place_at_contact(&mut self, impact_speed_mps: f64, approached: bool) {
+        if !approached {
+            self.stop_all();
+        }
+        let gap = -self.bumper_contact().map_or(0.0, |c| c.deformation_m);
+        self.shift_bullet(gap, impact_speed_mps);
         self.time_s = 0.0;
     }
 
@@ -240,53 +344,157 @@ impl CrashWorld {
         self.world.integration_parameters.dt
     }
 
-    /// World pose of a vehicle's bumper collider at the current body pose.
-    fn bumper_pose(&self, v: &VehicleBodies) -> Pose {
-        let body = &self.world.bodies[v.chassis];
-        let local = self.world.colliders[v.bumper]
-            .position_wrt_parent()
-            .copied()
-            .unwrap_or(Pose::IDENTITY);
-        *body.position() * local
+    /// Solver iterations per step.
+    pub fn solver_iterations(&self) -> usize {
+        self.world.integration_parameters.num_solver_iterations
     }
 
-    /// The bumper contact at the current poses.
-    pub fn contact(&self) -> BumperContact {
+    /// Sets the time step, s, and the solver iterations per step.
+    pub fn set_step_s(&mut self, step_s: f64, iterations: usize) {
+        self.world.integration_parameters.dt = step_s;
+        self.world.integration_parameters.num_solver_iterations = iterations;
+    }
+
+    fn placed<'a>(
+        &self,
+        v: &VehicleBodies,
+        shapes: &'a [(SharedShape, Pose)],
+    ) -> Vec<PlacedPart<'a>> {
+        let body = *self.world.bodies[v.chassis].position();
+        shapes
+            .iter()
+            .map(|(shape, local)| PlacedPart {
+                shape: shape.as_ref(),
+                pose: body * *local,
+            })
+            .collect()
+    }
+
+    /// The bumper contact at the current poses (`None` if a side has no bumper part).
+    pub fn bumper_contact(&self) -> Option<BumperContact> {
         BumperContact::between(
-            &self.bullet.bumper_shape,
-            &self.bumper_pose(&self.bullet),
-            &self.target.bumper_shape,
-            &self.bumper_pose(&self.target),
+            &self.placed(&self.bullet, &self.bullet.bumper_parts),
+            &self.placed(&self.target, &self.target.bumper_parts),
+            self.forward(),
         )
     }
 
-    /// Sets the bumper force for the next step: `force_n` along the contact normal on the
-    /// target and the opposite on the bullet, at the contact point. Earlier forces and torques
-    /// are cleared (rapier keeps user forces until reset).
-    pub fn set_bumper_force(&mut self, contact: &BumperContact, force_n: f64) {
-        let on_target = contact.normal * force_n;
-        for (handle, force) in [
-            (self.bullet.chassis, -on_target),
-            (self.target.chassis, on_target),
-        ] {
+    /// The contact of the two body shapes at the current poses (`None` for a barrier).
+    pub fn body_contact(&self) -> Option<BumperContact> {
+        let one = |v: &VehicleBodies| v.body_shape.iter().cloned().collect::<Vec<_>>();
+        let (b, t) = (one(&self.bullet), one(&self.target));
+        BumperContact::between(
+            &self.placed(&self.bullet, &b),
+            &self.placed(&self.target, &t),
+            self.forward(),
+        )
+    }
+
+    /// The bullet chassis' forward axis in the world.
+    fn forward(&self) -> Vector {
+        self.world.bodies[self.bullet.chassis].position().rotation * Vector::X
+    }
+
+    /// Velocity of the bullet's chassis relative to the target's at a world point, m/s.
+    pub fn relative_velocity_at(&self, point: Vector) -> Vector {
+        let at = |v: &VehicleBodies| self.world.bodies[v.chassis].velocity_at_point(point);
+        at(&self.bullet) - at(&self.target)
+    }
+
+    /// Sets the contact forces for the next step: each (point, force on the target) is applied
+    /// on the target's chassis and the opposite on the bullet's, together with the brake and
+    /// rolling-resistance forces at the wheels. Earlier forces and torques are cleared (rapier
+    /// keeps user forces until reset). Returns the power of the wheel forces, W (≤ 0).
+    pub fn apply_contact_forces(&mut self, forces: &[(Vector, Vector)]) -> f64 {
+        for handle in self
+            .all_bodies(&self.bullet)
+            .chain(self.all_bodies(&self.target))
+            .collect::<Vec<_>>()
+        {
             let body = &mut self.world.bodies[handle];
             body.reset_forces(true);
             body.reset_torques(true);
-            if body.is_dynamic() {
-                body.add_force_at_point(force, contact.point, true);
+        }
+        for &(point, on_target) in forces {
+            for (handle, force) in [
+                (self.bullet.chassis, -on_target),
+                (self.target.chassis, on_target),
+            ] {
+                let body = &mut self.world.bodies[handle];
+                if body.is_dynamic() {
+                    body.add_force_at_point(force, point, true);
+                }
             }
         }
+        self.apply_wheel_forces(false) + self.apply_wheel_forces(true)
+    }
+
+    /// Brakes (once `brake_onset_s` is reached) and rolling resistance of the bullet or (with
+    /// `of_target`) the target.
+    fn apply_wheel_forces(&mut self, of_target: bool) -> f64 {
+        let v = if of_target {
+            &self.target
+        } else {
+            &self.bullet
+        };
+        let d = v.drivetrain;
+        let braking = d.brake_mu > 0.0 && self.time_s >= d.brake_onset_s;
+        if (!braking && d.rolling_resistance <= 0.0) || !self.world.bodies[v.chassis].is_dynamic() {
+            return 0.0;
+        }
+        let chassis_handle = v.chassis;
+        let wheel_bodies = v.wheel_bodies.clone();
+        let chassis_pose = *self.world.bodies[chassis_handle].position();
+        let forward = chassis_pose.rotation * Vector::X;
+        let axle = chassis_pose.rotation * Vector::Y;
+        let regularised = |speed: f64| (speed / TYRE_REGULARISATION_MPS).clamp(-1.0, 1.0);
+        let mut power = 0.0;
+        for wheel in &wheel_bodies {
+            let brake = if braking {
+                d.brake_mu * wheel.load_n
+            } else {
+                0.0
+            };
+            let rolling = d.rolling_resistance * wheel.load_n;
+            match wheel.body {
+                None => {
+                    // Locked wheels: both forces act at the contact patch on the chassis.
+                    let patch = chassis_pose * (wheel.center_m - Vector::Z * wheel.radius_m);
+                    let chassis = &mut self.world.bodies[chassis_handle];
+                    let speed = chassis.velocity_at_point(patch).dot(forward);
+                    let force = -forward * ((brake + rolling) * regularised(speed));
+                    power += force.dot(chassis.velocity_at_point(patch));
+                    chassis.add_force_at_point(force, patch, true);
+                }
+                Some(h) => {
+                    // Sprung wheels: the brake is a torque between wheel and chassis, the tyre
+                    // friction passes it to the ground; rolling resistance acts at the patch.
+                    let (wheel_spin, chassis_spin) = (
+                        self.world.bodies[h].angvel(),
+                        self.world.bodies[chassis_handle].angvel(),
+                    );
+                    let slip = (wheel_spin - chassis_spin).dot(axle) * wheel.radius_m;
+                    let torque = -axle * (brake * wheel.radius_m * regularised(slip));
+                    power += torque.dot(wheel_spin - chassis_spin);
+                    let centre = self.world.bodies[h].translation();
+                    let patch = centre - Vector::Z * wheel.radius_m;
+                    let body = &mut self.world.bodies[h];
+                    let speed = body.linvel().dot(forward);
+                    let force = -forward * (rolling * regularised(speed));
+                    power += force.dot(body.velocity_at_point(patch));
+                    body.add_torque(torque, true);
+                    body.add_force_at_point(force, patch, true);
+                    self.world.bodies[chassis_handle].add_torque(-torque, true);
+                }
+            }
+        }
+        power
     }
 
     /// Advances the world by one crash step.
     pub fn step(&mut self) {
-        self.world.step_with_events(&self.hook, &());
+        self.world.step();
         self.time_s += self.world.integration_parameters.dt;
-    }
-
-    /// How often rapier offered the bumper pair and the hook disabled its solver response.
-    pub fn bumper_pair_filtered(&self) -> usize {
-        self.hook.times_filtered()
     }
 
     /// The pose of a vehicle's chassis body.
@@ -320,6 +528,13 @@ impl CrashWorld {
         }
     }
 
+    /// Centre-of-mass height of a vehicle's bumper parts' bounding box, world z, m.
+    pub fn bumper_height_m(&self, v: &VehicleBodies) -> f64 {
+        let placed = self.placed(v, &v.bumper_parts);
+        let n = placed.len().max(1) as f64;
+        placed.iter().map(|p| p.pose.translation.z).sum::<f64>() / n
+    }
+
     /// The world poses of a vehicle's wheel bodies (sprung suspension only).
     pub fn wheel_poses(&self, v: &VehicleBodies) -> Vec<Pose> {
         v.wheels
@@ -327,10 +542,93 @@ impl CrashWorld {
             .map(|(h, _)| *self.world.bodies[*h].position())
             .collect()
     }
+
+    /// The energy the world holds now: kinetic (chassis translation and rotation, wheel
+    /// spin), gravity relative to first contact and the suspension springs.
+    pub fn energy(&self) -> WorldEnergy {
+        let mut e = WorldEnergy::default();
+        let g = STANDARD_GRAVITY;
+        for v in [&self.bullet, &self.target] {
+            let chassis = &self.world.bodies[v.chassis];
+            if !chassis.is_dynamic() {
+                continue;
+            }
+            let (t, r) = split_kinetic(chassis);
+            e.translational_j += t;
+            e.rotational_j += r;
+            e.potential_j += chassis.mass() * g * chassis.center_of_mass().z;
+            let pose = *chassis.position();
+            for wheel in &v.wheel_bodies {
+                let (Some(h), (k, _, target)) = (wheel.body, wheel.spring) else {
+                    continue;
+                };
+                let body = &self.world.bodies[h];
+                let (t, r) = split_kinetic(body);
+                e.translational_j += t;
+                e.wheels_j += r;
+                e.potential_j += body.mass() * g * body.translation().z;
+                let travel = (pose.inverse() * body.translation() - wheel.center_m).z;
+                e.potential_j += 0.5 * k * (travel - target).powi(2);
+            }
+        }
+        e.potential_j -= self.potential_zero_j;
+        e
+    }
+
+    /// Power dissipated in the suspension dampers now, W (≥ 0).
+    pub fn damper_power_w(&self) -> f64 {
+        let mut power = 0.0;
+        for v in [&self.bullet, &self.target] {
+            let chassis = &self.world.bodies[v.chassis];
+            let up = chassis.position().rotation * Vector::Z;
+            for wheel in &v.wheel_bodies {
+                let (Some(h), (_, c, _)) = (wheel.body, wheel.spring) else {
+                    continue;
+                };
+                let body = &self.world.bodies[h];
+                let rate = (body.linvel() - chassis.velocity_at_point(body.translation())).dot(up);
+                power += c * rate * rate;
+            }
+        }
+        power
+    }
+}
+
+/// (translational, rotational) kinetic energy of a body, J.
+fn split_kinetic(body: &RigidBody) -> (f64, f64) {
+    let translational = 0.5 * body.mass() * body.linvel().length_squared();
+    (translational, body.kinetic_energy() - translational)
 }
 
 fn rapier_box(b: &VehicleBox) -> (Vector, [f64; 3]) {
     (Vector::from(b.center_m), b.half_extents_m)
+}
+
+/// The parry shapes of a bumper's parts with their poses on the chassis (raised by
+/// `raise_m`).
+fn part_shapes(vehicle: &Vehicle, face: BumperFace, raise_m: f64) -> Vec<(SharedShape, Pose)> {
+    vehicle
+        .bumper(face)
+        .parts
+        .iter()
+        .map(|part| {
+            let shape = match &part.shape {
+                PartShape::Box { half_extents_m: h } => SharedShape::cuboid(h[0], h[1], h[2]),
+                PartShape::Hull { .. } => {
+                    let points: Vec<Vector> = local_points(&part.shape)
+                        .into_iter()
+                        .map(Vector::from)
+                        .collect();
+                    let hull = ConvexPolyhedron::from_convex_hull(&points)
+                        .expect("the loader checked that the mesh has a solid hull");
+                    SharedShape::new(hull)
+                }
+            };
+            let mut origin = Vector::from(part.origin_m);
+            origin.z += raise_m;
+            (shape, Pose::from_parts(origin, part_rotation(part.rpy_rad)))
+        })
+        .collect()
 }
 
 /// Adds one vehicle with its vehicle-frame origin at `origin`. Returns its bodies.
@@ -354,41 +652,13 @@ fn add_vehicle(
             .additional_mass_properties(chassis_mass)
             .can_sleep(false),
     );
-    let body_groups = InteractionGroups::new(BODY, GROUND, InteractionTestMode::And);
     let (center, h) = rapier_box(&vehicle.body);
-    world.insert_collider(
-        ColliderBuilder::cuboid(h[0], h[1], h[2])
-            .translation(center)
-            .density(0.0)
-            .collision_groups(body_groups),
-        Some(chassis),
+    let body_shape = (
+        SharedShape::cuboid(h[0], h[1], h[2]),
+        Pose::from_translation(center),
     );
-    let bumper_groups = InteractionGroups::new(BUMPER, BUMPER, InteractionTestMode::And);
-    let mut contact_bumper = None;
-    for face in [BumperFace::Front, BumperFace::Rear] {
-        let bumper = vehicle.bumper(face);
-        let (mut center, h) = rapier_box(&bumper.shape);
-        let meets = face == contact_face;
-        if meets {
-            center.z += bumper_raise_m;
-        }
-        let mut builder = ColliderBuilder::cuboid(h[0], h[1], h[2])
-            .translation(center)
-            .density(0.0);
-        builder = if meets {
-            builder
-                .collision_groups(bumper_groups)
-                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
-        } else {
-            builder.collision_groups(InteractionGroups::none())
-        };
-        let handle = world.insert_collider(builder, Some(chassis));
-        if meets {
-            contact_bumper = Some((handle, Cuboid::new(Vector::from(h))));
-        }
-    }
-    let (bumper, bumper_shape) = contact_bumper.expect("the contact face is one of the two");
     let mut wheels = Vec::new();
+    let mut wheel_bodies = Vec::new();
     let wheel_groups = InteractionGroups::new(BODY, GROUND, InteractionTestMode::And);
     let loads = static_wheel_loads(vehicle);
     for (wheel, load_n) in vehicle.wheels.iter().zip(loads) {
@@ -398,6 +668,7 @@ fn add_vehicle(
             wheel.mass_kg,
             Vector::from(wheel.inertia_kgm2),
         );
+        let tyre_load = load_n + wheel.mass_kg * STANDARD_GRAVITY;
         match options.suspension {
             Suspension::Locked => {
                 world.insert_collider(
@@ -409,6 +680,13 @@ fn add_vehicle(
                         .collision_groups(wheel_groups),
                     Some(chassis),
                 );
+                wheel_bodies.push(WheelBody {
+                    body: None,
+                    center_m: center,
+                    radius_m: wheel.radius_m,
+                    load_n: tyre_load,
+                    spring: (0.0, 0.0, 0.0),
+                });
             }
             Suspension::Sprung => {
                 let (handle, _) = world.insert(
@@ -443,15 +721,24 @@ fn add_vehicle(
                     .build();
                 world.impulse_joints.insert(chassis, handle, joint, true);
                 wheels.push((handle, wheel.radius_m));
+                wheel_bodies.push(WheelBody {
+                    body: Some(handle),
+                    center_m: center,
+                    radius_m: wheel.radius_m,
+                    load_n: tyre_load,
+                    spring: (wheel.stiffness_npm, wheel.damping_nspm, preload_m),
+                });
             }
         }
     }
     VehicleBodies {
         chassis,
+        wheel_bodies,
         wheels,
-        bumper,
-        bumper_shape,
+        bumper_parts: part_shapes(vehicle, contact_face, bumper_raise_m),
+        body_shape: Some(body_shape),
         mass_kg: vehicle.total_mass_kg(),
+        drivetrain: Drivetrain::default(),
     }
 }
 
@@ -504,23 +791,18 @@ fn barrier_box(bullet_bumper: &VehicleBox) -> VehicleBox {
 fn add_barrier(world: &mut PhysicsWorld, bullet_bumper: &VehicleBox) -> VehicleBodies {
     let b = barrier_box(bullet_bumper);
     let (center, h) = rapier_box(&b);
-    let (chassis, bumper) = world.insert(
-        RigidBodyBuilder::fixed(),
-        ColliderBuilder::cuboid(h[0], h[1], h[2])
-            .translation(center)
-            .collision_groups(InteractionGroups::new(
-                BUMPER,
-                BUMPER,
-                InteractionTestMode::And,
-            ))
-            .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS),
-    );
+    let chassis = world.insert_body(RigidBodyBuilder::fixed());
     VehicleBodies {
         chassis,
+        wheel_bodies: Vec::new(),
         wheels: Vec::new(),
-        bumper,
-        bumper_shape: Cuboid::new(Vector::from(h)),
+        bumper_parts: vec![(
+            SharedShape::new(Cuboid::new(Vector::from(h))),
+            Pose::from_translation(center),
+        )],
+        body_shape: None,
         mass_kg: 0.0,
+        drivetrain: Drivetrain::default(),
     }
 }
 

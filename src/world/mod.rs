@@ -1,27 +1,34 @@
 //! The 3-D model: vehicles from URDF with bumper geometry, a rapier3d-f64 world with ground,
 //! gravity and suspension, and the bumper-system law applied along the bumper contact.
 //!
-//! The bumper pair's own solver response is switched off by a physics hook
-//! ([`BumperPairHook`]); each step the deformation is measured at the current poses with parry
-//! ([`BumperContact`]), the same [`crate::law::BumperLaw`] the 1-D model uses gives the force,
-//! and the force is applied equal and opposite at the contact centroid.
+//! The bumpers are sets of convex parts that rapier never sees. Each step parry's contact query
+//! between the parts at the current poses gives the normal, the contact point and the
+//! penetration ([`BumperContact`]); the same [`crate::law::BumperLaw`] the 1-D model uses gives
+//! the force along the normal, regularised Coulomb friction ([`FaceFriction`]) the tangential
+//! force, and a stiff law the body-to-body force once the bumpers ride over each other.
 
 pub mod bumper_contact;
-pub mod bumper_hook;
+pub mod crash_recorder;
 pub mod crash_run;
+pub mod crash_steps;
 pub mod crash_world;
+pub mod energy_ledger;
+pub mod face_friction;
 pub mod orientation;
 pub mod sweep;
 pub mod sweep_plot;
 pub mod urdf_extension;
+pub mod urdf_geometry;
 pub mod urdf_loader;
 pub mod vehicle;
 pub mod vehicle_catalog;
 
 pub use bumper_contact::BumperContact;
-pub use bumper_hook::BumperPairHook;
-pub use crash_run::{simulate_3d, Crash3d, Options3d, Simulation3d};
-pub use crash_world::{CrashWorld, Offsets, Suspension, WorldOptions};
+pub use crash_run::{simulate_3d, Crash3d, Options3d, Results3d, Simulation3d};
+pub use crash_steps::Override;
+pub use crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions};
+pub use energy_ledger::EnergyLedger;
+pub use face_friction::FaceFriction;
 pub use orientation::{OrientationRule, OrientationSet};
 pub use urdf_loader::{load_vehicle, parse_vehicle};
-pub use vehicle::{Bumper, BumperFace, Vehicle, VehicleBox, Wheel};
+pub use vehicle::{Bumper, BumperFace, BumperPart, PartShape, Vehicle, VehicleBox, Wheel};

@@ -1,7 +1,7 @@
 //! Orientation sweeps: the same crash at a grid of vertical and lateral bumper offsets, run in
 //! parallel with rayon, tabulated for CSV and JSON.
 
-use super::crash_run::{simulate_3d, Crash3d, Options3d};
+use super::crash_run::{simulate_3d, Crash3d, Options3d, Results3d};
 use super::crash_world::Offsets;
 use super::orientation::OrientationRule;
 use crate::error::{InputError, Result};
@@ -69,6 +69,9 @@ pub struct SweepRow {
     /// The 3-D summary, when the run succeeded.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub summary: Option<Summary>,
+    /// The 3-D results beyond the summary (signed forces and pitches, override, energy).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub results: Option<Results3d>,
     /// The error, when it did not (e.g. the bumpers miss each other).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
@@ -104,18 +107,20 @@ pub fn run_sweep(
             };
             let result = simulate_3d(&crash.with_offsets(offsets), law, rule, options);
             on_done();
-            let (summary, error, run) = match result {
+            let (summary, results, error, run) = match result {
                 Ok(sim) => (
                     Some(sim.summary),
+                    Some(sim.results),
                     None,
                     keep_runs.then_some((sim.trace, sim.replay)),
                 ),
-                Err(e) => (None, Some(e.to_string()), None),
+                Err(e) => (None, None, Some(e.to_string()), None),
             };
             SweepRow {
                 vertical_offset_m: v,
                 lateral_offset_m: l,
                 summary,
+                results,
                 error,
                 run,
             }
@@ -123,35 +128,44 @@ pub fn run_sweep(
         .collect()
 }
 
-/// Reads one headline number from a summary.
-type Field = fn(&Summary) -> f64;
+/// Reads one headline number from a run.
+type Field = fn(&Summary, &Results3d) -> f64;
 
-/// CSV columns after the two offsets, with the summary field each one shows.
-const COLUMNS: [(&str, Field); 12] = [
-    ("delta_v_bullet_mps", |s| s.delta_v_bullet_mps),
-    ("delta_v_target_mps", |s| s.delta_v_target_mps),
-    ("peak_force_n", |s| s.peak_force_n),
-    ("max_deformation_m", |s| s.max_deformation_m),
-    ("pulse_duration_s", |s| s.pulse_duration_s),
-    ("restitution", |s| s.restitution),
-    ("peak_pitch_bullet_deg", |s| {
-        s.peak_pitch_bullet_deg.unwrap_or(f64::NAN)
-    }),
-    ("peak_pitch_target_deg", |s| {
-        s.peak_pitch_target_deg.unwrap_or(f64::NAN)
-    }),
-    ("peak_yaw_bullet_deg", |s| {
+/// CSV columns after the two offsets, with the field each one shows.
+const COLUMNS: [(&str, Field); 18] = [
+    ("delta_v_bullet_mps", |s, _| s.delta_v_bullet_mps),
+    ("delta_v_target_mps", |s, _| s.delta_v_target_mps),
+    ("peak_force_n", |s, _| s.peak_force_n),
+    ("vertical_force_target_n", |_, r| r.vertical_force_target_n),
+    ("max_deformation_m", |s, _| s.max_deformation_m),
+    ("pulse_duration_s", |s, _| s.pulse_duration_s),
+    ("restitution", |s, _| s.restitution),
+    ("pitch_bullet_deg", |_, r| r.pitch_bullet_deg),
+    ("pitch_target_deg", |_, r| r.pitch_target_deg),
+    ("peak_yaw_bullet_deg", |s, _| {
         s.peak_yaw_bullet_deg.unwrap_or(f64::NAN)
     }),
-    ("peak_yaw_target_deg", |s| {
+    ("peak_yaw_target_deg", |s, _| {
         s.peak_yaw_target_deg.unwrap_or(f64::NAN)
     }),
-    ("peak_vertical_force_n", |s| {
+    ("peak_vertical_force_n", |s, _| {
         s.peak_vertical_force_n.unwrap_or(f64::NAN)
     }),
-    ("overlap_fraction", |s| {
+    ("overlap_fraction", |s, _| {
         s.overlap_fraction.unwrap_or(f64::NAN)
     }),
+    ("override_time_s", |_, r| {
+        r.override_event.map_or(f64::NAN, |o| o.time_s)
+    }),
+    ("override_rider_is_bullet", |_, r| {
+        r.override_event
+            .map_or(f64::NAN, |o| if o.rider == "bullet" { 1.0 } else { 0.0 })
+    }),
+    ("override_offset_m", |_, r| {
+        r.override_event.map_or(f64::NAN, |o| o.offset_m)
+    }),
+    ("max_body_penetration_m", |_, r| r.max_body_penetration_m),
+    ("energy_balance_error", |_, r| r.energy_balance_error),
 ];
 
 /// The sweep as CSV text: offsets, status, then one column per headline result (empty cells
@@ -172,8 +186,11 @@ pub fn sweep_csv(rows: &[SweepRow]) -> String {
         ));
         for (_, value) in COLUMNS {
             out.push(',');
-            if let Some(s) = &row.summary {
-                out.push_str(&value(s).to_string());
+            if let (Some(s), Some(r)) = (&row.summary, &row.results) {
+                let v = value(s, r);
+                if v.is_finite() {
+                    out.push_str(&v.to_string());
+                }
             }
         }
         out.push('\n');

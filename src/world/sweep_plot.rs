@@ -1,5 +1,7 @@
-//! The PNG of a sweep: ΔV, peak force, D_max and pitch against the swept offset.
+//! The PNG of a sweep: ΔV, peak normal and vertical force, D_max, signed pitch, overlap and
+//! override onset against the swept offset.
 
+use super::crash_run::Results3d;
 use super::sweep::SweepRow;
 use crate::error::Result;
 use crate::model::Summary;
@@ -16,7 +18,7 @@ pub enum SweepAxis {
     Lateral,
 }
 
-type Getter = fn(&Summary) -> f64;
+type Getter = fn(&Summary, &Results3d) -> f64;
 
 /// One panel: title, y label, and the quantities drawn as lines.
 struct Panel {
@@ -25,32 +27,47 @@ struct Panel {
     quantities: &'static [(&'static str, Getter)],
 }
 
-const PANELS: [Panel; 4] = [
+const PANELS: [Panel; 6] = [
     Panel {
         title: "ΔV",
         y_label: "m/s",
         quantities: &[
-            ("bullet", |s| s.delta_v_bullet_mps),
-            ("target", |s| s.delta_v_target_mps),
+            ("bullet", |s, _| s.delta_v_bullet_mps),
+            ("target", |s, _| s.delta_v_target_mps),
         ],
     },
     Panel {
-        title: "peak force",
+        title: "peak normal force and vertical force on the target",
         y_label: "kN",
-        quantities: &[("peak", |s| s.peak_force_n / 1e3)],
+        quantities: &[
+            ("normal", |s, _| s.peak_force_n / 1e3),
+            ("vertical (+ up)", |_, r| r.vertical_force_target_n / 1e3),
+        ],
     },
     Panel {
         title: "maximum deformation D_max",
         y_label: "mm",
-        quantities: &[("D_max", |s| s.max_deformation_m * 1e3)],
+        quantities: &[("D_max", |s, _| s.max_deformation_m * 1e3)],
     },
     Panel {
-        title: "peak pitch",
+        title: "pitch of largest magnitude (+ nose down)",
         y_label: "deg",
         quantities: &[
-            ("bullet", |s| s.peak_pitch_bullet_deg.unwrap_or(0.0)),
-            ("target", |s| s.peak_pitch_target_deg.unwrap_or(0.0)),
+            ("bullet", |_, r| r.pitch_bullet_deg),
+            ("target", |_, r| r.pitch_target_deg),
         ],
+    },
+    Panel {
+        title: "face overlap at impact",
+        y_label: "fraction of the matched overlap",
+        quantities: &[("overlap", |s, _| s.overlap_fraction.unwrap_or(f64::NAN))],
+    },
+    Panel {
+        title: "override onset (none: not drawn)",
+        y_label: "ms",
+        quantities: &[("onset", |_, r| {
+            r.override_event.map_or(f64::NAN, |o| o.time_s * 1e3)
+        })],
     },
 ];
 
@@ -67,19 +84,25 @@ const COLOURS: [Rgb; 6] = [
 /// Writes the sweep plot to `path` atomically (a PNG).
 pub fn write_sweep_png(path: &Path, title: &str, rows: &[SweepRow], axis: SweepAxis) -> Result<()> {
     let panels: Vec<report::Panel> = PANELS.iter().map(|p| panel(p, rows, axis)).collect();
-    report::draw_png(path, title, &panels, (2, 2))
+    report::draw_png(path, title, &panels, (3, 2))
 }
 
 /// Lines of one quantity: (label, points) per value of the other offset.
 fn lines(rows: &[SweepRow], axis: SweepAxis, get: Getter) -> Vec<(f64, Vec<(f64, f64)>)> {
     let mut out: Vec<(f64, Vec<(f64, f64)>)> = Vec::new();
     for row in rows {
-        let Some(s) = &row.summary else { continue };
+        let (Some(s), Some(r)) = (&row.summary, &row.results) else {
+            continue;
+        };
         let (x, other) = match axis {
             SweepAxis::Vertical => (row.vertical_offset_m, row.lateral_offset_m),
             SweepAxis::Lateral => (row.lateral_offset_m, row.vertical_offset_m),
         };
-        let point = (x * 1e3, get(s));
+        let y = get(s, r);
+        if !y.is_finite() {
+            continue;
+        }
+        let point = (x * 1e3, y);
         match out.iter_mut().find(|(o, _)| *o == other) {
             Some((_, points)) => points.push(point),
             None => out.push((other, vec![point])),

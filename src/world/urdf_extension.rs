@@ -13,6 +13,7 @@
 //! The pass also records which links have an `<inertial>` element, because urdf-rs silently
 //! gives a link without one zero mass.
 
+use super::urdf_geometry::{check, FACE_FRICTION};
 use super::vehicle::BumperFace;
 use crate::error::{InputError, Result};
 use quick_xml::events::{BytesStart, Event};
@@ -29,6 +30,8 @@ pub struct BumperExtension {
     pub reference_height_m: f64,
     /// Width of the bumper face, m.
     pub width_m: f64,
+    /// Coulomb friction coefficient of the face against the other bumper (optional).
+    pub face_friction: Option<f64>,
 }
 
 /// The data of one `<fender:suspension>` element.
@@ -156,6 +159,25 @@ fn attribute(
     element_label: &str,
     key: &str,
 ) -> Result<String> {
+    optional_attribute(path, line, element, element_label, key)?.ok_or_else(|| {
+        InputError::at(
+            path,
+            format!("line {line}, {element_label}"),
+            format!("missing attribute `{key}`"),
+            "add it; see models/vehicles/README.md for the extension's attributes",
+        )
+        .into()
+    })
+}
+
+/// The value of attribute `key` of `element`, if present.
+fn optional_attribute(
+    path: &Path,
+    line: usize,
+    element: &BytesStart,
+    element_label: &str,
+    key: &str,
+) -> Result<Option<String>> {
     for attr in element.attributes() {
         let attr = attr.map_err(|e| {
             InputError::at(
@@ -174,16 +196,10 @@ fn attribute(
                     "fix the XML escaping",
                 )
             })?;
-            return Ok(value.into_owned());
+            return Ok(Some(value.into_owned()));
         }
     }
-    Err(InputError::at(
-        path,
-        format!("line {line}, {element_label}"),
-        format!("missing attribute `{key}`"),
-        "add it; see models/vehicles/README.md for the extension's attributes",
-    )
-    .into())
+    Ok(None)
 }
 
 /// A positive number from attribute `key`.
@@ -217,10 +233,25 @@ fn bumper(path: &Path, line: usize, link: &str, e: &BytesStart) -> Result<Bumper
             .into())
         }
     };
+    let face_friction = match optional_attribute(path, line, e, &label, "face_friction")? {
+        None => None,
+        Some(text) => {
+            let location = format!("line {line}, {label}");
+            let value = text.trim().parse::<f64>().unwrap_or(f64::NAN);
+            Some(check(
+                path,
+                &location,
+                "face_friction",
+                value,
+                FACE_FRICTION,
+            )?)
+        }
+    };
     Ok(BumperExtension {
         face,
         reference_height_m: positive(path, line, e, &label, "reference_height_m")?,
         width_m: positive(path, line, e, &label, "width_m")?,
+        face_friction,
     })
 }
 

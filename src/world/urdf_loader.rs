@@ -3,6 +3,10 @@
 //! ([`super::urdf_extension`]). See models/vehicles/README.md for the conventions.
 
 use super::urdf_extension::{read_extensions, Extensions};
+use super::urdf_geometry::{
+    bounding_box, bumper_parts, check, BOX_SIZE, CHASSIS_INERTIA, CHASSIS_MASS, POSITION,
+    WHEEL_INERTIA, WHEEL_MASS, WHEEL_RADIUS,
+};
 use super::vehicle::{Bumper, BumperFace, Vehicle, VehicleBox, Wheel};
 use crate::error::{read_text, InputError, Result};
 use std::path::Path;
@@ -80,17 +84,14 @@ pub fn parse_vehicle(path: &Path, text: &str) -> Result<Vehicle> {
         require_no_rotation(path, &location, &joint.origin.rpy.0)?;
         let offset = joint.origin.xyz.0;
         if let Some(b) = ext.bumpers.get(&child.name) {
-            let shape = first_box(path, child, offset)?.ok_or_else(|| {
-                bad(
-                    format!("link `{}`, element <collision>", child.name),
-                    "a bumper link needs <box> collision geometry".into(),
-                    "give the bumper's box: depth, width and height",
-                )
-            })?;
+            let parts = bumper_parts(path, child, offset)?;
+            let shape = bounding_box(&parts);
             check_bumper_extension(path, &child.name, &shape, b)?;
             let bumper = Bumper {
                 face: b.face,
                 shape,
+                parts,
+                face_friction: b.face_friction,
                 reference_height_m: b.reference_height_m,
                 width_m: b.width_m,
             };
@@ -122,13 +123,50 @@ pub fn parse_vehicle(path: &Path, text: &str) -> Result<Vehicle> {
                         "give the tyre radius as a cylinder",
                     )
                 })?;
+            let wheel_at = |element: &str| format!("link `{}`, element {element}", child.name);
+            let radius = check(
+                path,
+                &wheel_at("<collision>"),
+                "radius",
+                radius,
+                WHEEL_RADIUS,
+            )?;
+            let mass = child.inertial.mass.value;
+            let mass = check(
+                path,
+                &wheel_at("<inertial>/<mass>"),
+                "value",
+                mass,
+                WHEEL_MASS,
+            )?;
             let i = &child.inertial.inertia;
+            let mut inertia = [i.ixx, i.iyy, i.izz];
+            for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
+                *value = check(
+                    path,
+                    &wheel_at("<inertial>/<inertia>"),
+                    key,
+                    *value,
+                    WHEEL_INERTIA,
+                )?;
+            }
+            if inertia[1] > mass * radius * radius {
+                return Err(bad(
+                    wheel_at("<inertial>/<inertia>"),
+                    format!(
+                        "`iyy` = {} exceeds mass × radius² = {:.3} kg·m², which no wheel can have",
+                        inertia[1],
+                        mass * radius * radius
+                    ),
+                    "give the spin inertia about the axle (about 0.5–0.8 × m·r² for a road wheel)",
+                ));
+            }
             wheels.push(Wheel {
                 name: child.name.clone(),
                 center_m: offset,
                 radius_m: radius,
-                mass_kg: child.inertial.mass.value,
-                inertia_kgm2: [i.ixx, i.iyy, i.izz],
+                mass_kg: mass,
+                inertia_kgm2: inertia,
                 stiffness_npm: s.stiffness_npm,
                 damping_nspm: s.damping_nspm,
             });
@@ -150,21 +188,41 @@ pub fn parse_vehicle(path: &Path, text: &str) -> Result<Vehicle> {
             "add wheel links on prismatic joints carrying <fender:suspension>",
         ));
     }
-    let mass = inertial.mass.value;
-    if !(mass.is_finite() && mass > 0.0) {
-        return Err(bad(
-            format!("link `{}`, element <inertial>/<mass>", chassis.name),
-            format!("mass must be > 0, got {mass}"),
-            "give the chassis mass in kg",
-        ));
-    }
+    let chassis_at = |element: &str| format!("link `{}`, element {element}", chassis.name);
+    let mass = check(
+        path,
+        &chassis_at("<inertial>/<mass>"),
+        "value",
+        inertial.mass.value,
+        CHASSIS_MASS,
+    )?;
     let i = &inertial.inertia;
+    let mut inertia = [i.ixx, i.iyy, i.izz];
+    for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
+        *value = check(
+            path,
+            &chassis_at("<inertial>/<inertia>"),
+            key,
+            *value,
+            CHASSIS_INERTIA,
+        )?;
+    }
+    let mut com = inertial.origin.xyz.0;
+    for (value, key) in com.iter_mut().zip(["x", "y", "z"]) {
+        *value = check(
+            path,
+            &chassis_at("<inertial>/<origin>"),
+            key,
+            *value,
+            POSITION,
+        )?;
+    }
     Ok(Vehicle {
         name: robot.name.clone(),
         source: path.to_path_buf(),
         chassis_mass_kg: mass,
-        chassis_com_m: inertial.origin.xyz.0,
-        chassis_inertia_kgm2: [i.ixx, i.iyy, i.izz],
+        chassis_com_m: com,
+        chassis_inertia_kgm2: inertia,
         body,
         front_bumper,
         rear_bumper,
@@ -249,9 +307,13 @@ fn first_box(path: &Path, link: &urdf_rs::Link, offset: [f64; 3]) -> Result<Opti
             let location = format!("link `{}`, element <collision>", link.name);
             require_no_rotation(path, &location, &c.origin.rpy.0)?;
             let o = c.origin.xyz.0;
+            let mut half = [0.0; 3];
+            for (h, (s, axis)) in half.iter_mut().zip(size.0.iter().zip(["x", "y", "z"])) {
+                *h = 0.5 * check(path, &location, &format!("box size {axis}"), *s, BOX_SIZE)?;
+            }
             return Ok(Some(VehicleBox {
                 center_m: [o[0] + offset[0], o[1] + offset[1], o[2] + offset[2]],
-                half_extents_m: size.0.map(|s| 0.5 * s),
+                half_extents_m: half,
             }));
         }
     }

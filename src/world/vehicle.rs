@@ -1,5 +1,6 @@
 //! `Vehicle`: the rigid-body description of one vehicle as fender uses it — chassis mass and
-//! inertia, body box, front and rear bumper boxes, and wheels on spring-damper suspension.
+//! inertia, body box, front and rear bumpers made of parts, and wheels on spring-damper
+//! suspension.
 //! Frames: x forward, y to the left, z up; the origin is on the ground under the vehicle.
 
 use std::path::PathBuf;
@@ -22,13 +23,48 @@ pub struct VehicleBox {
     pub half_extents_m: [f64; 3],
 }
 
-/// One bumper: its collision box and the reference data of its `<fender:bumper>` element.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The geometry of one bumper part, in the part's own frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PartShape {
+    /// A box centred on the part frame's origin, with these half extents, m.
+    Box {
+        /// Half extents along the part frame's x, y, z, m.
+        half_extents_m: [f64; 3],
+    },
+    /// The convex hull of these points (a `<mesh>`), part frame, m.
+    Hull {
+        /// The mesh vertices, m.
+        points_m: Vec<[f64; 3]>,
+    },
+}
+
+/// One part of a bumper (face bar or beam, cover or fascia, brackets or absorber), placed and
+/// rotated as on the car.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BumperPart {
+    /// The `<collision name>` of the part (e.g. `face_bar`, `cover`, `brackets`).
+    pub name: String,
+    /// Its geometry.
+    pub shape: PartShape,
+    /// Origin of the part frame, vehicle frame, m.
+    pub origin_m: [f64; 3],
+    /// Roll, pitch, yaw of the part frame (URDF `rpy`), rad.
+    pub rpy_rad: [f64; 3],
+}
+
+/// One bumper: its parts, their bounding box and the reference data of its `<fender:bumper>`
+/// element.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Bumper {
     /// Which end it is on.
     pub face: BumperFace,
-    /// The collision box, vehicle frame.
+    /// The axis-aligned box around all parts, vehicle frame (its outer face is the bumper face).
     pub shape: VehicleBox,
+    /// The parts that meet the other vehicle's bumper (at least one).
+    pub parts: Vec<BumperPart>,
+    /// Coulomb friction of the bumper's face against the other bumper (`face_friction`), if the
+    /// URDF gives one.
+    pub face_friction: Option<f64>,
     /// Height of the bumper's reference line above the ground, m (checked to lie on the box).
     pub reference_height_m: f64,
     /// Width of the bumper face, m (checked to match the box).

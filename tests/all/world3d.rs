@@ -26,8 +26,19 @@ fn run_1d(case: &Case) -> Summary {
 }
 
 fn run_3d(case: &Case, offsets: Offsets, options: &Options3d) -> Simulation3d {
+    run_3d_with_friction(case, offsets, options, None)
+}
+
+/// A 3-D run with the face friction set (`None`: the case's, the URDFs' or the default).
+fn run_3d_with_friction(
+    case: &Case,
+    offsets: Offsets,
+    options: &Options3d,
+    face_friction: Option<f64>,
+) -> Simulation3d {
     let law = case.law_with(None).unwrap();
-    let crash = Crash3d::from_case(case).unwrap().with_offsets(offsets);
+    let mut crash = Crash3d::from_case(case).unwrap().with_offsets(offsets);
+    crash.face_friction = face_friction.or(crash.face_friction);
     simulate_3d(&crash, &law, &OrientationRule::AreaScaling, options).unwrap()
 }
 
@@ -186,20 +197,6 @@ fn a_malformed_extension_is_a_one_line_error_naming_line_link_and_attribute() {
     );
 }
 
-#[test]
-fn the_solver_ignores_the_bumper_pair_it_still_detects() {
-    let sim = run_3d(
-        &case("A2"),
-        Offsets::default(),
-        &Options3d::one_d_equivalent(),
-    );
-    assert!(
-        sim.bumper_pair_filtered > 100,
-        "{}",
-        sim.bumper_pair_filtered
-    );
-}
-
 /// Peak-force time index of a trace.
 fn peak_index(sim: &Simulation3d) -> usize {
     let f = sim.trace.values("contact_force_n").unwrap();
@@ -209,16 +206,18 @@ fn peak_index(sim: &Simulation3d) -> usize {
 #[test]
 fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force() {
     // System B: the Escape's bumper (14 cm) raised 5 cm over the Civic's (12 cm) overlaps 8 cm.
+    // Without face friction the moments are the normal force's alone.
     let c = case("B2");
     let options = Options3d::default();
-    let level = run_3d(&c, Offsets::default(), &options);
-    let raised = run_3d(
+    let level = run_3d_with_friction(&c, Offsets::default(), &options, Some(0.0));
+    let raised = run_3d_with_friction(
         &c,
         Offsets {
             vertical_m: 0.05,
             lateral_m: 0.0,
         },
         &options,
+        Some(0.0),
     );
     let moment = |sim: &Simulation3d, name: &str| sim.trace.values(name).unwrap()[peak_index(sim)];
     let per_newton = |sim: &Simulation3d, name: &str| {
@@ -255,17 +254,19 @@ fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force
 
 #[test]
 fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_left() {
-    // On a frictionless ground (locked wheels) nothing but the bumper force acts in the
-    // ground plane, so the yaw is the bumper moment's alone. (With sprung wheels the tyres'
-    // Coulomb friction holds the yaw at this force level; see the README, section The 3-D model.)
+    // On a frictionless ground (locked wheels) and frictionless faces nothing but the bumper's
+    // normal force acts in the ground plane, so the yaw is the bumper moment's alone. (With
+    // sprung wheels the tyres' Coulomb friction holds the yaw at this force level, and face
+    // friction resists the faces' sideways slide; see docs/3d.md.)
     let c = case("A2");
-    let sim = run_3d(
+    let sim = run_3d_with_friction(
         &c,
         Offsets {
             vertical_m: 0.0,
             lateral_m: 0.4,
         },
         &Options3d::one_d_equivalent(),
+        Some(0.0),
     );
     let last = |name: &str| *sim.trace.values(name).unwrap().last().unwrap();
     // The contact lies left of the target's centre line and right of the bullet's: the push
@@ -278,13 +279,14 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
     assert!(last("target_yaw_deg") < -0.05);
     assert!(last("bullet_yaw_deg") < -0.01);
     assert!(sim.summary.peak_yaw_target_deg.unwrap() > 0.05);
-    let mirrored = run_3d(
+    let mirrored = run_3d_with_friction(
         &c,
         Offsets {
             vertical_m: 0.0,
             lateral_m: -0.4,
         },
         &Options3d::one_d_equivalent(),
+        Some(0.0),
     );
     let yaw = *mirrored
         .trace
@@ -301,12 +303,8 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
 #[test]
 fn the_same_case_gives_byte_identical_json() {
     let c = case("C3");
-    let a = run_3d(&c, Offsets::default(), &Options3d::default())
-        .summary
-        .to_json();
-    let b = run_3d(&c, Offsets::default(), &Options3d::default())
-        .summary
-        .to_json();
+    let a = run_3d(&c, Offsets::default(), &Options3d::default()).to_json();
+    let b = run_3d(&c, Offsets::default(), &Options3d::default()).to_json();
     assert_eq!(a, b);
 }
 
@@ -517,8 +515,10 @@ fn a_braked_target_gains_less_speed_and_then_slides_to_rest_at_mu_g() {
     let c = case("A2");
     let mut braked = Options3d::default();
     braked.world.target_braked = true;
-    let free = run_3d(&c, Offsets::default(), &Options3d::default());
-    let held = run_3d(&c, Offsets::default(), &braked);
+    // Frictionless faces: with face friction the crash leaves the target's rear pushed down,
+    // and its rebound on the springs raises the tyre loads in the window measured below.
+    let free = run_3d_with_friction(&c, Offsets::default(), &Options3d::default(), Some(0.0));
+    let held = run_3d_with_friction(&c, Offsets::default(), &braked, Some(0.0));
     println!(
         "ΔV target free {:.3} braked {:.3}",
         free.summary.delta_v_target_mps, held.summary.delta_v_target_mps
@@ -597,8 +597,23 @@ fn simulate_3d_json_has_the_1d_fields_and_the_3d_fields() {
         "peak_yaw_target_deg",
         "peak_vertical_force_n",
         "overlap_fraction",
+        "vertical_force_target_n",
+        "pitch_bullet_deg",
+        "pitch_target_deg",
+        "energy_balance_error",
     ] {
         assert!(json[key].is_number(), "{key} missing");
+    }
+    assert!(json["override"].is_null(), "aligned A2 has no override");
+    for key in [
+        "initial_kinetic_j",
+        "final_kinetic_j",
+        "absorbed_by_law_j",
+        "returned_by_law_j",
+        "contact_friction_j",
+        "tyre_j",
+    ] {
+        assert!(json["energy"][key].is_number(), "energy.{key} missing");
     }
     assert_eq!(json["model"], "3d");
     // The default vehicles are announced.

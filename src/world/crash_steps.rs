@@ -1,0 +1,352 @@
+//! The step phase of a 3-D crash: each step the bumper contact and the body contact are
+//! measured at the current poses, the law, the face friction and the body law give the forces,
+//! rapier steps, and the energy ledger, the peaks and the override events are kept. After
+//! separation, once the bodies are apart, the run steps coarsely.
+
+use super::bumper_contact::BumperContact;
+use super::crash_recorder::{attitude, Recorder, StepForces};
+use super::crash_world::CrashWorld;
+use super::energy_ledger::{EnergyLedger, WorkMeter};
+use super::face_friction::FaceFriction;
+use crate::error::{Error, Result};
+use crate::law::{BumperLaw, LawState};
+use rapier3d_f64::math::Vector;
+use serde::Serialize;
+
+/// Stiffness of the body-to-body contact, N/m: stiff enough that 5 kJ of closing energy is
+/// stopped within 2.2 cm (the bodies are not a crush model; they keep the vehicles from
+/// passing through each other).
+pub const BODY_STIFFNESS_NPM: f64 = 2.0e7;
+/// Damping of the body-to-body contact, N·s/m (about 0.3 of critical for 300 kg).
+pub const BODY_DAMPING_NSPM: f64 = 5.0e4;
+/// Default coarse step once the bodies move freely after separation, s.
+pub const COARSE_STEP_S: f64 = 2e-3;
+/// Default solver iterations per coarse step.
+pub const COARSE_ITERATIONS: usize = 2;
+/// Gap beyond which the bodies count as apart for coarse stepping, m.
+const APART_GAP_M: f64 = 0.003;
+/// A contact normal tilted more than this from the horizontal means the bumpers ride over
+/// each other rather than push (45°).
+const RIDE_OVER_NORMAL_Z: f64 = std::f64::consts::FRAC_1_SQRT_2;
+/// Longest crash the run will wait for before giving up, s.
+const MAX_TIME_S: f64 = 3.0;
+
+/// One bumper riding over the other.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Override {
+    /// When engagement was lost (0: the bumpers missed each other at impact), s.
+    pub time_s: f64,
+    /// `"bullet"` or `"target"`: whose bumper is above.
+    pub rider: &'static str,
+    /// Height of the bullet's bumper parts above the target's at that time, m.
+    pub offset_m: f64,
+}
+
+/// What the step phase measured.
+#[derive(Debug)]
+pub struct StepRecord {
+    /// The samples for trace and replay.
+    pub recorder: Recorder,
+    /// Largest deformation before separation, its time, and the force there.
+    pub max_deformation: (f64, f64, f64),
+    /// Peak law (normal) force, N.
+    pub peak_force_n: f64,
+    /// Peak chassis accelerations [bullet, target], m/s².
+    pub peak_accel: [f64; 2],
+    /// Separation time and the vehicles' x-velocities then, s and m/s.
+    pub separation: (f64, f64, f64),
+    /// The vehicles' x-velocities at first contact, m/s.
+    pub initial_velocity: [f64; 2],
+    /// The energy ledger.
+    pub ledger: EnergyLedger,
+    /// The first loss of engagement, if any.
+    pub override_event: Option<Override>,
+    /// When the face overlap fell to zero during contact, s.
+    pub overlap_lost_s: Option<f64>,
+    /// Deepest interpenetration of the body shapes, m.
+    pub max_body_penetration_m: f64,
+    /// Steps taken at the crash step and at the coarse step.
+    pub steps: [usize; 2],
+}
+
+/// Settings of the step phase.
+#[derive(Debug, Clone, Copy)]
+pub struct StepSettings {
+    /// The law's force multiplier (overlap-area or width scaling).
+    pub scale: f64,
+    /// Face friction coefficient.
+    pub face_friction: f64,
+    /// Trace sampling interval, s (a whole number of fine steps).
+    pub sample_dt_s: f64,
+    /// Trace length, s; `None` for max(0.3 s, 1.5 × pulse duration).
+    pub duration_s: Option<f64>,
+    /// Step and solver iterations once the bodies move freely after separation (`None`: the
+    /// crash step throughout).
+    pub coarse: Option<(f64, usize)>,
+}
+
+/// The forces of one step and where they act.
+struct Forces {
+    step: StepForces,
+    /// (point, force on the target) of the law with friction, and of the body contact.
+    applied: [(Vector, Vector); 2],
+}
+
+/// Runs the step phase from first contact until the trace is complete.
+pub fn run_steps(
+    world: &mut CrashWorld,
+    law: &BumperLaw,
+    settings: &StepSettings,
+) -> Result<StepRecord> {
+    let fine_step = world.step_s();
+    let fine_iterations = world.solver_iterations();
+    let sample_every = ((settings.sample_dt_s / fine_step).round() as usize).max(1);
+    let start = world
+        .bumper_contact()
+        .ok_or_else(|| Error::Solver("the bumpers have no parts to meet".into()))?;
+    let plane_x = start.point.x;
+    let initial_velocity = [
+        world.vehicle_velocity(&world.bullet).x,
+        world.vehicle_velocity(&world.target).x,
+    ];
+    let attitude0 = [
+        attitude(&world.chassis_pose(&world.bullet)),
+        attitude(&world.chassis_pose(&world.target)),
+    ];
+    let energy0 = world.energy();
+    let mut recorder = Recorder::default();
+    let mut state = LawState::new();
+    let mut friction = FaceFriction::new(settings.face_friction);
+    let (mut law_work, mut friction_work, mut body_work) = (
+        WorkMeter::default(),
+        WorkMeter::default(),
+        WorkMeter::default(),
+    );
+    let (mut tyre_j, mut damper_j) = (0.0, 0.0);
+    let mut max_deformation = (0.0f64, 0.0, 0.0);
+    let mut peak_force_n = 0.0f64;
+    let mut peak_accel = [0.0f64; 2];
+    let mut separation: Option<(f64, f64, f64)> = None;
+    let mut override_event = None;
+    let mut overlap_lost_s = None;
+    let mut max_body_penetration_m = 0.0f64;
+    let mut loaded = false;
+    let mut previous = (0.0, start.deformation_m);
+    if start.overlap_area_m2() <= 0.0 {
+        override_event = Some(override_at(world, 0.0));
+    }
+    let mut step = 0usize;
+    let mut coarse_steps = 0usize;
+    loop {
+        let t = world.time_s();
+        let dt = world.step_s();
+        let contact = world.bumper_contact().unwrap_or(start);
+        let body = world.body_contact();
+        let chi = contact.deformation_m;
+        let engaged =
+            contact.overlap_area_m2() > 0.0 && contact.normal.z.abs() < RIDE_OVER_NORMAL_Z;
+        let reached = state.max_deformation();
+        let normal_n = if engaged {
+            settings.scale * law.update(chi, &mut state)
+        } else {
+            0.0
+        };
+        // The peak of the compression curve crossed within this step (a corner between two
+        // evaluations would otherwise be missed by up to one step of deformation).
+        let crossed_peak = if engaged && chi > reached {
+            settings.scale * compression_peak(law, reached.max(previous.1), chi)
+        } else {
+            normal_n
+        };
+        if loaded && override_event.is_none() && chi > 0.0 && !engaged && separation.is_none() {
+            override_event = Some(override_at(world, t));
+        }
+        if loaded
+            && overlap_lost_s.is_none()
+            && chi > 0.0
+            && contact.overlap_area_m2() <= 0.0
+            && separation.is_none()
+        {
+            overlap_lost_s = Some(t);
+        }
+        let slip = world.relative_velocity_at(contact.point);
+        let friction_force = friction.update(contact.normal, normal_n, slip, dt);
+        let forces = body_and_total(body.as_ref(), &contact, normal_n, friction_force, world);
+        if let Some(b) = &body {
+            max_body_penetration_m = max_body_penetration_m.max(b.deformation_m);
+        }
+        let total = forces.step.total_on_target.length();
+        if total > 0.0 {
+            loaded = true;
+        }
+        if chi > max_deformation.0 && separation.is_none() {
+            max_deformation = (chi, t, normal_n);
+        }
+        peak_force_n = peak_force_n.max(normal_n).max(crossed_peak);
+        if loaded && total == 0.0 && separation.is_none() {
+            // Separation: the deformation crossed the permanent set within the last step.
+            let permanent = law
+                .rebound_branch(state.max_deformation())
+                .first_deformation();
+            let (t_prev, chi_prev) = previous;
+            let w = if chi_prev > chi {
+                ((chi_prev - permanent) / (chi_prev - chi)).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            separation = Some((
+                t_prev + w * (t - t_prev),
+                world.vehicle_velocity(&world.bullet).x,
+                world.vehicle_velocity(&world.target).x,
+            ));
+        }
+        let power_before = powers(world, &forces);
+        let wheel_power = world.apply_contact_forces(&forces.applied);
+        let sampled = dt > fine_step * 1.5 || step.is_multiple_of(sample_every);
+        let chassis_v = [
+            world.chassis_velocity(&world.bullet).x,
+            world.chassis_velocity(&world.target).x,
+        ];
+        if sampled {
+            recorder.sample(world, &contact, &forces.step, plane_x, &attitude0);
+        }
+        let damper_before = world.damper_power_w();
+        world.step();
+        let power_after = powers(world, &forces);
+        law_work.add(power_before[0], power_after[0], dt);
+        friction_work.add(power_before[1], power_after[1], dt);
+        body_work.add(power_before[2], power_after[2], dt);
+        tyre_j -= wheel_power * dt;
+        damper_j += 0.5 * (damper_before + world.damper_power_w()) * dt;
+        let accel = [
+            (world.chassis_velocity(&world.bullet).x - chassis_v[0]) / dt,
+            (world.chassis_velocity(&world.target).x - chassis_v[1]) / dt,
+        ];
+        if dt <= fine_step * 1.5 {
+            peak_accel[0] = peak_accel[0].max(accel[0].abs());
+            peak_accel[1] = peak_accel[1].max(accel[1].abs());
+        }
+        if sampled {
+            recorder.set_accel(accel);
+        }
+        previous = (t, chi);
+        step += 1;
+        if dt > fine_step * 1.5 {
+            coarse_steps += 1;
+        }
+        let t_next = world.time_s();
+        match separation {
+            Some((t_sep, _, _)) => {
+                let end = settings.duration_s.unwrap_or((1.5 * t_sep).max(0.3));
+                if t_next > end + 0.5 * settings.sample_dt_s {
+                    break;
+                }
+                let apart =
+                    -chi > APART_GAP_M && body.is_none_or(|b| -b.deformation_m > APART_GAP_M);
+                let (next, iterations) = match settings.coarse {
+                    Some((step_s, iterations)) if apart => (step_s.max(fine_step), iterations),
+                    _ => (fine_step, fine_iterations),
+                };
+                world.set_step_s(next.min((end - t_next).max(fine_step)), iterations);
+            }
+            None if t_next > MAX_TIME_S => {
+                return Err(Error::Solver(format!(
+                    "the vehicles did not separate within {MAX_TIME_S} s of 3-D simulation"
+                )))
+            }
+            None => {}
+        }
+    }
+    world.set_step_s(fine_step, fine_iterations);
+    let end = world.energy();
+    let ledger = EnergyLedger {
+        initial_kinetic_j: energy0.translational_j + energy0.rotational_j + energy0.wheels_j,
+        final_kinetic_j: end.translational_j + end.rotational_j + end.wheels_j,
+        final_translational_j: end.translational_j,
+        final_rotational_j: end.rotational_j,
+        final_wheels_j: end.wheels_j,
+        potential_change_j: end.potential_j - energy0.potential_j,
+        absorbed_by_law_j: law_work.positive_j,
+        returned_by_law_j: law_work.negative_j,
+        contact_friction_j: friction_work.net_j(),
+        body_contact_j: body_work.net_j(),
+        tyre_j,
+        suspension_j: damper_j,
+    };
+    Ok(StepRecord {
+        recorder,
+        max_deformation,
+        peak_force_n,
+        peak_accel,
+        separation: separation.expect("the loop ends after separation"),
+        initial_velocity,
+        ledger,
+        override_event,
+        overlap_lost_s,
+        max_body_penetration_m,
+        steps: [step - coarse_steps, coarse_steps],
+    })
+}
+
+/// The largest force of the law's compression curve between deformations `from` and `to`, N.
+fn compression_peak(law: &BumperLaw, from: f64, to: f64) -> f64 {
+    let curve = law.compression();
+    curve
+        .breakpoints()
+        .iter()
+        .filter(|&&d| d > from && d < to)
+        .map(|&d| curve.force(d))
+        .fold(curve.force(from.max(0.0)).max(curve.force(to)), f64::max)
+}
+
+/// Which bumper is above when engagement is lost at time `t`.
+fn override_at(world: &CrashWorld, t: f64) -> Override {
+    let offset = world.bumper_height_m(&world.bullet) - world.bumper_height_m(&world.target);
+    Override {
+        time_s: t,
+        rider: if offset >= 0.0 { "bullet" } else { "target" },
+        offset_m: offset,
+    }
+}
+
+/// The body contact force (stiff law along the body contact normal) and the total.
+fn body_and_total(
+    body: Option<&BumperContact>,
+    contact: &BumperContact,
+    normal_n: f64,
+    friction_on_target: Vector,
+    world: &CrashWorld,
+) -> Forces {
+    let (body_point, body_on_target) = match body {
+        Some(b) if b.deformation_m > 0.0 => {
+            let closing = world.relative_velocity_at(b.point).dot(b.normal);
+            let size =
+                (BODY_STIFFNESS_NPM * b.deformation_m + BODY_DAMPING_NSPM * closing).max(0.0);
+            (b.point, b.normal * size)
+        }
+        _ => (contact.point, Vector::ZERO),
+    };
+    let law_on_target = contact.normal * normal_n + friction_on_target;
+    Forces {
+        step: StepForces {
+            normal_n,
+            total_on_target: law_on_target + body_on_target,
+            friction_on_target,
+            body_on_target,
+            body_point,
+        },
+        applied: [(contact.point, law_on_target), (body_point, body_on_target)],
+    }
+}
+
+/// Power absorbed from the vehicles' motion by [law normal force, face friction, body contact], W.
+fn powers(world: &CrashWorld, forces: &Forces) -> [f64; 3] {
+    let [(point, law_and_friction), (body_point, body)] = forces.applied;
+    let friction = forces.step.friction_on_target;
+    let v = world.relative_velocity_at(point);
+    [
+        (law_and_friction - friction).dot(v),
+        friction.dot(v),
+        body.dot(world.relative_velocity_at(body_point)),
+    ]
+}
