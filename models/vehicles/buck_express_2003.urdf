@@ -13,9 +13,16 @@
     </collision>
   </link>
   <link name="front_bumper">
-    <collision>
-      <origin xyz="2.4 0 0.48"/>
-      <geometry><box size="0.2 1.6 0.24"/></geometry>
+    <!-- Steel face bar, 24 cm high (paper, Figure 27 discussion): the flat lower 19 cm ... -->
+    <collision name="face_bar">
+      <origin xyz="2.4000 0 0.455"/>
+      <geometry><box size="0.2 1.6 0.19"/></geometry>
+    </collision>
+    <!-- ... and its top 5 cm, where the PP cover sits (paper), leaning back by an estimated 30°
+         (the top edge 2.9 cm behind the face). Estimate, not measured. -->
+    <collision name="face_bar_top">
+      <origin xyz="2.4639 0 0.5625" rpy="0 -0.5236 0"/>
+      <geometry><box size="0.05 1.6 0.05774"/></geometry>
     </collision>
     <fender:bumper face="front" reference_height_m="0.48" width_m="1.6"/>
   </link>
@@ -24,7 +31,7 @@
     <child link="front_bumper"/>
   </joint>
   <link name="rear_bumper">
-    <collision>
+    <collision name="impact_bar">
       <origin xyz="-2.4 0 0.5"/>
       <geometry><box size="0.2 1.4 0.15"/></geometry>
     </collision>

@@ -13,7 +13,7 @@
     </collision>
   </link>
   <link name="front_bumper">
-    <collision>
+    <collision name="impact_bar">
       <origin xyz="2.15 0 0.48"/>
       <geometry><box size="0.2 1.3 0.13"/></geometry>
     </collision>
@@ -24,7 +24,7 @@
     <child link="front_bumper"/>
   </joint>
   <link name="rear_bumper">
-    <collision>
+    <collision name="impact_bar">
       <origin xyz="-2.15 0 0.5"/>
       <geometry><box size="0.2 1.25 0.12"/></geometry>
     </collision>

@@ -13,7 +13,7 @@
     </collision>
   </link>
   <link name="front_bumper">
-    <collision>
+    <collision name="impact_bar">
       <origin xyz="1.96 0 0.47"/>
       <geometry><box size="0.2 1.3 0.12"/></geometry>
     </collision>
@@ -24,9 +24,21 @@
     <child link="front_bumper"/>
   </joint>
   <link name="rear_bumper">
-    <collision>
-      <origin xyz="-1.96 0 0.48"/>
-      <geometry><box size="0.2 1.3 0.12"/></geometry>
+    <!-- Steel impact bar, 12 cm high; its rear face 3.8 cm ahead of the cover supports. -->
+    <collision name="impact_bar">
+      <origin xyz="-1.941 0 0.48"/>
+      <geometry><box size="0.162 1.3 0.12"/></geometry>
+    </collision>
+    <!-- The two inboard cover supports welded to the bar's rear upper surface, extending 3.8 cm
+         rearward (paper, Figure 2): the first hard contact. Their top is 6 cm below the top of
+         the Express van's face bar (Figure 27 discussion). -->
+    <collision name="cover_support_left">
+      <origin xyz="-2.035 0.3 0.52"/>
+      <geometry><box size="0.05 0.08 0.04"/></geometry>
+    </collision>
+    <collision name="cover_support_right">
+      <origin xyz="-2.035 -0.3 0.52"/>
+      <geometry><box size="0.05 0.08 0.04"/></geometry>
     </collision>
     <fender:bumper face="rear" reference_height_m="0.48" width_m="1.3"/>
   </link>

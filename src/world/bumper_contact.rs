@@ -14,7 +14,8 @@
 //!   "vertical" tangent (the world z made orthogonal to `n`) and a "lateral" one; the contact
 //!   point is the centre of that overlap, midway through the interpenetration.
 //!
-//! The pair with the largest deformation is the contact. With two aligned boxes whose faces
+//! The pair with the largest deformation is the contact; pairs within 1 mm of it share it (the
+//! mean of their points and normals). With two aligned boxes whose faces
 //! meet along x this is exactly the 1-D model's χ, with the contact point at the centre of the
 //! overlapping face area.
 
@@ -65,19 +66,75 @@ impl BumperContact {
         second: &[PlacedPart],
         forward: Vector,
     ) -> Option<BumperContact> {
-        let mut best: Option<BumperContact> = None;
+        let mut pairs: Vec<BumperContact> = Vec::new();
         for (i, a) in first.iter().enumerate() {
             for (j, b) in second.iter().enumerate() {
                 let Some(n) = surface_normal(a, b, forward) else {
                     continue;
                 };
                 let deformation = support(a, n) + support(b, -n);
-                if best.is_none_or(|c| deformation > c.deformation_m) {
-                    best = Some(Self::across(a, b, n, deformation, (i, j)));
-                }
+                pairs.push(Self::across(a, b, n, deformation, (i, j)));
             }
         }
-        best
+        let deepest = pairs
+            .iter()
+            .copied()
+            .max_by(|x, y| x.deformation_m.total_cmp(&y.deformation_m))?;
+        // Parts that meet equally deep (two brackets side by side) share the contact: its point
+        // and normal are their mean, so a symmetric bumper gives a symmetric contact.
+        let sharing: Vec<&BumperContact> = pairs
+            .iter()
+            .filter(|c| c.deformation_m >= deepest.deformation_m - SHARED_DEPTH_M)
+            .collect();
+        let count = sharing.len() as f64;
+        let point = sharing.iter().fold(Vector::ZERO, |p, c| p + c.point) / count;
+        let normal = sharing
+            .iter()
+            .fold(Vector::ZERO, |n, c| n + c.normal)
+            .normalize();
+        Some(BumperContact {
+            point,
+            normal,
+            ..deepest
+        })
+    }
+
+    /// The overlap (width, height) of the extents of all parts `first` and all parts `second`
+    /// across `forward`: along the lateral and the vertical axes orthogonal to it, m.
+    pub fn envelope_overlap(
+        first: &[PlacedPart],
+        second: &[PlacedPart],
+        forward: Vector,
+    ) -> (f64, f64) {
+        let w = (Vector::Z - forward * forward.z).normalize();
+        let u = w.cross(forward);
+        let extent = |parts: &[PlacedPart], axis: Vector| {
+            parts
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                    (lo.min(-support(p, -axis)), hi.max(support(p, axis)))
+                })
+        };
+        let overlap = |axis: Vector| {
+            let (a0, a1) = extent(first, axis);
+            let (b0, b1) = extent(second, axis);
+            a1.min(b1) - a0.max(b0)
+        };
+        (overlap(u), overlap(w))
+    }
+
+    /// How far the parts `first` have moved into the parts `second` along `forward` (the
+    /// largest interpenetration of their extents along it over all pairs; negative: the gap
+    /// the first side must still travel), m.
+    pub fn along(first: &[PlacedPart], second: &[PlacedPart], forward: Vector) -> f64 {
+        first
+            .iter()
+            .flat_map(|a| {
+                second
+                    .iter()
+                    .map(move |b| support(a, forward) + support(b, -forward))
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// The overlap of the two parts across `n`, with the given deformation.
@@ -116,6 +173,9 @@ impl BumperContact {
         }
     }
 }
+
+/// Pairs whose deformation is within this of the deepest share the contact, m.
+const SHARED_DEPTH_M: f64 = 1e-3;
 
 /// How far apart the parts are put to find the normal of their undeformed surfaces, m.
 const SURFACE_GAP_M: f64 = 1e-3;

@@ -3,12 +3,11 @@
 //! replay grid at the end.
 
 use super::bumper_contact::BumperContact;
-use super::crash_world::{CrashWorld, VehicleBodies};
+use super::crash_world::{attitude, CrashWorld, VehicleBodies};
 use super::urdf_geometry::bounding_box;
 use super::vehicle::{BumperFace, Vehicle};
 use crate::replay::{BodyTrack, BoxShape, ContactSample, Pose as ReplayPose, Replay};
 use crate::trace::{names, Trace};
-use rapier3d_f64::glamx::EulerRot;
 use rapier3d_f64::math::{Pose, Vector};
 
 /// Extra trace channels of the 3-D model (the 1-D channels are all present too).
@@ -34,12 +33,6 @@ pub mod channels {
     pub const BULLET_PITCH_MOMENT: &str = "bullet_pitch_moment_nm";
     /// Pitching moment of the contact forces about the target chassis centre of mass, N·m (+: nose down).
     pub const TARGET_PITCH_MOMENT: &str = "target_pitch_moment_nm";
-}
-
-/// (pitch, yaw) of a pose, rad; pitch positive nose down (about +y), yaw positive to the left.
-pub fn attitude(pose: &Pose) -> [f64; 2] {
-    let (yaw, pitch, _roll) = pose.rotation.to_euler(EulerRot::ZYX);
-    [pitch, yaw]
 }
 
 /// The contact forces of one step, as the recorder sees them.
@@ -89,14 +82,15 @@ pub struct Recorder {
 }
 
 impl Recorder {
-    /// Records the state before a step of length `step_s`; `accel` is filled by
-    /// [`Recorder::set_accel`] after the step.
+    /// Records the state before a step; `plane_x` is the contact plane's x at first contact and
+    /// `overlap` the bumpers' current overlap relative to the matched one. The accelerations
+    /// are filled by [`Recorder::set_accel`] after the step.
     pub fn sample(
         &mut self,
         world: &CrashWorld,
         contact: &BumperContact,
         forces: &StepForces,
-        plane_x: f64,
+        (plane_x, overlap): (f64, f64),
         attitude0: &[[f64; 2]; 2],
     ) {
         let half = contact.normal * (0.5 * contact.deformation_m);
@@ -130,7 +124,7 @@ impl Recorder {
             vertical_force: forces.total_on_target.z,
             friction: forces.friction_on_target.length(),
             body_force: forces.body_on_target.length(),
-            overlap: contact.overlap_area_m2() / world.reference_overlap_area_m2,
+            overlap,
             angles: [
                 (b[0] - attitude0[0][0]).to_degrees(),
                 (t[0] - attitude0[1][0]).to_degrees(),

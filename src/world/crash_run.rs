@@ -164,6 +164,9 @@ pub struct Results3d {
     pub pitch_bullet_deg: f64,
     /// Signed target pitch of largest magnitude, degrees (+: nose down).
     pub pitch_target_deg: f64,
+    /// Bullet pitch at first contact relative to its attitude at rest, degrees (+: nose down;
+    /// the brake dive of pre-impact braking).
+    pub pitch_bullet_at_contact_deg: f64,
     /// One bumper riding over the other, or `None`.
     #[serde(rename = "override")]
     pub override_event: Option<Override>,
@@ -246,6 +249,8 @@ pub fn simulate_3d(
         coarse: options
             .coarse_step_s
             .map(|step| (step, options.coarse_iterations)),
+        missed: world.offset_overlap_m.0 <= 0.0 || world.offset_overlap_m.1 <= 0.0,
+        reference_overlap_m2: world.reference_overlap_area_m2,
     };
     let record = run_steps(&mut world, &law, &settings)?;
     warnings.extend(crash.notes.iter().cloned());
@@ -401,6 +406,7 @@ fn summarise(
         vertical_force_target_n: record.recorder.extreme_vertical_force(),
         pitch_bullet_deg: angles[0],
         pitch_target_deg: angles[1],
+        pitch_bullet_at_contact_deg: world.bullet_dive_rad.to_degrees(),
         override_event: record.override_event,
         overlap_lost_s: record.overlap_lost_s,
         max_body_penetration_m: record.max_body_penetration_m,

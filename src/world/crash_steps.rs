@@ -4,8 +4,8 @@
 //! separation, once the bodies are apart, the run steps coarsely.
 
 use super::bumper_contact::BumperContact;
-use super::crash_recorder::{attitude, Recorder, StepForces};
-use super::crash_world::CrashWorld;
+use super::crash_recorder::{Recorder, StepForces};
+use super::crash_world::{attitude, CrashWorld};
 use super::energy_ledger::{EnergyLedger, WorkMeter};
 use super::face_friction::FaceFriction;
 use crate::error::{Error, Result};
@@ -83,6 +83,10 @@ pub struct StepSettings {
     /// Step and solver iterations once the bodies move freely after separation (`None`: the
     /// crash step throughout).
     pub coarse: Option<(f64, usize)>,
+    /// The bumpers miss each other at the design heights and offsets (override at impact).
+    pub missed: bool,
+    /// Overlap area of the bumpers in the matched orientation, m² (for the overlap channel).
+    pub reference_overlap_m2: f64,
 }
 
 /// The forces of one step and where they act.
@@ -132,7 +136,7 @@ pub fn run_steps(
     let mut max_body_penetration_m = 0.0f64;
     let mut loaded = false;
     let mut previous = (0.0, start.deformation_m);
-    if start.overlap_area_m2() <= 0.0 {
+    if settings.missed {
         override_event = Some(override_at(world, 0.0));
     }
     let mut step = 0usize;
@@ -141,10 +145,14 @@ pub fn run_steps(
         let t = world.time_s();
         let dt = world.step_s();
         let contact = world.bumper_contact().unwrap_or(start);
-        let body = world.body_contact();
+        let body = world.body_contact(override_event.is_some());
         let chi = contact.deformation_m;
-        let engaged =
-            contact.overlap_area_m2() > 0.0 && contact.normal.z.abs() < RIDE_OVER_NORMAL_Z;
+        let (width, height) = world.bumper_overlap_m();
+        let overlap_m2 = width.max(0.0) * height.max(0.0);
+        let engaged = !settings.missed
+            && overlap_m2 > 0.0
+            && contact.overlap_area_m2() > 0.0
+            && contact.normal.z.abs() < RIDE_OVER_NORMAL_Z;
         let reached = state.max_deformation();
         let normal_n = if engaged {
             settings.scale * law.update(chi, &mut state)
@@ -164,7 +172,7 @@ pub fn run_steps(
         if loaded
             && overlap_lost_s.is_none()
             && chi > 0.0
-            && contact.overlap_area_m2() <= 0.0
+            && overlap_m2 <= 0.0
             && separation.is_none()
         {
             overlap_lost_s = Some(t);
@@ -183,7 +191,13 @@ pub fn run_steps(
             max_deformation = (chi, t, normal_n);
         }
         peak_force_n = peak_force_n.max(normal_n).max(crossed_peak);
-        if loaded && total == 0.0 && separation.is_none() {
+        let closing =
+            world.vehicle_velocity(&world.bullet).x - world.vehicle_velocity(&world.target).x;
+        if loaded
+            && total == 0.0
+            && separation.is_none()
+            && (override_event.is_none() || closing <= 0.0)
+        {
             // Separation: the deformation crossed the permanent set within the last step.
             let permanent = law
                 .rebound_branch(state.max_deformation())
@@ -208,7 +222,14 @@ pub fn run_steps(
             world.chassis_velocity(&world.target).x,
         ];
         if sampled {
-            recorder.sample(world, &contact, &forces.step, plane_x, &attitude0);
+            let overlap = overlap_m2 / settings.reference_overlap_m2;
+            recorder.sample(
+                world,
+                &contact,
+                &forces.step,
+                (plane_x, overlap),
+                &attitude0,
+            );
         }
         let damper_before = world.damper_power_w();
         world.step();

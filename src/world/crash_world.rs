@@ -7,6 +7,7 @@ use super::bumper_contact::{BumperContact, PlacedPart};
 use super::urdf_geometry::{local_points, part_rotation};
 use super::vehicle::{BumperFace, PartShape, Vehicle, VehicleBox};
 use crate::model::summary::STANDARD_GRAVITY;
+use rapier3d_f64::glamx::EulerRot;
 use rapier3d_f64::parry::shape::{ConvexPolyhedron, Cuboid, SharedShape};
 use rapier3d_f64::prelude::*;
 
@@ -155,7 +156,10 @@ pub struct CrashWorld {
     pub reference_overlap_width_m: f64,
     /// Overlap (width, height) of the faces at the crash's offsets, design ride heights, m.
     pub offset_overlap_m: (f64, f64),
-    /// Height of the ground-level reference for potential energy: the world at first contact.
+    /// Bullet pitch at first contact relative to its attitude settled at rest, rad (+: nose
+    /// down; the brake dive of pre-impact braking).
+    pub bullet_dive_rad: f64,
+    /// Potential energy of the world at first contact (the reference for [`WorldEnergy`]).
     potential_zero_j: f64,
     time_s: f64,
 }
@@ -238,16 +242,19 @@ impl CrashWorld {
             reference_overlap_area_m2: reference_width * reference_height,
             reference_overlap_width_m: reference_width,
             offset_overlap_m,
+            bullet_dive_rad: 0.0,
             potential_zero_j: 0.0,
             time_s: 0.0,
         };
         crash.settle();
+        let settled = attitude(&crash.chassis_pose(&crash.bullet))[0];
         crash.world.integration_parameters.dt = options.step_s;
         // The crash step is already small: one solver substep per step (rapier's default of
         // four substeps would only divide an already converged step; see the convergence test).
         crash.world.integration_parameters.num_solver_iterations = CRASH_SUBSTEPS;
         let approached = crash.approach(impact_speed_mps);
         crash.place_at_contact(impact_speed_mps, approached);
+        crash.bullet_dive_rad = attitude(&crash.chassis_pose(&crash.bullet))[0] - settled;
         crash.potential_zero_j = 0.0;
         crash.potential_zero_j = crash.energy().potential_j;
         crash
@@ -322,7 +329,11 @@ impl CrashWorld {
         if !approached {
             self.stop_all();
         }
-        let gap = -self.bumper_contact().map_or(0.0, |c| c.deformation_m);
+        let gap = -BumperContact::along(
+            &self.placed(&self.bullet, &self.bullet.bumper_parts),
+            &self.placed(&self.target, &self.target.bumper_parts),
+            self.forward(),
+        );
         self.shift_bullet(gap, impact_speed_mps);
         self.time_s = 0.0;
     }
@@ -379,15 +390,34 @@ impl CrashWorld {
         )
     }
 
-    /// The contact of the two body shapes at the current poses (`None` for a barrier).
-    pub fn body_contact(&self) -> Option<BumperContact> {
-        let one = |v: &VehicleBodies| v.body_shape.iter().cloned().collect::<Vec<_>>();
-        let (b, t) = (one(&self.bullet), one(&self.target));
-        BumperContact::between(
-            &self.placed(&self.bullet, &b),
-            &self.placed(&self.target, &t),
+    /// The overlap (width, height) of the two bumpers' parts across the bullet's forward axis
+    /// at the current poses, m.
+    pub fn bumper_overlap_m(&self) -> (f64, f64) {
+        BumperContact::envelope_overlap(
+            &self.placed(&self.bullet, &self.bullet.bumper_parts),
+            &self.placed(&self.target, &self.target.bumper_parts),
             self.forward(),
         )
+    }
+
+    /// The contact of the two body shapes at the current poses (`None` for a barrier). With
+    /// `with_bumpers` (after an override) each bumper's parts also meet the other body.
+    pub fn body_contact(&self, with_bumpers: bool) -> Option<BumperContact> {
+        let body = |v: &VehicleBodies| v.body_shape.iter().cloned().collect::<Vec<_>>();
+        let (b, t) = (body(&self.bullet), body(&self.target));
+        let (b, t) = (self.placed(&self.bullet, &b), self.placed(&self.target, &t));
+        let forward = self.forward();
+        let mut pairs = vec![BumperContact::between(&b, &t, forward)];
+        if with_bumpers {
+            let bullet_bumper = self.placed(&self.bullet, &self.bullet.bumper_parts);
+            let target_bumper = self.placed(&self.target, &self.target.bumper_parts);
+            pairs.push(BumperContact::between(&bullet_bumper, &t, forward));
+            pairs.push(BumperContact::between(&b, &target_bumper, forward));
+        }
+        pairs
+            .into_iter()
+            .flatten()
+            .max_by(|x, y| x.deformation_m.total_cmp(&y.deformation_m))
     }
 
     /// The bullet chassis' forward axis in the world.
@@ -592,6 +622,12 @@ impl CrashWorld {
         }
         power
     }
+}
+
+/// (pitch, yaw) of a pose, rad; pitch positive nose down (about +y), yaw positive to the left.
+pub fn attitude(pose: &Pose) -> [f64; 2] {
+    let (yaw, pitch, _roll) = pose.rotation.to_euler(EulerRot::ZYX);
+    [pitch, yaw]
 }
 
 /// (translational, rotational) kinetic energy of a body, J.

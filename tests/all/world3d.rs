@@ -653,3 +653,189 @@ fn sweep_rrd_holds_one_recording_per_offset() {
             .any(|p| p.starts_with("/world/") || p.starts_with("world/")));
     }
 }
+
+/// A2 with the bullet's bumper moved by `raise_m`, sprung suspension, default face friction.
+fn a2_raised(raise_m: f64) -> Simulation3d {
+    run_3d(
+        &case("A2"),
+        Offsets {
+            vertical_m: raise_m,
+            lateral_m: 0.0,
+        },
+        &Options3d::default(),
+    )
+}
+
+#[test]
+fn the_vertical_force_follows_the_face_geometry_above_and_below() {
+    // The van's face bar is flat over its lower 19 cm and leans back over its top 5 cm
+    // (models/vehicles/README.md). Lowered 5 cm, the Tercel's cover supports (top 6 cm below
+    // the bar's top when aligned) meet the inclined top: the normal tilts up, the target is
+    // pushed up and forward, the van down and back. Raised 5 cm, they meet the flat face: only
+    // the face friction acts vertically, and it resists the faces' relative slide.
+    let level = a2_raised(0.0);
+    let low = a2_raised(-0.05);
+    let high = a2_raised(0.05);
+    for (name, s) in [("aligned", &level), ("-5 cm", &low), ("+5 cm", &high)] {
+        println!(
+            "{name}: ΔV T {:.4} B {:.4} m/s, peak normal {:.0} N, vertical on target {:+.0} N, pitch B {:+.3}° T {:+.3}°, override {:?}",
+            s.summary.delta_v_target_mps,
+            s.summary.delta_v_bullet_mps,
+            s.summary.peak_force_n,
+            s.results.vertical_force_target_n,
+            s.results.pitch_bullet_deg,
+            s.results.pitch_target_deg,
+            s.results.override_event
+        );
+    }
+    let ratio = |s: &Simulation3d| s.results.vertical_force_target_n / s.summary.peak_force_n;
+    assert!(
+        ratio(&low) >= 0.03,
+        "lowered: vertical/normal {}",
+        ratio(&low)
+    );
+    assert!(
+        low.results.vertical_force_target_n * high.results.vertical_force_target_n < 0.0,
+        "the vertical force changes sign between -5 and +5 cm"
+    );
+    // Lowered: the target's rear is lifted (pitch nose-down, +) and the van's nose pushed down.
+    assert!(
+        low.results.pitch_target_deg > 0.0,
+        "{}",
+        low.results.pitch_target_deg
+    );
+    assert!(low.results.pitch_bullet_deg > level.results.pitch_bullet_deg);
+    assert!(
+        rel(
+            low.summary.delta_v_target_mps,
+            level.summary.delta_v_target_mps
+        ) > 1e-3
+    );
+}
+
+#[test]
+fn a_raise_that_misses_the_beam_is_an_override_and_the_bodies_stop_the_bullet() {
+    // Raised 25 cm the van's face bar (0.61–0.85 m) passes over the Tercel's bumper
+    // (0.42–0.54 m): override at first contact, and the bodies carry the crash.
+    let s = a2_raised(0.25);
+    let o = s.results.override_event.expect("override reported");
+    println!(
+        "override {o:?}; body penetration {:.1} mm; ΔV T {:.3} m/s",
+        s.results.max_body_penetration_m * 1e3,
+        s.summary.delta_v_target_mps
+    );
+    assert_eq!(o.rider, "bullet");
+    assert_eq!(o.time_s, 0.0);
+    assert!(o.offset_m > 0.18, "{}", o.offset_m);
+    let last = case("A2")
+        .law_with(None)
+        .unwrap()
+        .compression()
+        .last_deformation();
+    assert!(
+        s.results.max_body_penetration_m <= last,
+        "{}",
+        s.results.max_body_penetration_m
+    );
+    assert!(s.summary.delta_v_target_mps > 0.5);
+    assert!(s.summary.warnings.iter().any(|w| w.contains("override")));
+}
+
+#[test]
+fn the_energy_ledger_closes_on_every_paper_case() {
+    // In the locked world every force that does work is applied by fender and measured. With
+    // sprung wheels rapier's own tyre contacts and suspension joints also do a little work that
+    // is not measured; those figures are printed and tabulated in docs/3d.md, not asserted.
+    for name in ["A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"] {
+        for options in [Options3d::one_d_equivalent(), Options3d::default()] {
+            let s = run_3d(&case(name), Offsets::default(), &options);
+            let e = &s.results.energy;
+            println!(
+                "{name} {:?}: error {:+.5}, KE {:.1} -> {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
+                options.world.suspension,
+                s.results.energy_balance_error,
+                e.initial_kinetic_j,
+                e.final_kinetic_j,
+                e.absorbed_by_law_j,
+                e.returned_by_law_j,
+                e.contact_friction_j,
+                e.suspension_j,
+                e.final_wheels_j
+            );
+            if options.world.suspension == fender::world::Suspension::Locked {
+                assert!(s.results.energy_balance_error.abs() <= 0.005, "{name}");
+            }
+            // The law's measured work matches its curve: absorbed up to D_max, returned after.
+            assert!(
+                rel(e.absorbed_by_law_j, s.summary.energy_absorbed_j) < 0.01,
+                "{name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn pre_impact_braking_dips_the_nose_before_contact() {
+    let c = case("A2");
+    let law = c.law_with(None).unwrap();
+    let mut crash = Crash3d::from_case(&c).unwrap();
+    let free = simulate_3d(
+        &crash,
+        &law,
+        &OrientationRule::AreaScaling,
+        &Options3d::default(),
+    )
+    .unwrap();
+    crash.drivetrains[0] = fender::world::Drivetrain {
+        brake_mu: 0.7,
+        brake_onset_s: -0.3,
+        rolling_resistance: 0.0,
+    };
+    let braked = simulate_3d(
+        &crash,
+        &law,
+        &OrientationRule::AreaScaling,
+        &Options3d::default(),
+    )
+    .unwrap();
+    println!(
+        "dive at contact {:.3}° (free {:.3}°); ΔV T {:.4} vs {:.4} m/s; ledger {:+.5}",
+        braked.results.pitch_bullet_at_contact_deg,
+        free.results.pitch_bullet_at_contact_deg,
+        braked.summary.delta_v_target_mps,
+        free.summary.delta_v_target_mps,
+        braked.results.energy_balance_error
+    );
+    assert!(braked.results.pitch_bullet_at_contact_deg > 0.2);
+    assert!(free.results.pitch_bullet_at_contact_deg.abs() < 0.01);
+    assert!(braked.summary.delta_v_target_mps < free.summary.delta_v_target_mps);
+    assert!(braked.results.energy.tyre_j > 0.0);
+}
+
+#[test]
+fn impossible_urdf_numbers_are_refused_naming_the_key() {
+    let wheel_mass = tercel_text().replacen("<mass value=\"20.0\"/>", "<mass value=\"0\"/>", 1);
+    let e = urdf_error(&wheel_mass);
+    assert!(
+        e.contains("link `wheel_fl`") && e.contains("<mass>") && e.contains("wheel mass"),
+        "{e}"
+    );
+    let radius = tercel_text().replacen("radius=\"0.28\"", "radius=\"0\"", 1);
+    let e = urdf_error(&radius);
+    assert!(e.contains("`radius`") && e.contains("tyre radius"), "{e}");
+    let inertia = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"NaN\"", 1);
+    assert!(urdf_error(&inertia).contains("`iyy`"));
+    let spin = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"9.0\"", 1);
+    assert!(urdf_error(&spin).contains("mass × radius²"));
+    let negative_box = tercel_text().replace("size=\"0.162 1.3 0.12\"", "size=\"0.162 1.3 -0.12\"");
+    let e = urdf_error(&negative_box);
+    assert!(
+        e.contains("box size z") && e.contains("impact_bar") && !e.contains("reference_height_m"),
+        "{e}"
+    );
+    let friction = tercel_text().replace(
+        "width_m=\"1.3\"/>\n  </link>\n  <joint name=\"rear",
+        "width_m=\"1.3\" face_friction=\"-1\"/>\n  </link>\n  <joint name=\"rear",
+    );
+    assert!(urdf_error(&friction).contains("face_friction"));
+}
