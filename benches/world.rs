@@ -1,5 +1,7 @@
-//! 3-D model speed: one crash of 0.3 s (target: ≤ 100 ms wall), and a 21-offset orientation
-//! sweep on all cores against the same sweep on one thread.
+//! 3-D model speed: one crash of 0.3 s, whole run (target: ≤ 15 ms of CPU), the same crash at
+//! other crash steps (the dt study), and a 21-offset orientation sweep on all cores against the
+//! same sweep on one thread. Before criterion's wall-clock figures, the CPU time per run is
+//! printed (this thread's user + system time over 20 runs, from /proc/thread-self/stat).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender::case::Case;
@@ -12,6 +14,14 @@ fn case() -> Case {
     Case::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("models/cases/A2.toml")).unwrap()
 }
 
+/// CPU time of this thread so far, ms (Linux; `None` elsewhere).
+fn thread_cpu_ms() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit(')').next()?.split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks * 10.0)
+}
+
 fn crash(c: &mut Criterion) {
     let case = case();
     let law = case.law_with(None).unwrap();
@@ -20,14 +30,31 @@ fn crash(c: &mut Criterion) {
         ("sprung", Suspension::Sprung),
         ("locked", Suspension::Locked),
     ] {
-        let mut options = Options3d {
-            duration_s: Some(0.3),
-            ..Options3d::default()
-        };
-        options.world.suspension = suspension;
-        c.bench_function(&format!("3d_crash_0.3s_{name}"), |b| {
-            b.iter(|| simulate_3d(&crash, &law, &OrientationRule::AreaScaling, &options).unwrap())
-        });
+        for step_s in [1e-4, 2e-4, 4e-4] {
+            let mut options = Options3d {
+                duration_s: Some(0.3),
+                ..Options3d::default()
+            };
+            options.world.suspension = suspension;
+            options.world.step_s = step_s;
+            let run =
+                || simulate_3d(&crash, &law, &OrientationRule::AreaScaling, &options).unwrap();
+            let runs = 20;
+            if let Some(start) = thread_cpu_ms() {
+                let sim = (0..runs).map(|_| run()).last().unwrap();
+                let cpu = thread_cpu_ms().unwrap_or(start) - start;
+                println!(
+                    "A2 0.3 s {name}, step {:.1} ms: {:.1} ms CPU per run ({} crash + {} coarse steps)",
+                    step_s * 1e3,
+                    cpu / runs as f64,
+                    sim.steps[0],
+                    sim.steps[1]
+                );
+            }
+            c.bench_function(&format!("3d_crash_0.3s_{name}_step_{step_s}"), |b| {
+                b.iter(run)
+            });
+        }
     }
 }
 

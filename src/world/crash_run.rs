@@ -116,7 +116,7 @@ impl Crash3d {
 pub struct Options3d {
     /// The world.
     pub world: WorldOptions,
-    /// Trace sampling interval, s (rounded to a whole number of steps).
+    /// Trace sampling interval, s (the run's samples are interpolated onto this grid).
     pub sample_dt_s: f64,
     /// Trace length, s; `None` for max(0.3 s, 1.5 × pulse duration).
     pub duration_s: Option<f64>,
@@ -244,7 +244,7 @@ pub fn simulate_3d(
     let settings = StepSettings {
         scale,
         face_friction: crash.face_friction(),
-        sample_dt_s: sample_interval(options, world.step_s()),
+        sample_dt_s: options.sample_dt_s,
         duration_s: options.duration_s,
         coarse: options
             .coarse_step_s
@@ -257,11 +257,6 @@ pub fn simulate_3d(
     let mut sim = summarise(crash, &law, &settings, &world, record, warnings);
     sim.summary.overlap_fraction = Some(area_fraction);
     Ok(sim)
-}
-
-/// The trace interval: the requested one rounded to a whole number of crash steps, s.
-fn sample_interval(options: &Options3d, step_s: f64) -> f64 {
-    ((options.sample_dt_s / step_s).round()).max(1.0) * step_s
 }
 
 /// The law at the crash's orientation, its force scale and the assumptions it makes.

@@ -76,7 +76,7 @@ pub struct StepSettings {
     pub scale: f64,
     /// Face friction coefficient.
     pub face_friction: f64,
-    /// Trace sampling interval, s (a whole number of fine steps).
+    /// Trace sampling interval, s.
     pub sample_dt_s: f64,
     /// Trace length, s; `None` for max(0.3 s, 1.5 × pulse duration).
     pub duration_s: Option<f64>,
@@ -104,7 +104,8 @@ pub fn run_steps(
 ) -> Result<StepRecord> {
     let fine_step = world.step_s();
     let fine_iterations = world.solver_iterations();
-    let sample_every = ((settings.sample_dt_s / fine_step).round() as usize).max(1);
+    // Every step is sampled when the trace is finer than the step; the recorder interpolates.
+    let sample_every = ((settings.sample_dt_s / fine_step + 1e-9).floor() as usize).max(1);
     let start = world
         .bumper_contact()
         .ok_or_else(|| Error::Solver("the bumpers have no parts to meet".into()))?;

@@ -61,7 +61,7 @@ impl Default for WorldOptions {
     fn default() -> Self {
         WorldOptions {
             suspension: Suspension::Sprung,
-            step_s: 2e-4,
+            step_s: 4e-4,
             tyre_friction: 0.9,
             target_braked: false,
             bullet_braked: false,

@@ -316,8 +316,9 @@ fn the_3d_world_converges_in_the_time_step() {
         o.world.step_s = step_s;
         run_3d(&c, Offsets::default(), &o).summary
     };
-    let coarse = at(4e-4);
-    let default = at(1e-4);
+    let step = Options3d::default().world.step_s;
+    let coarse = at(2.0 * step);
+    let default = at(step);
     let fine = at(2.5e-5);
     let quantities = |s: &Summary| {
         [
