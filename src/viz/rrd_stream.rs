@@ -160,6 +160,7 @@ fn message_text(e: &dyn std::fmt::Display) -> String {
 /// the footer's manifests by iterating `HashMap`s, so its bytes change from run to run. The same
 /// manifests are built here, with schema fields sorted by name (the order rerun's schema hash
 /// already uses) and manifests in recording order.
+#[allow(unsafe_code)] // the one documented unsafe call: see the SAFETY note inside
 pub fn encode_recordings(recordings: Vec<RecordingStream>) -> EncodeResult<Vec<u8>> {
     let options = EncodingOptions::PROTOBUF_COMPRESSED;
     let err = message_text;

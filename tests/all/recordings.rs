@@ -267,10 +267,10 @@ fn measured_gain_db(cfc: Cfc, f_hz: f64, dt: f64) -> f64 {
     let x: Vec<f64> = (0..n).map(|i| (w * i as f64).sin()).collect();
     let y = cfc_filter(&x, dt, cfc);
     let (mut ss, mut sc, mut s2, mut c2, mut sc_cross) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for i in n / 4..3 * n / 4 {
+    for (i, yi) in y.iter().enumerate().take(3 * n / 4).skip(n / 4) {
         let (s, c) = ((w * i as f64).sin(), (w * i as f64).cos());
-        ss += y[i] * s;
-        sc += y[i] * c;
+        ss += yi * s;
+        sc += yi * c;
         s2 += s * s;
         c2 += c * c;
         sc_cross += s * c;
