@@ -22,6 +22,17 @@ pub struct Bullet {
     /// 3-D only: the bullet's bumper shifted to its left (+) or right (−), m.
     #[serde(default)]
     pub lateral_offset_m: f64,
+    /// Friction coefficient the bullet's brakes develop at its wheels, ≥ 0 (default 0: rolling
+    /// free). Interchange v2.
+    #[serde(default)]
+    pub brake_mu: f64,
+    /// When the bullet's braking starts, relative to first contact, s (negative: before it).
+    /// Default 0. The closing speed at first contact is still `impact_speed_mps`. Interchange v2.
+    #[serde(default)]
+    pub brake_onset_s: f64,
+    /// Rolling-resistance coefficient, ≥ 0 (default 0). Interchange v2.
+    #[serde(default)]
+    pub rolling_resistance: f64,
 }
 
 /// The struck vehicle, at rest, or a rigid barrier.
@@ -35,6 +46,21 @@ pub struct Target {
     pub rigid_barrier: bool,
     /// Optional 3-D description (URDF), relative to the case file.
     pub urdf: Option<PathBuf>,
+    /// Friction coefficient of the target's brakes at its wheels, ≥ 0 (default 0: free rolling).
+    /// It also expresses "in gear" as an equivalent coefficient (docs/model.md). Interchange v2.
+    #[serde(default)]
+    pub brake_mu: f64,
+    /// Rolling-resistance coefficient, ≥ 0 (default 0). Interchange v2.
+    #[serde(default)]
+    pub rolling_resistance: f64,
+}
+
+/// Default Coulomb friction coefficient between the two bumpers' faces (docs/model.md gives the
+/// grounds).
+pub const DEFAULT_FACE_FRICTION: f64 = 0.3;
+
+fn default_face_friction() -> f64 {
+    DEFAULT_FACE_FRICTION
 }
 
 /// The bumper system: its QS curve and rebound behaviour.
@@ -54,6 +80,10 @@ pub struct BumperSystem {
     /// Extension (3-D): curves measured at several vertical offsets, interpolated at the
     /// bullet's `vertical_offset_m` (format: src/world/orientation.rs). Relative to the case file.
     pub orientations: Option<PathBuf>,
+    /// Coulomb friction coefficient between the two bumpers' faces, ≥ 0 (3-D model; default
+    /// [`DEFAULT_FACE_FRICTION`]). Interchange v2.
+    #[serde(default = "default_face_friction")]
+    pub face_friction: f64,
 }
 
 /// Instrumentation details needed by the paper's equations.
@@ -241,6 +271,7 @@ impl Case {
             }
             (true, None) => {}
         }
+        self.validate_resistance()?;
         if let Some(e) = self.bumper_system.restitution {
             if !(e > 0.0 && e <= 1.0) {
                 return Err(bad(
@@ -276,6 +307,68 @@ impl Case {
                     format!("must be ≥ 0, got {}", i.plate_mass_kg),
                     "give M_BP in kg",
                 ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Range checks of the v2 braking, rolling-resistance and face-friction keys.
+    fn validate_resistance(&self) -> Result<()> {
+        let bad = |key: &str, problem: String, fix: &str| -> Error {
+            InputError::at(&self.path, key, problem, fix).into()
+        };
+        let coefficients = [
+            (
+                "bullet.brake_mu",
+                self.bullet.brake_mu,
+                "give the braking friction coefficient at the wheels (0 = rolling free)",
+            ),
+            (
+                "bullet.rolling_resistance",
+                self.bullet.rolling_resistance,
+                "give the rolling-resistance coefficient (typically 0.01-0.02)",
+            ),
+            (
+                "target.brake_mu",
+                self.target.brake_mu,
+                "give the braking friction coefficient at the wheels (0 = free rolling)",
+            ),
+            (
+                "target.rolling_resistance",
+                self.target.rolling_resistance,
+                "give the rolling-resistance coefficient (typically 0.01-0.02)",
+            ),
+            (
+                "bumper_system.face_friction",
+                self.bumper_system.face_friction,
+                "give the Coulomb friction coefficient between the bumper faces",
+            ),
+        ];
+        for (key, value, fix) in coefficients {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(bad(key, format!("must be ≥ 0, got {value}"), fix));
+            }
+        }
+        if !self.bullet.brake_onset_s.is_finite() {
+            return Err(bad(
+                "bullet.brake_onset_s",
+                format!("must be a finite time, got {}", self.bullet.brake_onset_s),
+                "give the braking onset in s relative to first contact (negative: before it)",
+            ));
+        }
+        if self.target.rigid_barrier {
+            for (key, value) in [
+                ("target.brake_mu", self.target.brake_mu),
+                ("target.rolling_resistance", self.target.rolling_resistance),
+            ] {
+                if value != 0.0 {
+                    return Err(bad(
+                        key,
+                        "a rigid barrier does not move, so it has no braking or rolling resistance"
+                            .into(),
+                        "remove the key or set rigid_barrier = false",
+                    ));
+                }
             }
         }
         Ok(())

@@ -400,3 +400,78 @@ fn raw_noisy_crusher_record_gives_the_same_reconstruction_as_the_table() {
         "ΔV is set by ε and momentum"
     );
 }
+
+fn parse_case(bullet_extra: &str, target_extra: &str, system_extra: &str) -> fender::Result<Case> {
+    let text = format!(
+        "[bullet]\nmass_kg = 1500.0\nimpact_speed_mps = 1.5\n{bullet_extra}\n\
+         [target]\nmass_kg = 1000.0\n{target_extra}\n\
+         [bumper_system]\ncurve = \"curve.csv\"\nrestitution = 0.5\n{system_extra}\n"
+    );
+    Case::parse(Path::new("cases/braked.toml"), &text)
+}
+
+#[test]
+fn v2_braking_keys_default_to_no_resistance_and_are_read() {
+    let plain = parse_case("", "", "").unwrap();
+    assert_eq!(plain.bullet.brake_mu, 0.0);
+    assert_eq!(plain.bullet.brake_onset_s, 0.0);
+    assert_eq!(plain.bullet.rolling_resistance, 0.0);
+    assert_eq!(plain.target.brake_mu, 0.0);
+    assert_eq!(plain.target.rolling_resistance, 0.0);
+    assert_eq!(
+        plain.bumper_system.face_friction,
+        fender::case::DEFAULT_FACE_FRICTION
+    );
+    let braked = parse_case(
+        "brake_mu = 0.7\nbrake_onset_s = -0.3\nrolling_resistance = 0.015",
+        "brake_mu = 0.6\nrolling_resistance = 0.012",
+        "face_friction = 0.25",
+    )
+    .unwrap();
+    assert_eq!(braked.bullet.brake_mu, 0.7);
+    assert_eq!(braked.bullet.brake_onset_s, -0.3);
+    assert_eq!(braked.bullet.rolling_resistance, 0.015);
+    assert_eq!(braked.target.brake_mu, 0.6);
+    assert_eq!(braked.target.rolling_resistance, 0.012);
+    assert_eq!(braked.bumper_system.face_friction, 0.25);
+}
+
+#[test]
+fn v2_braking_keys_out_of_range_name_the_file_and_key() {
+    let cases = [
+        (parse_case("brake_mu = -0.1", "", ""), "bullet.brake_mu"),
+        (
+            parse_case("rolling_resistance = -0.01", "", ""),
+            "bullet.rolling_resistance",
+        ),
+        (
+            parse_case("brake_onset_s = nan", "", ""),
+            "bullet.brake_onset_s",
+        ),
+        (parse_case("", "brake_mu = -1.0", ""), "target.brake_mu"),
+        (
+            parse_case("", "rolling_resistance = inf", ""),
+            "target.rolling_resistance",
+        ),
+        (
+            parse_case("", "", "face_friction = -0.3"),
+            "bumper_system.face_friction",
+        ),
+    ];
+    for (result, key) in cases {
+        let message = result.expect_err(key).to_string();
+        assert!(message.contains("braked.toml"), "{message}");
+        assert!(message.contains(key), "{message}");
+        assert_eq!(message.lines().count(), 1, "{message}");
+    }
+    let barrier = Case::parse(
+        Path::new("cases/wall.toml"),
+        "[bullet]\nmass_kg = 1500.0\nimpact_speed_mps = 1.5\n[target]\nrigid_barrier = true\n\
+         brake_mu = 0.7\n[bumper_system]\ncurve = \"c.csv\"\n",
+    );
+    let message = barrier.expect_err("barrier brakes").to_string();
+    assert!(
+        message.contains("wall.toml") && message.contains("target.brake_mu"),
+        "{message}"
+    );
+}
