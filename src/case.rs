@@ -2,6 +2,7 @@
 
 use crate::error::{read_text, Error, InputError, Result};
 use crate::law::{segment_fit::fit_segments, BumperLaw, QsMeasurement, ReboundRule};
+use crate::limits;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -206,23 +207,30 @@ impl Case {
         let bad = |key: &str, problem: String, fix: &str| -> Error {
             InputError::at(&self.path, key, problem, fix).into()
         };
-        let positive = |key: &str, v: f64, fix: &str| -> Result<()> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(bad(key, format!("must be > 0, got {v}"), fix))
-            }
+        let within = |key: &str, v: f64, range: limits::Range, fix: &str| -> Result<()> {
+            range
+                .check(v)
+                .map(|_| ())
+                .map_err(|problem| bad(key, problem, fix))
         };
-        positive(
+        let mass = |key: &str, v: f64, fix: &str| within(key, v, limits::MASS_KG, fix);
+        mass(
             "bullet.mass_kg",
             self.bullet.mass_kg,
             "give the bullet's test mass in kg",
         )?;
-        positive(
+        within(
             "bullet.impact_speed_mps",
             self.bullet.impact_speed_mps,
+            limits::IMPACT_SPEED_MPS,
             "give the closing speed at first contact in m/s",
         )?;
+        for (key, v) in [
+            ("bullet.vertical_offset_m", self.bullet.vertical_offset_m),
+            ("bullet.lateral_offset_m", self.bullet.lateral_offset_m),
+        ] {
+            within(key, v, limits::OFFSET_M, "give the bumper offset in metres")?;
+        }
         match (self.target.rigid_barrier, self.target.mass_kg) {
             (false, None) => {
                 return Err(bad(
@@ -231,7 +239,7 @@ impl Case {
                     "give the target's mass in kg, or set rigid_barrier = true",
                 ))
             }
-            (false, Some(m)) => positive("target.mass_kg", m, "give the target's mass in kg")?,
+            (false, Some(m)) => mass("target.mass_kg", m, "give the target's mass in kg")?,
             (true, Some(_)) => {
                 return Err(bad(
                     "target.mass_kg",
@@ -259,22 +267,32 @@ impl Case {
                 ));
             }
         }
-        if self.bumper_system.segments == Some(0) {
-            return Err(bad(
+        if let Some(n) = self.bumper_system.segments {
+            within(
                 "bumper_system.segments",
-                "must be ≥ 1".into(),
+                n as f64,
+                limits::SEGMENTS,
                 "give the number of straight lines to fit",
-            ));
+            )?;
         }
         if let Some(spec) = &self.recording {
             self.validate_recording(spec)?;
         }
         if let Some(i) = &self.instrumentation {
-            if !(i.plate_mass_kg.is_finite() && i.plate_mass_kg >= 0.0) {
+            within(
+                "instrumentation.plate_mass_kg",
+                i.plate_mass_kg,
+                limits::PLATE_MASS_KG,
+                "give M_BP in kg",
+            )?;
+            if i.plate_mass_kg >= self.bullet.mass_kg {
                 return Err(bad(
                     "instrumentation.plate_mass_kg",
-                    format!("must be ≥ 0, got {}", i.plate_mass_kg),
-                    "give M_BP in kg",
+                    format!(
+                        "{} kg is not less than the bullet's mass ({} kg)",
+                        i.plate_mass_kg, self.bullet.mass_kg
+                    ),
+                    "M_BP is the part of the bullet between its load cells and its bumper",
                 ));
             }
         }
@@ -294,10 +312,10 @@ impl Case {
                 ));
             }
         }
-        if !spec.contact_time_s.is_finite() {
+        if let Err(problem) = limits::TIME_S.check(spec.contact_time_s) {
             return Err(bad(
                 "recording.contact_time_s".into(),
-                "must be a finite number of seconds".into(),
+                problem,
                 "give the time of first contact on the file's clock",
             ));
         }
@@ -332,10 +350,14 @@ impl Case {
                     "select the source channels by number or by description pattern",
                 ));
             }
-            if !(map.scale.is_finite() && map.scale != 0.0) {
+            if limits::CHANNEL_SCALE.check(map.scale).is_err() || map.scale == 0.0 {
                 return Err(bad(
                     format!("{key}.scale"),
-                    format!("must be a non-zero finite number, got {}", map.scale),
+                    format!(
+                        "must be non-zero and {}, got {}",
+                        limits::CHANNEL_SCALE.expected(),
+                        map.scale
+                    ),
                     "use 1 or -1 to keep or flip the sign",
                 ));
             }
@@ -378,7 +400,16 @@ impl Case {
     /// The bumper law with the rebound rule the case asks for, given the restitution to use when
     /// the case gives none (for example one measured from the recording).
     pub fn law_with(&self, fallback_restitution: Option<f64>) -> Result<BumperLaw> {
-        let m = self.measurement()?;
+        self.law_from(self.measurement()?, fallback_restitution)
+    }
+
+    /// The bumper law from an already read measurement `m` of the case's curve (see
+    /// [`Case::law_with`]).
+    pub fn law_from(
+        &self,
+        m: QsMeasurement,
+        fallback_restitution: Option<f64>,
+    ) -> Result<BumperLaw> {
         let restitution = self.bumper_system.restitution.or(fallback_restitution);
         let rule =
             match (self.bumper_system.rebound.as_deref(), restitution) {

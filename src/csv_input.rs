@@ -1,6 +1,7 @@
 //! Reading numeric CSV tables (QS curves, recordings) with errors that name the row and column.
 
 use crate::error::{InputError, Result};
+use crate::limits;
 use std::path::Path;
 
 /// A CSV table opened over text: the header and a reader positioned at the first data row.
@@ -37,11 +38,34 @@ impl CsvTable<'_> {
         })
     }
 
-    /// Reads every data row's cells at `columns` as finite numbers, row by row.
+    /// Reads every data row's cells at `columns` as finite numbers within each column's
+    /// physical range ([`limits::of_channel`]), row by row. A column read whose name appears
+    /// twice in the header is refused (which one is meant cannot be known).
     pub fn numeric_rows(mut self, path: &Path, columns: &[(usize, &str)]) -> Result<Vec<Vec<f64>>> {
+        for &(_, name) in columns {
+            let mut at = self.headers.iter().enumerate().filter(|(_, h)| *h == name);
+            if let (Some((i, _)), Some((j, _))) = (at.next(), at.next()) {
+                return Err(InputError::at(
+                    path,
+                    "header",
+                    format!(
+                        "column `{name}` appears twice (columns {} and {})",
+                        i + 1,
+                        j + 1
+                    ),
+                    "keep one column of each name; remove or rename the duplicate",
+                )
+                .into());
+            }
+        }
         let mut rows = Vec::new();
         for (index, record) in self.reader.records().enumerate() {
-            let row = index + 2; // 1-based, counting the header line
+            // The file's own line number (comment lines included), else the data row + header.
+            let row = record
+                .as_ref()
+                .ok()
+                .and_then(|r| r.position())
+                .map_or(index + 2, |p| p.line() as usize);
             let record = record.map_err(|e| {
                 InputError::at(
                     path,
@@ -60,14 +84,18 @@ impl CsvTable<'_> {
     }
 }
 
-/// Parses one numeric CSV cell; empty, non-numeric and non-finite cells are errors.
+/// Parses one numeric CSV cell; empty, non-numeric, non-finite and out-of-range cells are
+/// errors.
 pub fn parse_cell(path: &Path, row: usize, column: &str, text: &str) -> Result<f64> {
+    let range = limits::of_channel(column);
     let problem = if text.is_empty() {
         "is empty".to_string()
     } else {
         match text.parse::<f64>() {
-            Ok(v) if v.is_finite() => return Ok(v),
-            Ok(v) => format!("is not finite ({v})"),
+            Ok(v) => match range.check(v) {
+                Ok(v) => return Ok(v),
+                Err(problem) => problem,
+            },
             Err(_) => format!("is not a number (`{text}`)"),
         }
     };

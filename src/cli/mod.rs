@@ -39,13 +39,14 @@ enum Command {
 
 /// The built-in default case (the paper's crash test A2), run when no command is given.
 pub fn default_case() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("models/cases/A2.toml")
+    crate::builtin::path("models/cases/A2.toml")
 }
 
 /// Parses the command line and runs the command.
 pub fn run() -> Result<()> {
     let cli = Cli::parse();
-    match cli.command {
+    crate::output::begin_command();
+    let outcome = match cli.command {
         Some(Command::Simulate(args)) => simulate::run(args),
         Some(Command::Reconstruct(args)) => reconstruct::run(args),
         Some(Command::Sweep(args)) => sweep::run(args),
@@ -59,10 +60,42 @@ pub fn run() -> Result<()> {
             println!("(Run `fender --help` for the commands.)\n");
             simulate::run(simulate::Args::for_case(default_case()))
         }
-    }
+    };
+    crate::output::finish_command(outcome)
 }
 
 /// Writes JSON text to `path` atomically.
 fn write_json(path: &Path, json: &str) -> Result<()> {
     crate::output::write_atomically(path, format!("{json}\n").as_bytes())
+}
+
+/// Checks a simulation's results before they are reported: a number that is not finite is an
+/// error (it would become `null` in the JSON), and a restitution outside (0, 1] is a warning in
+/// the summary itself.
+fn vet_summary(case: &Path, summary: &mut crate::model::Summary) -> Result<()> {
+    let value = serde_json::to_value(&*summary).expect("summary serialises");
+    if let Some(key) = value.as_object().and_then(|map| {
+        map.iter()
+            .find(|(_, v)| v.is_null())
+            .map(|(k, _)| k.clone())
+    }) {
+        return Err(crate::error::Error::Solver(format!(
+            "{}: the result `{key}` is not a finite number; the case lies outside what the model \
+             can compute (check its masses, speed and curve)",
+            case.display()
+        )));
+    }
+    if !(summary.restitution > 0.0 && summary.restitution <= 1.0) {
+        summary.warnings.push(format!(
+            "the simulated restitution {:.3} lies outside (0, 1]: the rebound returns {} energy \
+             than the compression absorbed; check the curve's rebound rows",
+            summary.restitution,
+            if summary.restitution > 1.0 {
+                "more"
+            } else {
+                "no or negative"
+            }
+        ));
+    }
+    Ok(())
 }

@@ -14,7 +14,7 @@ pub struct Args {
     /// The case file (TOML); its impact speed is ignored.
     pub case: PathBuf,
     /// Maximum deformation from damage matching, m.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::limits::parse_max_deformation)]
     pub max_deformation: f64,
     /// Write the JSON result here.
     #[arg(long)]
@@ -25,12 +25,13 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let law = case.law_with(super::simulate::recording_restitution(&case)?)?;
-    let r = reconstruct(
+    let mut r = reconstruct(
         &Collision::from_case(&case),
         &law,
         args.max_deformation,
         &SimOptions::default(),
     )?;
+    super::vet_summary(&args.case, &mut r.simulation.summary)?;
     println!(
         "Impact speed that reaches D_max = {:.1} mm: {:.3} m/s ({:.1} km/h)\n",
         args.max_deformation * 1e3,

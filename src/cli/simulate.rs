@@ -22,8 +22,8 @@ pub struct Args {
     /// Write the JSON summary here.
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Trace sampling interval, s.
-    #[arg(long, default_value_t = 2e-4)]
+    /// Trace sampling interval, s (10 µs to 10 ms).
+    #[arg(long, default_value_t = 2e-4, value_parser = crate::limits::parse_sample_dt)]
     pub dt: f64,
     /// `1d`: the paper's two-mass model; `3d`: vehicles from URDF in a rapier world.
     #[arg(long, value_enum, default_value_t = Model::OneD)]
@@ -95,12 +95,42 @@ pub fn recording_restitution(case: &Case) -> Result<Option<f64>> {
 
 /// ε_test from an already loaded recording, when the case gives no restitution of its own.
 fn restitution_from(case: &Case, recording: Option<&Trace>) -> Option<f64> {
+    measured_restitution(case, recording)?.ok()
+}
+
+/// ε_test measured from the recording when the case gives none: `Ok(ε)` in (0, 1], or `Err`
+/// saying why it cannot be used; `None` when the case gives ε or has no recording.
+fn measured_restitution(
+    case: &Case,
+    recording: Option<&Trace>,
+) -> Option<std::result::Result<f64, String>> {
     if case.bumper_system.restitution.is_some() {
         return None;
     }
-    PaperQuantities::from_trace(recording?, &TestInputs::from_case(case))
-        .restitution(case.bullet.impact_speed_mps)
-        .filter(|e| *e > 0.0 && *e <= 1.0)
+    let measured = PaperQuantities::from_trace(recording?, &TestInputs::from_case(case))
+        .restitution(case.bullet.impact_speed_mps);
+    Some(match measured {
+        Some(e) if e > 0.0 && e <= 1.0 => Ok(e),
+        Some(e) => Err(format!(
+            "ε measured from the recording is {e:.3}, outside (0, 1]"
+        )),
+        None => Err(
+            "ε cannot be measured from the recording (it needs both vehicles' accelerations)"
+                .to_string(),
+        ),
+    })
+}
+
+/// The warning when the case relied on the recording for ε and did not get it, so that the
+/// rebound rule changed to the QS curve's rebound branch.
+fn rebound_rule_note(case: &Case, recording: Option<&Trace>) -> Option<String> {
+    let reason = measured_restitution(case, recording)?.err()?;
+    (case.bumper_system.rebound.as_deref() != Some("qs")).then(|| {
+        format!(
+            "{reason}: the rebound follows the QS curve's rebound branch instead of the \
+             restitution line (set bumper_system.restitution to choose ε)"
+        )
+    })
 }
 
 /// Runs `simulate`.
@@ -126,6 +156,11 @@ pub fn run(args: Args) -> Result<()> {
             (sim.summary, sim.trace, sim.replay)
         }
     };
+    let mut summary = summary;
+    summary
+        .warnings
+        .extend(rebound_rule_note(&case, recording.as_ref()));
+    super::vet_summary(&args.case, &mut summary)?;
     print!("{}", summary_table(&case.name, &summary));
     if let Some(path) = &args.json {
         super::write_json(path, &summary.to_json())?;

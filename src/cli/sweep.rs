@@ -86,6 +86,15 @@ pub fn run(args: Args) -> Result<()> {
         &|| bar.inc(1),
     );
     bar.finish();
+    if let Some(first) = rows.iter().find_map(|r| r.error.as_deref()) {
+        if rows.iter().all(|r| r.error.is_some()) {
+            return Err(crate::error::Error::Solver(format!(
+                "{}: none of the {} sweep points could be simulated (first: {first}); nothing written",
+                args.case.display(),
+                rows.len()
+            )));
+        }
+    }
     let prefix = args
         .out
         .unwrap_or_else(|| PathBuf::from(format!("{}_sweep", case.name)));

@@ -29,8 +29,12 @@ pub struct QsMeasurement {
 impl QsMeasurement {
     /// Reads a QS curve CSV as ../shared/interchange.md specifies.
     pub fn read_csv(path: &Path) -> Result<Self> {
-        let text = read_text(path)?;
-        let rows = parse_rows(path, &text)?;
+        Self::parse_csv(path, &read_text(path)?)
+    }
+
+    /// Parses QS curve CSV text; `path` names the file in messages.
+    pub fn parse_csv(path: &Path, text: &str) -> Result<Self> {
+        let rows = parse_rows(path, text)?;
         Self::from_rows(path, &rows)
     }
 

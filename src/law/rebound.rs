@@ -36,15 +36,22 @@ pub fn rebound_curve(
     qs_rebound: Option<&PiecewiseLinear>,
 ) -> PiecewiseLinear {
     let top = (max_deformation_m, force_at_max_n);
+    let steepest = just_below(max_deformation_m);
     if force_at_max_n <= 0.0 || absorbed_j <= 0.0 {
         // Nothing stored: the system unloads at once.
-        return PiecewiseLinear::new(&[(max_deformation_m - 1e-9, 0.0), top])
-            .expect("two increasing points");
+        return PiecewiseLinear::new(&[(steepest, 0.0), top]).expect("two increasing points");
     }
     match rule {
         ReboundRule::RestitutionLine { restitution } => {
             let slope = restitution_line_slope(force_at_max_n, restitution, absorbed_j);
+            // A vanishing stored energy makes the line (numerically) vertical: it stays a very
+            // steep segment, so that deformation still increases along it.
             let permanent = max_deformation_m - force_at_max_n / slope;
+            let permanent = if permanent.is_finite() {
+                permanent.min(steepest)
+            } else {
+                steepest
+            };
             PiecewiseLinear::new(&[(permanent, 0.0), top]).expect("two increasing points")
         }
         ReboundRule::QsBranch => {
@@ -52,6 +59,12 @@ pub fn rebound_curve(
             shifted_branch(branch, max_deformation_m, force_at_max_n)
         }
     }
+}
+
+/// A deformation just below `d` that floating point still tells apart from it (1 nm at the
+/// scale of a bumper).
+fn just_below(d: f64) -> f64 {
+    d - 1e-9 * d.abs().max(1.0)
 }
 
 /// The part of the measured rebound branch below `force_at_max_n`, shifted so that it ends at
@@ -80,7 +93,7 @@ fn shifted_branch(
     if end.1 < force_at_max_n {
         // Vertical drop at D_max, made a very steep segment so deformation stays increasing.
         let last = shifted.last_mut().unwrap();
-        last.0 -= 1e-9;
+        last.0 = just_below(last.0);
         shifted.push((max_deformation_m, force_at_max_n));
     }
     shifted.dedup_by(|b, a| b.0 <= a.0);

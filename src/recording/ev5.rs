@@ -217,6 +217,7 @@ pub fn channel_file(header: &Path, number: u32) -> PathBuf {
 /// Reads the data file of `channel`, declared in `header`.
 pub fn read_channel(header: &Ev5Header, channel: &SourceChannel) -> Result<SampledChannel> {
     let file = channel_file(&header.path, channel.number);
+    crate::output::note_input(&file);
     let text = std::fs::read_to_string(&file).map_err(|source| -> Error {
         if source.kind() == std::io::ErrorKind::NotFound {
             let declared = channel

@@ -99,6 +99,9 @@ pub fn load_recording(spec: &RecordingSpec) -> Result<Recording> {
             })?
         }
     };
+    for warning in source::drop_constant_channels(&mut recording.trace, &spec.file)? {
+        eprintln!("warning: {warning}");
+    }
     recording.trace.start_s -= spec.contact_time_s;
     if let Some(class) = spec.filter_cfc {
         let cfc = Cfc::from_class(class).ok_or_else(|| {

@@ -220,7 +220,54 @@ pub fn combine(
     for o in &mut out {
         *o *= factor;
     }
+    let range = crate::limits::of_channel(name);
+    if let Some((i, problem)) = out
+        .iter()
+        .enumerate()
+        .find_map(|(i, v)| range.check(*v).err().map(|p| (i, p)))
+    {
+        return Err(InputError::at(
+            &first.file,
+            format!("sample {} (as {name}, in SI units)", i + 1),
+            format!("the value {problem}"),
+            format!("check the channel's unit and the scale in the case's {key}"),
+        )
+        .into());
+    }
     Ok((first.start_s, first.dt_s, out))
+}
+
+/// Removes the channels of `trace` that hold one value throughout (a dead or unconnected
+/// sensor: no crash leaves a measured quantity exactly constant) and returns a warning for each,
+/// naming `file`. It is an error when no channel is left.
+pub fn drop_constant_channels(trace: &mut crate::trace::Trace, file: &Path) -> Result<Vec<String>> {
+    let mut warnings = Vec::new();
+    trace.channels.retain(|c| {
+        let constant = c
+            .values
+            .first()
+            .is_some_and(|v0| c.values.iter().all(|v| v == v0));
+        if constant {
+            warnings.push(format!(
+                "{}: channel {} is {} in every one of its {} samples; it carries no measurement \
+                 and is ignored (check the sensor, or remove the channel)",
+                file.display(),
+                c.name,
+                c.values[0],
+                c.values.len()
+            ));
+        }
+        !constant
+    });
+    if trace.channels.is_empty() {
+        return Err(InputError::new(
+            file,
+            "every channel is constant: the recording carries no measurement",
+            "give a recording of the crash",
+        )
+        .into());
+    }
+    Ok(warnings)
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ pub mod scenario;
 pub mod truth_model;
 
 use crate::error::Result;
-use crate::output::write_atomically;
+use crate::output::write_together;
 use crate::recording::cfc::{cfc_filter, Cfc};
 use crate::recording::csv_reader::recording_csv_text;
 use crate::trace::{names, Trace};
@@ -155,9 +155,8 @@ pub fn write_case(s: &Scenario, seed: u64, dir: &Path) -> Result<GeneratedCase> 
     for (d, f) in qs_rows(s, seed) {
         qs.push_str(&format!("{d:.6},{f:.3}\n"));
     }
-    write_atomically(&dir.join(&curve_file), qs.as_bytes())?;
     let trace = record(s, seed);
-    write_atomically(&dir.join(&rec_file), recording_csv_text(&trace).as_bytes())?;
+    let recording = recording_csv_text(&trace);
     let mut toml = format!(
         "name = \"{name}\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{curve_file}\"\n\n",
         s.bullet_mass_kg, s.impact_speed_mps, s.target_mass_kg
@@ -167,7 +166,6 @@ pub fn write_case(s: &Scenario, seed: u64, dir: &Path) -> Result<GeneratedCase> 
     }
     toml.push_str(&format!("[recording]\nfile = \"{rec_file}\"\n"));
     let case = dir.join(format!("{name}.toml"));
-    write_atomically(&case, toml.as_bytes())?;
     let truth = dir.join(format!("{name}_truth.json"));
     let json = serde_json::json!({
         "effect": s.effect.name(),
@@ -175,11 +173,12 @@ pub fn write_case(s: &Scenario, seed: u64, dir: &Path) -> Result<GeneratedCase> 
         "truth": s.effect,
         "scenario": s,
     });
-    write_atomically(
-        &truth,
-        serde_json::to_string_pretty(&json)
-            .expect("json")
-            .as_bytes(),
-    )?;
+    let json = serde_json::to_string_pretty(&json).expect("json");
+    write_together(&[
+        (&dir.join(&curve_file), qs.as_bytes()),
+        (&dir.join(&rec_file), recording.as_bytes()),
+        (&case, toml.as_bytes()),
+        (&truth, json.as_bytes()),
+    ])?;
     Ok(GeneratedCase { case, truth })
 }

@@ -8,7 +8,7 @@ use crate::error::{Error, InputError, Result};
 use crate::trace::{names, Trace};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Size of a report, pixels.
 pub const REPORT_SIZE_PX: (u32, u32) = (1600, 1100);
@@ -256,38 +256,42 @@ fn fd_panel(run: &RunView) -> Panel {
     }
 }
 
-/// Draws `panels` in a grid under `title` into a PNG at `path`, atomically: the image is
-/// rendered to a temporary `.png` beside `path` and renamed, so no partial file remains.
+/// Draws `panels` in a grid under `title` and writes the PNG to `path` through
+/// [`crate::output`] (rendered in memory: no partial file ever exists).
 pub fn draw_png(path: &Path, title: &str, panels: &[Panel], grid: (usize, usize)) -> Result<()> {
-    let temporary = temporary_png(path);
-    // Creating the file first reports an unwritable place as a plain I/O error.
-    std::fs::File::create(&temporary).map_err(|e| Error::io(path, "writing", e))?;
-    let drawn = draw_panels(&temporary, title, panels, grid)
-        .map_err(|message| Error::io(path, "drawing the report", std::io::Error::other(message)))
-        .and_then(|()| {
-            std::fs::rename(&temporary, path).map_err(|e| Error::io(path, "writing", e))
-        });
-    if drawn.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    drawn
+    let png = render_png(title, panels, grid)
+        .map_err(|message| Error::io(path, "drawing the report", std::io::Error::other(message)))?;
+    crate::output::write_atomically(path, &png)
 }
 
-/// A temporary sibling of `path` that still ends in `.png` (plotters picks the encoder by
-/// extension).
-fn temporary_png(path: &Path) -> PathBuf {
-    let mut name = crate::output::temporary_sibling(path).into_os_string();
-    name.push(".png");
-    PathBuf::from(name)
+/// Renders `panels` in a grid under `title` to PNG bytes.
+fn render_png(
+    title: &str,
+    panels: &[Panel],
+    grid: (usize, usize),
+) -> std::result::Result<Vec<u8>, String> {
+    let (width, height) = REPORT_SIZE_PX;
+    let mut rgb = vec![0u8; width as usize * height as usize * 3];
+    draw_panels(&mut rgb, title, panels, grid)?;
+    let mut png = Vec::new();
+    let mut encoder = png::Encoder::new(&mut png, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+    encoder
+        .write_header()
+        .and_then(|mut writer| writer.write_image_data(&rgb))
+        .map_err(|e| e.to_string())?;
+    Ok(png)
 }
 
 fn draw_panels(
-    file: &Path,
+    rgb: &mut [u8],
     title: &str,
     panels: &[Panel],
     grid: (usize, usize),
 ) -> std::result::Result<(), String> {
-    let root = BitMapBackend::new(file, REPORT_SIZE_PX).into_drawing_area();
+    let root = BitMapBackend::with_buffer(rgb, REPORT_SIZE_PX).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let body = root
         .titled(title, ("sans-serif", 30))

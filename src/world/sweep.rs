@@ -24,6 +24,9 @@ pub struct OffsetRange {
     pub step_m: f64,
 }
 
+/// The most values one offset range may have (checked before any allocation).
+pub const MAX_SWEEP_VALUES: usize = 10_000;
+
 impl OffsetRange {
     /// Parses `A..B:STEP` (metres), e.g. `-0.05..0.05:0.005`.
     pub fn parse(text: &str) -> std::result::Result<OffsetRange, String> {
@@ -42,7 +45,7 @@ impl OffsetRange {
         if !valid {
             return Err(format!("{}: need STEP > 0 and B ≥ A", usage()));
         }
-        if r.values().len() > 10_000 {
+        if r.count() > MAX_SWEEP_VALUES as f64 {
             return Err(format!(
                 "`{text}` has more than 10 000 values; use a larger STEP"
             ));
@@ -50,9 +53,14 @@ impl OffsetRange {
         Ok(r)
     }
 
+    /// The number of values, computed without allocating them.
+    fn count(&self) -> f64 {
+        ((self.end_m - self.start_m) / self.step_m + 1e-9).floor() + 1.0
+    }
+
     /// The values A, A+STEP, … up to B (B included when it falls on the grid within 1e-9).
     pub fn values(&self) -> Vec<f64> {
-        let n = ((self.end_m - self.start_m) / self.step_m + 1e-9).floor() as usize;
+        let n = (self.count() as usize).saturating_sub(1);
         (0..=n)
             .map(|i| self.start_m + i as f64 * self.step_m)
             .collect()

@@ -20,9 +20,9 @@ pub const TARGETS: [(&str, f64); 3] = [
     ("civic_2008.urdf", 1330.0),
 ];
 
-/// The folder of the shipped vehicle descriptions.
+/// The folder of the shipped vehicle descriptions (inside the binary: [`crate::builtin`]).
 pub fn vehicles_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("models/vehicles")
+    crate::builtin::path("models/vehicles")
 }
 
 /// The shipped file whose mass is closest to `mass_kg`.

@@ -3,6 +3,7 @@
 
 mod common;
 mod diagnosis;
+mod hardening;
 mod paper_model;
 mod recordings;
 mod replay;

@@ -1,0 +1,11 @@
+//! Fuzz target: any text given to the reader returns a value or an error, never panics.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use std::path::Path;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        let _ = fender::law::QsMeasurement::parse_csv(Path::new("fuzz.csv"), text);
+    }
+});
