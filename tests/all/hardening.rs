@@ -340,7 +340,7 @@ fn interrupt_once(signal: &str, delay: std::time::Duration) -> Option<i32> {
         names.iter().all(|n| !n.starts_with('.')),
         "{signal} after {delay:?} left a temporary: {names:?}"
     );
-    let old = std::fs::read_to_string(&json).map_or(false, |t| t == "the user's file\n");
+    let old = std::fs::read_to_string(&json).is_ok_and(|t| t == "the user's file\n");
     let new_files = ["out.rrd", "out.png"]
         .iter()
         .filter(|n| dir.path().join(n).exists())
