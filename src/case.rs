@@ -144,6 +144,7 @@ struct CaseFile {
     bumper_system: BumperSystem,
     instrumentation: Option<Instrumentation>,
     recording: Option<RecordingSpec>,
+    uncertainty: Option<toml::Table>,
 }
 
 /// A validated case with paths resolved against the case file's folder.
@@ -163,6 +164,8 @@ pub struct Case {
     pub instrumentation: Option<Instrumentation>,
     /// The recording, if given.
     pub recording: Option<RecordingSpec>,
+    /// The raw `[uncertainty]` table, if given; `crate::uncertainty` parses and checks it.
+    pub uncertainty: Option<toml::Table>,
 }
 
 impl Case {
@@ -189,6 +192,7 @@ impl Case {
             bumper_system: raw.bumper_system,
             instrumentation: raw.instrumentation,
             recording: raw.recording,
+            uncertainty: raw.uncertainty,
         };
         case.bullet.urdf = case.bullet.urdf.as_deref().map(resolve);
         case.target.urdf = case.target.urdf.as_deref().map(resolve);

@@ -14,6 +14,7 @@ pub mod replay;
 pub mod synthetic;
 pub mod text_report;
 pub mod trace;
+pub mod uncertainty;
 pub mod viz;
 pub mod world;
 

@@ -6,6 +6,7 @@ mod diagnose;
 mod reconstruct;
 mod simulate;
 mod sweep;
+mod uncertainty;
 mod visual_args;
 
 use crate::error::Result;
@@ -35,6 +36,8 @@ enum Command {
     DeriveCurve(derive_curve::Args),
     /// Compare the paper's model with the case's recording, name the missing physics, fit it.
     Diagnose(diagnose::Args),
+    /// Sample the case's uncertain inputs: percentiles, precision and sensitivity of the results.
+    Uncertainty(uncertainty::Args),
 }
 
 /// The built-in default case (the paper's crash test A2), run when no command is given.
@@ -52,6 +55,7 @@ pub fn run() -> Result<()> {
         Some(Command::Check(args)) => check::run(args),
         Some(Command::DeriveCurve(args)) => derive_curve::run(args),
         Some(Command::Diagnose(args)) => diagnose::run(args),
+        Some(Command::Uncertainty(args)) => uncertainty::run(args),
         None => {
             println!(
                 "No command given: simulating the built-in default, the paper's crash test A2."

@@ -6,4 +6,5 @@ mod diagnosis;
 mod paper_model;
 mod recordings;
 mod replay;
+mod uncertainty;
 mod world3d;

@@ -1,0 +1,198 @@
+//! `fender uncertainty CASE`: sample the case's `[uncertainty]` inputs, run each sample, and
+//! report percentiles, their precision and the sensitivity of each output to each input.
+
+use super::simulate::{Model, SuspensionArg};
+use crate::case::Case;
+use crate::error::Result;
+use crate::uncertainty::analysis::percentile_key;
+use crate::uncertainty::{analyse, Analysis, ModelRun, Runner, Sampler, Settings};
+use crate::viz::{rrd, uncertainty_plot, RunView};
+use crate::world::OrientationRule;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+/// Arguments of `uncertainty`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The case file (TOML) with an `[uncertainty]` table.
+    pub case: PathBuf,
+    /// Largest number of samples (default 10000 for 1d, 200 for 3d); fewer when --precision is
+    /// reached first.
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// Seed of the sampling design; the same seed gives the same output.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// `1d`: the paper's model; `3d`: vehicles from URDF in a rapier world.
+    #[arg(long, value_enum, default_value_t = Model::OneD)]
+    pub model: Model,
+    /// Reconstruct mode: each sample finds the impact speed that reaches this maximum
+    /// deformation (m); `max_deformation_m` in `[uncertainty]` distributes it.
+    #[arg(long)]
+    pub max_deformation: Option<f64>,
+    /// Sampling design: Owen-scrambled Sobol, Latin hypercube (per batch) or plain Monte Carlo.
+    #[arg(long, value_enum, default_value_t = Sampler::Sobol)]
+    pub sampler: Sampler,
+    /// Stop early once every reported percentile of the target's ΔV has a 95 % interval of at
+    /// most ± this many m/s (the bullet's ΔV for a rigid barrier).
+    #[arg(long)]
+    pub precision: Option<f64>,
+    /// Another percentile to report (repeatable), e.g. --percentile 2.5 --percentile 97.5.
+    #[arg(long = "percentile")]
+    pub percentiles: Vec<f64>,
+    /// Rows of each Sobol' sensitivity matrix; costs rows × (inputs + 2) extra runs; 0 turns the
+    /// sensitivity analysis off (default 1024 for 1d, 32 for 3d).
+    #[arg(long)]
+    pub sensitivity_samples: Option<usize>,
+    /// Samples per batch: the precision is checked after each batch.
+    #[arg(long, default_value_t = 1024)]
+    pub batch: usize,
+    /// 3-D only: wheel attachment.
+    #[arg(long, value_enum, default_value_t = SuspensionArg::Sprung)]
+    pub suspension: SuspensionArg,
+    /// Write the JSON result here.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Write a PNG of every output's distribution and the tornado chart here.
+    #[arg(long, value_name = "OUT.png")]
+    pub report: Option<PathBuf>,
+    /// Write a rerun recording of the samples at the 5th, 50th and 95th percentile of the
+    /// target's ΔV here.
+    #[arg(long, value_name = "OUT.rrd")]
+    pub rrd: Option<PathBuf>,
+}
+
+/// Runs `uncertainty`.
+pub fn run(args: Args) -> Result<()> {
+    let case = Case::load(&args.case)?;
+    let fallback = super::simulate::recording_restitution(&case)?;
+    let (model, default_samples, default_base) = match args.model {
+        Model::OneD => (ModelRun::OneD, 10_000, 1024),
+        Model::ThreeD => (
+            ModelRun::ThreeD {
+                options: args.suspension.options(2e-4),
+                orientation: OrientationRule::for_case(&case)?,
+            },
+            200,
+            32,
+        ),
+    };
+    let runner = Runner::for_case(&case, fallback, args.max_deformation, model)?;
+    let settings = Settings {
+        samples: args.samples.unwrap_or(default_samples),
+        seed: args.seed,
+        sampler: args.sampler,
+        extra_percentiles: args.percentiles.clone(),
+        precision: args.precision,
+        sensitivity_base: args.sensitivity_samples.unwrap_or(default_base),
+        batch: args.batch,
+        progress: std::io::stderr().is_terminal(),
+    };
+    let started = std::time::Instant::now();
+    let analysis = analyse(&case, &runner, &settings)?;
+    print!("{}", text_table(&analysis));
+    println!("({:.2} s wall)", started.elapsed().as_secs_f64());
+    if let Some(path) = &args.json {
+        let text = serde_json::to_string_pretty(&analysis.to_json()).expect("serialises");
+        super::write_json(path, &text)?;
+    }
+    if let Some(path) = &args.report {
+        uncertainty_plot::write_uncertainty_report(path, &analysis)?;
+    }
+    if let Some(path) = &args.rrd {
+        write_band_runs(path, &runner, &analysis)?;
+    }
+    Ok(())
+}
+
+/// The samples nearest the 5th, 50th and 95th percentile of the target output, run in full
+/// and written as three recordings.
+fn write_band_runs(path: &std::path::Path, runner: &Runner, analysis: &Analysis) -> Result<()> {
+    let target = &analysis.outputs[analysis.target_output];
+    let picks: Vec<(String, usize)> = [5.0, 50.0, 95.0]
+        .iter()
+        .map(|p| {
+            let value = target.sorted.percentile(*p);
+            let i = analysis.sample_nearest(value);
+            (
+                format!("{} {} sample {i}", runner.case_name(), percentile_key(*p)),
+                i,
+            )
+        })
+        .collect();
+    let runs = picks
+        .iter()
+        .map(|(_, i)| runner.run_for_view(&analysis.values[*i]))
+        .collect::<Result<Vec<_>>>()?;
+    let views: Vec<RunView> = picks
+        .iter()
+        .zip(&runs)
+        .map(|((name, _), (trace, replay, law))| {
+            RunView::new(name, trace).with_replay(replay).with_law(law)
+        })
+        .collect();
+    rrd::write_rrd_runs(path, &views)
+}
+
+/// The printed summary: one row per output, then the tornado ranking of the target output.
+fn text_table(a: &Analysis) -> String {
+    let mut s = format!(
+        "{} · uncertainty ({} model, {}, {} samples, {:?}, seed {})\n",
+        a.case,
+        a.model,
+        if a.reconstruct {
+            "reconstruct"
+        } else {
+            "simulate"
+        },
+        a.samples(),
+        a.settings.sampler,
+        a.settings.seed
+    );
+    let header: Vec<String> = a.outputs[0]
+        .percentiles
+        .iter()
+        .map(|(p, _, _)| format!("{:>11}", percentile_key(*p)))
+        .collect();
+    s += &format!(
+        "{:<24}{:>11}{:>11}{}\n",
+        "output",
+        "mean",
+        "sd",
+        header.join("")
+    );
+    for o in &a.outputs {
+        let cells: Vec<String> = o
+            .percentiles
+            .iter()
+            .map(|(_, v, _)| format!("{v:>11.4}"))
+            .collect();
+        s += &format!(
+            "{:<24}{:>11.4}{:>11.4}{}\n",
+            o.name,
+            o.sorted.mean,
+            o.sorted.sd,
+            cells.join("")
+        );
+    }
+    s += &format!(
+        "precision of {} percentiles (95 % half-width): ±{:.4}\n",
+        a.outputs[a.target_output].name,
+        a.achieved_precision()
+    );
+    if let Some(indices) = a.sensitivity.get(a.target_output) {
+        s += &format!(
+            "sensitivity of {} (first-order / total Sobol' index):\n",
+            a.outputs[a.target_output].name
+        );
+        let mut order: Vec<usize> = (0..a.inputs.len()).collect();
+        order.sort_by(|&i, &j| indices.total[j].total_cmp(&indices.total[i]));
+        for i in order {
+            s += &format!(
+                "  {:<36}{:>8.3}{:>8.3}\n",
+                a.inputs[i].key, indices.first[i], indices.total[i]
+            );
+        }
+    }
+    s
+}

@@ -1,0 +1,20 @@
+//! Uncertainty analysis (`fender uncertainty`): the case's `[uncertainty]` inputs are sampled by
+//! a seeded design, each sample is run by the 1-D or 3-D model (or reconstructed from a maximum
+//! deformation), and the outputs are summarised with percentiles, their precision and Sobol'
+//! sensitivity indices. The method is in docs/uncertainty.md.
+
+pub mod analysis;
+pub mod copula;
+pub mod design;
+pub mod distribution;
+pub mod normal;
+pub mod runner;
+pub mod sensitivity;
+pub mod spec;
+pub mod stats;
+pub mod unit;
+
+pub use analysis::{analyse, Analysis, Settings};
+pub use design::Sampler;
+pub use runner::{ModelRun, Runner, OUTPUTS};
+pub use spec::Spec;

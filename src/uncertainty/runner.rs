@@ -1,0 +1,398 @@
+//! One sampled crash: the case with a point's input values applied, run by the 1-D or the 3-D
+//! model (or reconstructed from a maximum deformation), reduced to the reported outputs.
+
+use super::spec::{self, Correlation, Input, Spec, Target};
+use crate::case::Case;
+use crate::error::{read_text, Error, InputError, Result};
+use crate::law::{
+    segment_fit::fit_segments, BumperLaw, PiecewiseLinear, QsMeasurement, ReboundRule,
+};
+use crate::model::paper_model::Piece;
+use crate::model::reconstruct::reconstruct;
+use crate::model::replay_1d::replay_1d;
+use crate::model::summary::STANDARD_GRAVITY;
+use crate::model::{simulate, Collision, SimOptions, Summary};
+use crate::replay::Replay;
+use crate::trace::{names, Trace};
+use crate::world::{simulate_3d, Crash3d, Options3d, OrientationRule, OrientationSet};
+
+/// The outputs every sample reports, by their interchange names.
+pub const OUTPUTS: [&str; 13] = [
+    "delta_v_target_mps",
+    "delta_v_bullet_mps",
+    "max_deformation_m",
+    "peak_force_n",
+    "mean_accel_target_g",
+    "mean_accel_bullet_g",
+    "peak_accel_target_g",
+    "peak_accel_bullet_g",
+    "pulse_duration_s",
+    "time_to_peak_force_s",
+    "restitution",
+    "energy_absorbed_j",
+    "impact_speed_mps",
+];
+
+/// Index of the target's ΔV in [`OUTPUTS`].
+pub const DELTA_V_TARGET: usize = 0;
+/// Index of the bullet's ΔV in [`OUTPUTS`].
+pub const DELTA_V_BULLET: usize = 1;
+
+/// One sample's outputs, in the order of [`OUTPUTS`].
+pub type Outputs = [f64; OUTPUTS.len()];
+
+/// Which model runs each sample.
+#[derive(Debug, Clone)]
+pub enum ModelRun {
+    /// The paper's exact 1-D model.
+    OneD,
+    /// The 3-D rapier model, with its options and orientation rule.
+    ThreeD {
+        /// World and sampling options.
+        options: Options3d,
+        /// How the law follows the orientation.
+        orientation: OrientationRule,
+    },
+}
+
+/// Everything needed to run any sample of one analysis.
+#[derive(Debug, Clone)]
+pub struct Runner {
+    case: Case,
+    raw: toml::Table,
+    inputs: Vec<Input>,
+    correlations: Vec<Correlation>,
+    curve: QsMeasurement,
+    /// The two curves of the envelope (the case's at 0, the second at 1), interpolated at equal
+    /// deformation as a two-member curve set.
+    envelope: Option<OrientationSet>,
+    rule: ReboundRule,
+    fallback_restitution: Option<f64>,
+    max_deformation_m: Option<f64>,
+    model: ModelRun,
+}
+
+/// A sampled case ready to run.
+struct Sampled {
+    case: Case,
+    law: BumperLaw,
+    max_deformation_m: Option<f64>,
+}
+
+/// Time of the peak force of an exact 1-D solution: the force is linear in χ on each piece and
+/// χ is monotonic on it, so the peak lies at a piece's end.
+fn time_to_peak_1d(pieces: &[Piece]) -> f64 {
+    let mut best = (0.0, f64::NEG_INFINITY);
+    for p in pieces {
+        let (chi1, _) = p.motion.state_at(p.t1_s);
+        for (t, f) in [
+            (p.motion.t0_s, p.motion.force(p.motion.chi0_m)),
+            (p.t1_s, p.motion.force(chi1)),
+        ] {
+            if f > best.1 {
+                best = (t, f);
+            }
+        }
+    }
+    best.0
+}
+
+/// Time of the largest contact force of a sampled trace.
+fn time_to_peak_trace(trace: &Trace) -> f64 {
+    let force = trace.values(names::CONTACT_FORCE).unwrap_or(&[]);
+    let i = force
+        .iter()
+        .enumerate()
+        .fold(0, |best, (i, f)| if *f > force[best] { i } else { best });
+    trace.time(i)
+}
+
+/// The reported outputs of a run. Mean acceleration is |ΔV| over the pulse duration (first
+/// contact to separation), in g.
+fn outputs(s: &Summary, time_to_peak_s: f64) -> Outputs {
+    let mean_accel = |dv: f64| dv.abs() / s.pulse_duration_s / STANDARD_GRAVITY;
+    [
+        s.delta_v_target_mps,
+        s.delta_v_bullet_mps,
+        s.max_deformation_m,
+        s.peak_force_n,
+        mean_accel(s.delta_v_target_mps),
+        mean_accel(s.delta_v_bullet_mps),
+        s.peak_accel_target_g,
+        s.peak_accel_bullet_g,
+        s.pulse_duration_s,
+        time_to_peak_s,
+        s.restitution,
+        s.energy_absorbed_j,
+        s.impact_speed_mps,
+    ]
+}
+
+fn scaled(curve: &PiecewiseLinear, deformation: f64, force: f64) -> PiecewiseLinear {
+    let points: Vec<(f64, f64)> = curve
+        .points()
+        .map(|(d, f)| (d * deformation, f * force))
+        .collect();
+    PiecewiseLinear::new(&points).expect("a positive scale keeps the deformations increasing")
+}
+
+impl Runner {
+    /// Reads and checks the `[uncertainty]` table of `case` and prepares its runs (see
+    /// [`Runner::new`]).
+    pub fn for_case(
+        case: &Case,
+        fallback_restitution: Option<f64>,
+        max_deformation_m: Option<f64>,
+        model: ModelRun,
+    ) -> Result<Runner> {
+        let raw: toml::Table = toml::from_str(&read_text(&case.path)?).map_err(|e| {
+            InputError::new(
+                &case.path,
+                e.message().replace('\n', " "),
+                "fix the TOML syntax",
+            )
+        })?;
+        let spec = Spec::parse(case, &raw, max_deformation_m)?;
+        Runner::new(
+            case,
+            raw,
+            &spec,
+            fallback_restitution,
+            max_deformation_m,
+            model,
+        )
+    }
+
+    /// Prepares the runs of `spec` on `case`. `fallback_restitution` is the restitution to use
+    /// when the case gives none (e.g. measured from its recording); `max_deformation_m` selects
+    /// reconstruct mode.
+    pub fn new(
+        case: &Case,
+        raw: toml::Table,
+        spec: &Spec,
+        fallback_restitution: Option<f64>,
+        max_deformation_m: Option<f64>,
+        model: ModelRun,
+    ) -> Result<Runner> {
+        let law = case.law_with(fallback_restitution)?;
+        let curve = case.measurement()?;
+        let envelope = match &spec.envelope_curve {
+            Some(path) => {
+                let mut second = QsMeasurement::read_csv(path)?;
+                if let Some(n) = case.bumper_system.segments {
+                    second.compression = fit_segments(&second.compression, n);
+                }
+                Some(OrientationSet {
+                    path: path.clone(),
+                    curves: vec![(0.0, curve.clone()), (1.0, second)],
+                })
+            }
+            None => None,
+        };
+        for input in &spec.inputs {
+            let restitution = matches!(&input.target, Target::CaseKey { path, .. }
+                if path.len() == 2 && path[0] == "bumper_system" && path[1] == "restitution");
+            if restitution && law.rule() == ReboundRule::QsBranch {
+                return Err(spec::key_error(
+                    case,
+                    &input.key,
+                    "the case uses the QS rebound branch (rebound = \"qs\"), on which the restitution has no effect",
+                    "remove the key, or use rebound = \"line\"",
+                ));
+            }
+            let curve_key = matches!(
+                input.target,
+                Target::ForceScale | Target::DeformationScale | Target::CurveEnvelope
+            );
+            if let ModelRun::ThreeD { orientation, .. } = &model {
+                if curve_key && matches!(orientation, OrientationRule::CurveSet(_)) {
+                    return Err(spec::key_error(
+                        case,
+                        &input.key,
+                        "the 3-D run takes its law from the case's orientation curve set",
+                        "remove bumper_system.orientations for this analysis, or the curve key",
+                    ));
+                }
+            }
+        }
+        if max_deformation_m.is_some() && matches!(model, ModelRun::ThreeD { .. }) {
+            return Err(InputError::new(
+                &case.path,
+                "--max-deformation (reconstruct mode) runs the 1-D model only",
+                "use --model 1d, or sample bullet.impact_speed_mps with the 3-D model",
+            )
+            .into());
+        }
+        Ok(Runner {
+            case: case.clone(),
+            raw,
+            inputs: spec.inputs.clone(),
+            correlations: spec.correlations.clone(),
+            curve,
+            envelope,
+            rule: law.rule(),
+            fallback_restitution,
+            max_deformation_m,
+            model,
+        })
+    }
+
+    /// The case's name.
+    pub fn case_name(&self) -> &str {
+        &self.case.name
+    }
+
+    /// The inputs, in the order of a point's values.
+    pub fn inputs(&self) -> &[Input] {
+        &self.inputs
+    }
+
+    /// The declared correlations.
+    pub fn correlations(&self) -> &[Correlation] {
+        &self.correlations
+    }
+
+    /// `"1d"` or `"3d"`.
+    pub fn model_name(&self) -> &'static str {
+        match self.model {
+            ModelRun::OneD => "1d",
+            ModelRun::ThreeD { .. } => "3d",
+        }
+    }
+
+    /// True in reconstruct mode.
+    pub fn reconstructs(&self) -> bool {
+        self.max_deformation_m.is_some()
+    }
+
+    /// The values of the inputs at a point of uniform numbers.
+    pub fn values(&self, point: &[f64]) -> Vec<f64> {
+        self.inputs
+            .iter()
+            .zip(point)
+            .map(|(input, u)| input.distribution.quantile(*u))
+            .collect()
+    }
+
+    fn sampled(&self, values: &[f64]) -> Result<Sampled> {
+        let mut raw: Option<toml::Table> = None;
+        let (mut force, mut deformation, mut envelope) = (1.0, 1.0, None);
+        let mut max_deformation_m = self.max_deformation_m;
+        for (input, &x) in self.inputs.iter().zip(values) {
+            match &input.target {
+                Target::CaseKey { path, integer } => spec::set(
+                    raw.get_or_insert_with(|| self.raw.clone()),
+                    path,
+                    spec::toml_number(x, *integer),
+                ),
+                Target::ForceScale => force = x,
+                Target::DeformationScale => deformation = x,
+                Target::CurveEnvelope => envelope = Some(x),
+                Target::MaxDeformation => max_deformation_m = Some(x),
+            }
+        }
+        let case = match raw {
+            Some(raw) => Case::parse(
+                &self.case.path,
+                &toml::to_string(&raw).expect("a TOML table serialises"),
+            )?,
+            None => self.case.clone(),
+        };
+        let rule = match self.rule {
+            ReboundRule::RestitutionLine { restitution } => ReboundRule::RestitutionLine {
+                restitution: case
+                    .bumper_system
+                    .restitution
+                    .or(self.fallback_restitution)
+                    .unwrap_or(restitution),
+            },
+            ReboundRule::QsBranch => ReboundRule::QsBranch,
+        };
+        let blended;
+        let (compression, rebound) = match (&self.envelope, envelope) {
+            (Some(set), Some(w)) => {
+                blended = set.law_at(w, rule)?.0;
+                (blended.compression(), blended.qs_rebound())
+            }
+            _ => (&self.curve.compression, self.curve.rebound.as_ref()),
+        };
+        let law = BumperLaw::new(
+            scaled(compression, deformation, force),
+            rebound.map(|r| scaled(r, deformation, force)),
+            rule,
+        )
+        .map_err(|e| InputError::new(&self.case.path, e, ""))?;
+        Ok(Sampled {
+            case,
+            law,
+            max_deformation_m,
+        })
+    }
+
+    /// Runs the sample with input `values` and returns its outputs.
+    pub fn run(&self, values: &[f64]) -> Result<Outputs> {
+        let s = self.sampled(values)?;
+        let collision = Collision::from_case(&s.case);
+        match &self.model {
+            ModelRun::OneD => {
+                // The trace is not used: sample it coarsely.
+                let options = SimOptions {
+                    sample_dt_s: 0.05,
+                    duration_s: None,
+                };
+                let sim = match s.max_deformation_m {
+                    Some(d) => reconstruct(&collision, &s.law, d, &options)?.simulation,
+                    None => simulate(&collision, &s.law, &options)?,
+                };
+                Ok(outputs(&sim.summary, time_to_peak_1d(&sim.pieces)))
+            }
+            ModelRun::ThreeD {
+                options,
+                orientation,
+            } => {
+                let crash = Crash3d::from_case(&s.case)?;
+                let sim = simulate_3d(&crash, &s.law, orientation, options)?;
+                Ok(outputs(&sim.summary, time_to_peak_trace(&sim.trace)))
+            }
+        }
+    }
+
+    /// Runs the sample with input `values` in full, for viewing: its trace, replay and law.
+    pub fn run_for_view(&self, values: &[f64]) -> Result<(Trace, Replay, BumperLaw)> {
+        let s = self.sampled(values)?;
+        let collision = Collision::from_case(&s.case);
+        match &self.model {
+            ModelRun::OneD => {
+                let options = SimOptions::default();
+                let sim = match s.max_deformation_m {
+                    Some(d) => reconstruct(&collision, &s.law, d, &options)?.simulation,
+                    None => simulate(&collision, &s.law, &options)?,
+                };
+                let speed = sim.summary.impact_speed_mps;
+                let replay = replay_1d(&sim, &collision.at_speed(speed));
+                Ok((sim.trace, replay, s.law))
+            }
+            ModelRun::ThreeD {
+                options,
+                orientation,
+            } => {
+                let crash = Crash3d::from_case(&s.case)?;
+                let sim = simulate_3d(&crash, &s.law, orientation, options)?;
+                Ok((sim.trace, sim.replay, s.law))
+            }
+        }
+    }
+}
+
+/// Adds the sample's input values to a run error, so that the failing draw can be reproduced.
+pub fn in_sample(error: Error, index: usize, inputs: &[Input], values: &[f64]) -> Error {
+    let drawn: Vec<String> = inputs
+        .iter()
+        .zip(values)
+        .map(|(i, v)| format!("{} = {v}", i.key))
+        .collect();
+    Error::Solver(format!(
+        "sample {index} ({}) failed: {error}",
+        drawn.join(", ")
+    ))
+}
