@@ -70,6 +70,30 @@ pub struct Runner {
     fallback_restitution: Option<f64>,
     max_deformation_m: Option<f64>,
     model: ModelRun,
+    /// Every sampled case key is one [`set_known_key`] sets directly (no re-parse of the case).
+    direct: bool,
+}
+
+/// Sets the case field of a dotted key directly, for the keys sampled most (re-parsing the case
+/// costs more than a 1-D run); false for any other key, which goes through the case file. Values
+/// reach here only after the case's own checks accepted the distribution's extremes.
+fn set_known_key(case: &mut Case, path: &[String], x: f64) -> bool {
+    let [table, key] = path else {
+        return false;
+    };
+    let field = match (table.as_str(), key.as_str()) {
+        ("bullet", "mass_kg") => &mut case.bullet.mass_kg,
+        ("bullet", "impact_speed_mps") => &mut case.bullet.impact_speed_mps,
+        ("bullet", "vertical_offset_m") => &mut case.bullet.vertical_offset_m,
+        ("bullet", "lateral_offset_m") => &mut case.bullet.lateral_offset_m,
+        ("target", "mass_kg") if case.target.mass_kg.is_some() => {
+            case.target.mass_kg.get_or_insert(x)
+        }
+        ("bumper_system", "restitution") => case.bumper_system.restitution.get_or_insert(x),
+        _ => return false,
+    };
+    *field = x;
+    true
 }
 
 /// A sampled case ready to run.
@@ -223,7 +247,12 @@ impl Runner {
             )
             .into());
         }
+        let direct = spec.inputs.iter().all(|i| match &i.target {
+            Target::CaseKey { path, .. } => set_known_key(&mut case.clone(), path, 1.0),
+            _ => true,
+        });
         Ok(Runner {
+            direct,
             case: case.clone(),
             raw,
             inputs: spec.inputs.clone(),
@@ -276,10 +305,14 @@ impl Runner {
 
     fn sampled(&self, values: &[f64]) -> Result<Sampled> {
         let mut raw: Option<toml::Table> = None;
+        let mut direct = self.case.clone();
         let (mut force, mut deformation, mut envelope) = (1.0, 1.0, None);
         let mut max_deformation_m = self.max_deformation_m;
         for (input, &x) in self.inputs.iter().zip(values) {
             match &input.target {
+                Target::CaseKey { path, .. } if self.direct => {
+                    set_known_key(&mut direct, path, x);
+                }
                 Target::CaseKey { path, integer } => spec::set(
                     raw.get_or_insert_with(|| self.raw.clone()),
                     path,
@@ -296,7 +329,7 @@ impl Runner {
                 &self.case.path,
                 &toml::to_string(&raw).expect("a TOML table serialises"),
             )?,
-            None => self.case.clone(),
+            None => direct,
         };
         let rule = match self.rule {
             ReboundRule::RestitutionLine { restitution } => ReboundRule::RestitutionLine {
