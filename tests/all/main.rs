@@ -7,4 +7,5 @@ mod hardening;
 mod paper_model;
 mod recordings;
 mod replay;
+mod uncertainty;
 mod world3d;
