@@ -3,8 +3,8 @@
 
 use crate::case::Case;
 use crate::error::Result;
-use crate::model::reconstruct::reconstruct;
-use crate::model::{Collision, SimOptions};
+use crate::model::reconstruct::reconstruct_with_resistance;
+use crate::model::{Collision, Resistance, SimOptions};
 use crate::text_report::{mer_table, summary_table};
 use std::path::PathBuf;
 
@@ -25,8 +25,9 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let law = case.law_with(super::simulate::recording_restitution(&case)?)?;
-    let r = reconstruct(
+    let r = reconstruct_with_resistance(
         &Collision::from_case(&case),
+        &Resistance::from_case(&case),
         &law,
         args.max_deformation,
         &SimOptions::default(),

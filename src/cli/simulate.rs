@@ -3,7 +3,7 @@
 use crate::case::Case;
 use crate::error::Result;
 use crate::model::replay_1d::replay_1d;
-use crate::model::{simulate, Collision, SimOptions};
+use crate::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
 use crate::recording::{
     self,
     quantities::{PaperQuantities, TestInputs},
@@ -115,7 +115,8 @@ pub fn run(args: Args) -> Result<()> {
                 duration_s: None,
             };
             let collision = Collision::from_case(&case);
-            let sim = simulate(&collision, &law, &options)?;
+            let resistance = Resistance::from_case(&case);
+            let sim = simulate_with_resistance(&collision, &resistance, &law, &options)?;
             let replay = replay_1d(&sim, &collision);
             (sim.summary, sim.trace, replay)
         }

@@ -3,6 +3,7 @@
 //! (extra degrees of freedom and forces) integrate with.
 
 use super::collision::Collision;
+use super::resistance::{decel_limit, Resistance};
 use crate::law::{BumperLaw, LawState};
 
 /// One classical Runge-Kutta step of dx/dt = f(x) for a state of `N` numbers.
@@ -36,10 +37,14 @@ pub struct NumericResult {
     pub pulse_duration_s: f64,
 }
 
-/// Integrates the paper's model with step `dt_s` until the bodies separate (or `max_time_s`).
-/// State: [x_B, v_B, x_T, v_T] of the bumper faces; deformation χ = x_B − x_T.
+/// Integrates the 1-D model with step `dt_s` until the bodies separate, come to rest in contact,
+/// or `max_time_s` passes. State: [x_B, v_B, x_T, v_T] of the bumper faces; deformation
+/// χ = x_B − x_T. Braking and rolling resistance act as Coulomb forces: a vehicle whose velocity
+/// changes sign within a step is stopped there and held while the bumper force stays within its
+/// static limit (first-order accurate at those instants, which the convergence tests measure).
 pub fn simulate_numeric(
     collision: &Collision,
+    resistance: &Resistance,
     law: &BumperLaw,
     dt_s: f64,
     max_time_s: f64,
@@ -51,22 +56,62 @@ pub fn simulate_numeric(
     let (mut peak_force, mut t, mut max_chi) = (0.0f64, 0.0, 0.0f64);
     let mut pulse = max_time_s;
     let mut was_loaded = false;
+    // Held at rest by static friction: [bullet, target]. A barrier is always held; a resisted
+    // target at rest starts held (the force at first contact is within its static limit).
+    let initial_push = law.force(0.0, &state);
+    let mut held = [
+        false,
+        m_t.is_none_or(|m| {
+            resistance.target_coefficient() > 0.0
+                && initial_push <= decel_limit(resistance.target_coefficient()) * m
+        }),
+    ];
     while t < max_time_s {
+        let limits = [
+            decel_limit(resistance.bullet_coefficient(t)),
+            decel_limit(resistance.target_coefficient()),
+        ];
         let next = rk4_step(&x, dt_s, |s| {
             let f = law.force(s[0] - s[2], &state);
-            let a_t = m_t.map_or(0.0, |m| f / m);
-            [s[1], -f / m_b, s[3], a_t]
+            let a_b = if held[0] {
+                0.0
+            } else {
+                -f / m_b + coulomb(s[1], -f, limits[0])
+            };
+            let a_t = match m_t {
+                Some(m) if !held[1] => f / m + coulomb(s[3], f, limits[1]),
+                _ => 0.0,
+            };
+            [s[1], a_b, s[3], a_t]
         });
+        let mut next = next;
         let chi = next[0] - next[2];
         let f = law.update(chi, &mut state);
+        // Stops within the step, and breakaways.
+        for (vehicle, (mass, push_sign)) in [(Some(m_b), -1.0), (m_t, 1.0)].into_iter().enumerate()
+        {
+            let Some(mass) = mass else { continue };
+            let v = &mut next[2 * vehicle + 1];
+            let limit_force = limits[vehicle] * mass;
+            if limits[vehicle] > 0.0 && !held[vehicle] && *v * x[2 * vehicle + 1] < 0.0 {
+                *v = 0.0;
+            }
+            let push = push_sign * f;
+            held[vehicle] = if held[vehicle] {
+                push.abs() <= limit_force
+            } else {
+                limits[vehicle] > 0.0 && *v == 0.0 && push.abs() <= limit_force
+            };
+        }
         peak_force = peak_force.max(f);
         max_chi = max_chi.max(chi);
         t += dt_s;
         x = next;
         if f > 0.0 {
             was_loaded = true;
-        } else if was_loaded && next[1] - next[3] < 0.0 {
-            // Separation happened within this step (resolution: one step).
+        }
+        if was_loaded && ((f == 0.0 && next[1] - next[3] < 0.0) || held == [true, true]) {
+            // Separation (or rest in contact) happened within this step (resolution: one step).
             pulse = t;
             break;
         }
@@ -77,5 +122,17 @@ pub fn simulate_numeric(
         max_deformation_m: max_chi,
         peak_force_n: peak_force,
         pulse_duration_s: pulse,
+    }
+}
+
+/// The Coulomb resistance acceleration of a vehicle moving at `v` with `push` N of bumper force
+/// on it and deceleration limit `limit` (m/s²): against the motion, or against the push at rest.
+fn coulomb(v: f64, push: f64, limit: f64) -> f64 {
+    if v != 0.0 {
+        -v.signum() * limit
+    } else if push != 0.0 {
+        -push.signum() * limit
+    } else {
+        0.0
     }
 }

@@ -3,7 +3,8 @@
 //! momentum-energy-restitution (MER) method.
 
 use super::collision::Collision;
-use super::paper_model::{simulate, SimOptions, Simulation};
+use super::paper_model::{simulate_with_resistance, summarise_contact, SimOptions, Simulation};
+use super::resistance::Resistance;
 use crate::error::{Error, Result};
 use crate::law::BumperLaw;
 use serde::Serialize;
@@ -62,6 +63,25 @@ pub fn reconstruct(
     max_deformation_m: f64,
     options: &SimOptions,
 ) -> Result<Reconstruction> {
+    reconstruct_with_resistance(
+        collision,
+        &Resistance::default(),
+        law,
+        max_deformation_m,
+        options,
+    )
+}
+
+/// [`reconstruct`] with braking and rolling resistance. Eq. 6 no longer gives the speed exactly
+/// (the tyres take energy, and a held target stiffens the pair), so the speed is found by
+/// bracketing and bisecting the simulated maximum deformation. The MER ΔVs stay frictionless.
+pub fn reconstruct_with_resistance(
+    collision: &Collision,
+    resistance: &Resistance,
+    law: &BumperLaw,
+    max_deformation_m: f64,
+    options: &SimOptions,
+) -> Result<Reconstruction> {
     if !(max_deformation_m > 0.0 && max_deformation_m.is_finite()) {
         return Err(Error::Solver(format!(
             "--max-deformation must be > 0 m, got {max_deformation_m}"
@@ -73,8 +93,14 @@ pub fn reconstruct(
             "the QS curve absorbs no energy up to {max_deformation_m} m, so no impact speed reaches it"
         )));
     }
-    let speed = collision.speed_for_energy(energy);
-    let simulation = simulate(&collision.at_speed(speed), law, options)?;
+    let frictionless = collision.speed_for_energy(energy);
+    let speed = if resistance.is_none() {
+        frictionless
+    } else {
+        speed_for_deformation(collision, resistance, law, max_deformation_m, frictionless)?
+    };
+    let simulation =
+        simulate_with_resistance(&collision.at_speed(speed), resistance, law, options)?;
     let mer = mer_delta_v(
         collision,
         energy,
@@ -85,4 +111,51 @@ pub fn reconstruct(
         simulation,
         mer,
     })
+}
+
+/// The impact speed whose simulated D_max is `target_m`, by bracketing from `guess` and
+/// bisecting to a relative width of 1e-12 (D_max grows with the speed).
+fn speed_for_deformation(
+    collision: &Collision,
+    resistance: &Resistance,
+    law: &BumperLaw,
+    target_m: f64,
+    guess: f64,
+) -> Result<f64> {
+    let excess = |speed: f64| -> Result<f64> {
+        let summary = summarise_contact(&collision.at_speed(speed), resistance, law)?;
+        Ok(summary.max_deformation_m - target_m)
+    };
+    let (mut lo, mut hi) = (guess, guess);
+    let at_guess = excess(guess)?;
+    if at_guess < 0.0 {
+        while excess(hi)? < 0.0 {
+            lo = hi;
+            hi *= 1.5;
+            if hi > 1e3 * guess {
+                return Err(Error::Solver(format!(
+                    "no impact speed up to {hi:.1} m/s reaches D_max = {target_m} m with this braking"
+                )));
+            }
+        }
+    } else {
+        while excess(lo)? >= 0.0 {
+            hi = lo;
+            lo /= 1.5;
+            if lo < 1e-6 * guess {
+                return Err(Error::Solver(format!(
+                    "even {lo:.2e} m/s reaches D_max = {target_m} m: the curve is too soft to reconstruct from"
+                )));
+            }
+        }
+    }
+    while hi - lo > 1e-12 * hi {
+        let mid = 0.5 * (lo + hi);
+        if excess(mid)? < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
 }

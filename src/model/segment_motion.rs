@@ -43,17 +43,33 @@ impl SegmentMotion {
         self.v0_mps * self.v0_mps - 2.0 * self.work_to(chi) / self.mass_kg
     }
 
-    /// Deformation where the rate falls to zero when moving towards larger χ (compression turn).
-    /// Solves work_to(χ) = ½·μ·v0².
-    pub fn turning_point(&self) -> f64 {
+    /// Deformation where the rate falls to zero when moving in `direction` (+1: towards larger
+    /// χ, −1: towards smaller), or `None` when the force never stops the motion on this line.
+    /// Solves g0·δ + ½·b·δ² = ½·μ·v0² for the distance δ ≥ 0, where g0 = direction·F(χ0) is the
+    /// force opposing the motion at the start.
+    pub fn turning_point(&self, direction: f64) -> Option<f64> {
         let need = 0.5 * self.mass_kg * self.v0_mps * self.v0_mps;
-        let f0 = self.force(self.chi0_m);
+        let g0 = direction * self.force(self.chi0_m);
         let b = self.b_npm;
-        if self.is_flat() {
-            return self.chi0_m + need / f0;
-        }
-        let disc = (f0 * f0 + 2.0 * b * need).max(0.0);
-        self.chi0_m + 2.0 * need / (f0 + disc.sqrt())
+        let distance = if self.is_flat() {
+            (g0 > 0.0).then(|| need / g0)?
+        } else {
+            let disc = g0 * g0 + 2.0 * b * need;
+            if g0 > 0.0 {
+                // A softening line whose force fades before the motion stops never turns it
+                // (disc < 0 beyond rounding).
+                if disc < -1e-12 * g0 * g0 {
+                    return None;
+                }
+                2.0 * need / (g0 + disc.max(0.0).sqrt())
+            } else if b > 0.0 {
+                // Starting with the force driving the motion: it turns once the work returns.
+                (-g0 + disc.sqrt()) / b
+            } else {
+                return None;
+            }
+        };
+        Some(self.chi0_m + direction * distance)
     }
 
     /// Time from the start to reach state (chi1, v1) on this piece, s. The state must lie on the
@@ -150,8 +166,15 @@ mod tests {
                 b_npm: b,
                 mass_kg: 700.0,
             };
-            let chi = m.turning_point();
+            let chi = m.turning_point(1.0).unwrap();
             assert!(m.rate_squared_at(chi).abs() < 1e-9);
+            assert!(chi > 0.0);
+            // Moving the other way, the same force drives the motion; a stiffening line turns it.
+            let back = SegmentMotion { v0_mps: -1.0, ..m }.turning_point(-1.0);
+            assert_eq!(back.is_some(), b > 0.0, "b={b}");
+            if let Some(chi) = back {
+                assert!(chi < 0.0 && m.rate_squared_at(chi).abs() < 1e-9);
+            }
         }
     }
 }

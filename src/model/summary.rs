@@ -1,5 +1,6 @@
 //! `Summary`: the headline results of a simulation, serialised as the interchange JSON.
 
+use super::energy::EnergyLedger;
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity, m/s², for accelerations in g.
@@ -45,6 +46,19 @@ pub struct Summary {
     pub rebound_rule: String,
     /// Things the user should know about this result (e.g. deformation past the measured curve).
     pub warnings: Vec<String>,
+    /// Mean bullet acceleration magnitude over the pulse, g: |ΔV_B| / pulse duration / g
+    /// (interchange v2; [`mean_accel_g`]).
+    pub mean_accel_bullet_g: f64,
+    /// Mean target acceleration magnitude over the pulse, g (0 for a barrier).
+    pub mean_accel_target_g: f64,
+    /// Time from first contact to the peak impact force, s (interchange v2).
+    pub time_to_peak_force_s: f64,
+    /// Relative error of the energy ledger (interchange v2); absent where a model has no ledger.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub energy_balance_error: Option<f64>,
+    /// The energy ledger of the first contact (interchange v2).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub energy: Option<EnergyLedger>,
     /// 3-D only: peak absolute bullet pitch, degrees.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub peak_pitch_bullet_deg: Option<f64>,
@@ -63,6 +77,16 @@ pub struct Summary {
     /// 3-D only: overlap of the bumper faces relative to the measured orientation, 0..1.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub overlap_fraction: Option<f64>,
+}
+
+/// The mean acceleration magnitude of a pulse, g: |ΔV| over the pulse duration (first contact to
+/// separation), with g = [`STANDARD_GRAVITY`]; 0 for a pulse of no duration.
+pub fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
+    if pulse_duration_s > 0.0 {
+        delta_v_mps.abs() / pulse_duration_s / STANDARD_GRAVITY
+    } else {
+        0.0
+    }
 }
 
 impl Summary {

@@ -8,7 +8,7 @@ use super::vehicle_catalog::{vehicle_for, BUCKS, TARGETS};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::law::{BumperLaw, LawState, ReboundRule};
-use crate::model::summary::{Summary, STANDARD_GRAVITY};
+use crate::model::summary::{mean_accel_g, Summary, STANDARD_GRAVITY};
 use crate::model::Collision;
 use crate::replay::{BodyTrack, BoxShape, ContactSample, Pose as ReplayPose, Replay};
 use crate::trace::{names, Trace};
@@ -255,7 +255,9 @@ pub fn simulate_3d(
             peak.deformation_time_s = t;
             peak.force_at_max_deformation_n = force;
         }
-        peak.force_n = peak.force_n.max(force);
+        if force > peak.force_n {
+            (peak.force_n, peak.force_time_s) = (force, t);
+        }
         if loaded && force == 0.0 && separation.is_none() {
             // Separation: the deformation crossed the permanent set within the last step.
             let permanent = law
@@ -354,6 +356,15 @@ pub fn simulate_3d(
             ReboundRule::QsBranch => "qs".into(),
         },
         warnings,
+        mean_accel_bullet_g: mean_accel_g(v_bullet_sep - v_bullet0, t_sep),
+        mean_accel_target_g: if world.barrier {
+            0.0
+        } else {
+            mean_accel_g(v_target_sep - v_target0, t_sep)
+        },
+        time_to_peak_force_s: peak.force_time_s,
+        energy_balance_error: None,
+        energy: None,
         peak_pitch_bullet_deg: Some(peak_angles[0]),
         peak_pitch_target_deg: Some(peak_angles[1]),
         peak_yaw_bullet_deg: Some(peak_angles[2]),
@@ -395,6 +406,7 @@ struct Peaks {
     deformation_time_s: f64,
     force_at_max_deformation_n: f64,
     force_n: f64,
+    force_time_s: f64,
     accel_bullet: f64,
     accel_target: f64,
 }

@@ -5,7 +5,7 @@ use fender::case::Case;
 use fender::law::ReboundRule;
 use fender::model::numeric::simulate_numeric;
 use fender::model::reconstruct::{mer_delta_v, reconstruct};
-use fender::model::{simulate, Collision, SimOptions};
+use fender::model::{simulate, simulate_with_resistance, Collision, Resistance, SimOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -19,8 +19,9 @@ fn load(name: &str) -> Case {
     Case::load(&case_path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
 }
 
+/// Relative difference of `a` from `b` (0 when both are 0).
 fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
+    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
 }
 
 #[test]
@@ -97,8 +98,8 @@ fn halving_the_time_step_changes_results_by_less_than_0_05_percent() {
         let case = load(name);
         let law = case.law_with(None).unwrap();
         let c = Collision::from_case(&case);
-        let coarse = simulate_numeric(&c, &law, 5e-5, 1.0);
-        let fine = simulate_numeric(&c, &law, 2.5e-5, 1.0);
+        let coarse = simulate_numeric(&c, &Resistance::default(), &law, 5e-5, 1.0);
+        let fine = simulate_numeric(&c, &Resistance::default(), &law, 2.5e-5, 1.0);
         assert!(
             rel(coarse.delta_v_target_mps, fine.delta_v_target_mps) < 5e-4,
             "{name} ΔV_T"
@@ -474,4 +475,433 @@ fn v2_braking_keys_out_of_range_name_the_file_and_key() {
         message.contains("wall.toml") && message.contains("target.brake_mu"),
         "{message}"
     );
+}
+
+/// A case's collision and law with the given resistance.
+fn braked(name: &str, resistance: Resistance) -> (Collision, fender::law::BumperLaw, Resistance) {
+    let case = load(name);
+    (
+        Collision::from_case(&case),
+        case.law_with(None).unwrap(),
+        resistance,
+    )
+}
+
+fn run(c: &Collision, law: &fender::law::BumperLaw, r: &Resistance) -> fender::model::Summary {
+    simulate_with_resistance(c, r, law, &SimOptions::default())
+        .unwrap()
+        .summary
+}
+
+const TARGET_BRAKED: Resistance = Resistance {
+    bullet_brake_mu: 0.0,
+    bullet_brake_onset_s: 0.0,
+    bullet_rolling: 0.0,
+    target_brake_mu: 0.7,
+    target_rolling: 0.0,
+};
+
+/// Resistance variants every physics check runs on.
+fn resistance_variants() -> [(&'static str, Resistance); 5] {
+    let none = Resistance::default();
+    [
+        ("free", none),
+        ("target braked 0.7", TARGET_BRAKED),
+        (
+            "bullet braked 0.8 before contact, rolling 0.015",
+            Resistance {
+                bullet_brake_mu: 0.8,
+                bullet_brake_onset_s: -0.3,
+                bullet_rolling: 0.015,
+                target_rolling: 0.015,
+                ..none
+            },
+        ),
+        (
+            "bullet braked from 20 ms, target braked 0.5",
+            Resistance {
+                bullet_brake_mu: 0.7,
+                bullet_brake_onset_s: 0.02,
+                target_brake_mu: 0.5,
+                ..none
+            },
+        ),
+        (
+            "target held hard (1.5), both rolling",
+            Resistance {
+                bullet_rolling: 0.02,
+                target_brake_mu: 1.5,
+                target_rolling: 0.02,
+                ..none
+            },
+        ),
+    ]
+}
+
+#[test]
+fn braked_target_gains_less_delta_v_and_stops_the_bullet_more() {
+    for name in PAPER_CASES {
+        let (c, law, _) = braked(name, Resistance::default());
+        let free = run(&c, &law, &Resistance::default());
+        let held = run(&c, &law, &TARGET_BRAKED);
+        assert!(
+            held.delta_v_target_mps < free.delta_v_target_mps,
+            "{name}: braked {} vs free {}",
+            held.delta_v_target_mps,
+            free.delta_v_target_mps
+        );
+        // The braked target resists, so the bullet loses more speed.
+        assert!(held.delta_v_bullet_mps < free.delta_v_bullet_mps, "{name}");
+        // The momentum the brakes take is at most their limit force over the pulse.
+        let (m_b, m_t) = (c.bullet_mass_kg, c.target_mass_kg.unwrap());
+        let taken = -(m_b * held.delta_v_bullet_mps + m_t * held.delta_v_target_mps);
+        let bound = 0.7 * m_t * 9.80665 * held.pulse_duration_s;
+        assert!(
+            taken > 0.0 && taken <= bound * (1.0 + 1e-9),
+            "{name}: {taken} vs {bound}"
+        );
+    }
+}
+
+#[test]
+fn an_immovably_braked_target_acts_as_a_rigid_barrier() {
+    let (c, law, _) = braked("A2", Resistance::default());
+    let wall = Collision {
+        target_mass_kg: None,
+        ..c
+    };
+    let barrier = run(&wall, &law, &Resistance::default());
+    let held = run(
+        &c,
+        &law,
+        &Resistance {
+            target_brake_mu: 1e4,
+            ..Resistance::default()
+        },
+    );
+    assert_eq!(held.delta_v_target_mps, 0.0);
+    assert!(rel(held.max_deformation_m, barrier.max_deformation_m) < 1e-9);
+    assert!(rel(held.delta_v_bullet_mps, barrier.delta_v_bullet_mps) < 1e-9);
+}
+
+#[test]
+fn zero_resistance_keeps_the_paper_model_and_its_table() {
+    // The README's nine-case table (rounded as printed there).
+    let table: [(&str, f64, f64, f64); 9] = [
+        ("A1", -0.477, 1.199, 4.52),
+        ("A2", -0.746, 1.872, 6.77),
+        ("A3", -1.057, 2.653, 9.36),
+        ("B1", -0.922, 1.093, 4.48),
+        ("B2", -1.901, 2.253, 10.45),
+        ("B3", -2.462, 2.919, 14.52),
+        ("C1", -0.566, 0.797, 3.81),
+        ("C2", -1.044, 1.471, 7.82),
+        ("C3", -1.175, 1.655, 11.79),
+    ];
+    for (name, dv_b, dv_t, d_max_cm) in table {
+        let (c, law, _) = braked(name, Resistance::default());
+        let s = run(&c, &law, &Resistance::default());
+        assert!((s.delta_v_bullet_mps - dv_b).abs() <= 5e-4, "{name} ΔV_B");
+        assert!((s.delta_v_target_mps - dv_t).abs() <= 5e-4, "{name} ΔV_T");
+        assert!(
+            (s.max_deformation_m * 100.0 - d_max_cm).abs() <= 5e-3,
+            "{name} D_max"
+        );
+        assert!(s.warnings.is_empty(), "{name}: {:?}", s.warnings);
+    }
+}
+
+#[test]
+fn braked_runs_agree_with_the_independent_integrator_and_it_converges() {
+    for name in ["A2", "B3", "C3"] {
+        for (label, r) in resistance_variants() {
+            let (c, law, _) = braked(name, r);
+            let exact = run(&c, &law, &r);
+            let coarse = simulate_numeric(&c, &r, &law, 2e-5, 2.0);
+            let fine = simulate_numeric(&c, &r, &law, 1e-5, 2.0);
+            for (what, a, b, e) in [
+                (
+                    "ΔV_T",
+                    coarse.delta_v_target_mps,
+                    fine.delta_v_target_mps,
+                    exact.delta_v_target_mps,
+                ),
+                (
+                    "ΔV_B",
+                    coarse.delta_v_bullet_mps,
+                    fine.delta_v_bullet_mps,
+                    exact.delta_v_bullet_mps,
+                ),
+                (
+                    "D_max",
+                    coarse.max_deformation_m,
+                    fine.max_deformation_m,
+                    exact.max_deformation_m,
+                ),
+            ] {
+                // Converging: halving the step changes little, and towards the exact answer.
+                assert!(rel(a, b) < 2e-3, "{name} {label} {what}: {a} vs {b}");
+                assert!(
+                    rel(b, e) < 2e-3,
+                    "{name} {label} {what}: numeric {b} vs exact {e}"
+                );
+            }
+            assert!(
+                (fine.pulse_duration_s - exact.pulse_duration_s).abs() < 2e-4,
+                "{name} {label} pulse {} vs {}",
+                fine.pulse_duration_s,
+                exact.pulse_duration_s
+            );
+        }
+    }
+}
+
+#[test]
+fn energy_ledger_closes_within_half_a_percent_on_every_paper_case_with_and_without_braking() {
+    for name in PAPER_CASES {
+        for (label, r) in resistance_variants() {
+            let (c, law, _) = braked(name, r);
+            let s = run(&c, &law, &r);
+            let ledger = s.energy.expect("the 1-D model keeps a ledger");
+            let error = s.energy_balance_error.unwrap();
+            assert!(error <= 5e-3, "{name} {label}: balance error {error}");
+            assert_eq!(error, ledger.balance_error());
+            assert!(
+                rel(
+                    ledger.initial_kinetic_j,
+                    0.5 * c.bullet_mass_kg * c.impact_speed_mps.powi(2)
+                ) < 1e-12
+            );
+            assert_eq!(ledger.contact_friction_work_j, 0.0);
+            if r.is_none() {
+                // Without braking the law's terms are Eq. 6's E_afc and the rebound energy.
+                assert_eq!(ledger.tyre_work_j, 0.0);
+                assert!(
+                    rel(ledger.law_absorbed_j, s.energy_absorbed_j) < 1e-9,
+                    "{name}"
+                );
+                assert!(
+                    rel(ledger.law_returned_j, s.energy_returned_j) < 1e-9,
+                    "{name}"
+                );
+            } else {
+                assert!(ledger.tyre_work_j > 0.0, "{name} {label}");
+            }
+            // Momentum: the only external forces are the tyres', which resist the motion.
+            let momentum = c.bullet_mass_kg * s.delta_v_bullet_mps
+                + c.target_mass_kg.unwrap() * s.delta_v_target_mps;
+            if r.is_none() {
+                assert!(momentum.abs() < 1e-6 * c.bullet_mass_kg, "{name}");
+            } else {
+                assert!(momentum < 0.0, "{name} {label}: {momentum}");
+            }
+        }
+    }
+}
+
+#[test]
+fn brake_onset_before_contact_keeps_the_impact_speed_and_a_late_onset_does_nothing() {
+    let base = Resistance {
+        bullet_brake_mu: 0.8,
+        ..Resistance::default()
+    };
+    let (c, law, _) = braked("A2", base);
+    let at_contact = run(&c, &law, &base);
+    let before = run(
+        &c,
+        &law,
+        &Resistance {
+            bullet_brake_onset_s: -0.3,
+            ..base
+        },
+    );
+    assert_eq!(at_contact, before);
+    assert_eq!(before.impact_speed_mps, c.impact_speed_mps);
+    let free = run(&c, &law, &Resistance::default());
+    let after_pulse = run(
+        &c,
+        &law,
+        &Resistance {
+            bullet_brake_onset_s: 0.5,
+            ..base
+        },
+    );
+    assert_eq!(after_pulse.delta_v_target_mps, free.delta_v_target_mps);
+    let mid = run(
+        &c,
+        &law,
+        &Resistance {
+            bullet_brake_onset_s: 0.03,
+            ..base
+        },
+    );
+    // Braking from mid-pulse lies between none and braking from contact.
+    let (lo, hi) = (
+        at_contact.delta_v_bullet_mps.min(free.delta_v_bullet_mps),
+        at_contact.delta_v_bullet_mps.max(free.delta_v_bullet_mps),
+    );
+    assert!(
+        mid.delta_v_bullet_mps > lo && mid.delta_v_bullet_mps < hi,
+        "{lo} < {} < {hi}",
+        mid.delta_v_bullet_mps
+    );
+}
+
+#[test]
+fn pulse_metrics_follow_their_documented_conventions() {
+    for name in PAPER_CASES {
+        for (label, r) in resistance_variants() {
+            let (c, law, _) = braked(name, r);
+            let sim = simulate_with_resistance(&c, &r, &law, &SimOptions::default()).unwrap();
+            let s = &sim.summary;
+            let g = fender::model::summary::STANDARD_GRAVITY;
+            assert_eq!(g, 9.80665);
+            let mean_b = s.delta_v_bullet_mps.abs() / s.pulse_duration_s / g;
+            let mean_t = s.delta_v_target_mps.abs() / s.pulse_duration_s / g;
+            assert!(rel(s.mean_accel_bullet_g, mean_b) < 1e-12, "{name} {label}");
+            assert!(rel(s.mean_accel_target_g, mean_t) < 1e-12, "{name} {label}");
+            // A mean never exceeds the peak.
+            assert!(
+                s.mean_accel_bullet_g <= s.peak_accel_bullet_g,
+                "{name} {label}"
+            );
+            assert!(
+                s.mean_accel_target_g <= s.peak_accel_target_g,
+                "{name} {label}"
+            );
+            // Time to peak force: inside the pulse, and the exact solution's force there is the
+            // peak, which no sample exceeds.
+            assert!(s.time_to_peak_force_s > 0.0 && s.time_to_peak_force_s < s.pulse_duration_s);
+            let t_peak = s.time_to_peak_force_s;
+            let piece = sim
+                .pieces
+                .iter()
+                .find(|p| p.motion.t0_s <= t_peak && t_peak <= p.t1_s)
+                .unwrap();
+            let (chi, _) = piece.state_at(t_peak);
+            assert!(
+                rel(piece.force(chi), s.peak_force_n) < 1e-9,
+                "{name} {label}: force {} at the time to peak, peak {}",
+                piece.force(chi),
+                s.peak_force_n
+            );
+            let force = sim.trace.values("contact_force_n").unwrap();
+            let f_peak = force.iter().fold(0.0f64, |m, &f| m.max(f));
+            assert!(f_peak <= s.peak_force_n * (1.0 + 1e-12));
+            // The sampled accelerations never exceed the reported peaks.
+            for (channel, peak) in [
+                ("bullet_accel_mps2", s.peak_accel_bullet_g),
+                ("target_accel_mps2", s.peak_accel_target_g),
+            ] {
+                let sampled = sim.trace.values(channel).unwrap();
+                let max = sampled.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+                assert!(max / g <= peak * (1.0 + 1e-9), "{name} {label} {channel}");
+            }
+        }
+    }
+}
+
+#[test]
+fn reconstruct_with_braking_round_trips_by_root_finding() {
+    use fender::model::reconstruct::reconstruct_with_resistance;
+    for name in ["A2", "B2", "C3"] {
+        for (label, r) in resistance_variants() {
+            let (c, law, _) = braked(name, r);
+            for target in [0.04, 0.07] {
+                let rec = reconstruct_with_resistance(&c, &r, &law, target, &SimOptions::default())
+                    .unwrap();
+                let again = run(&c.at_speed(rec.impact_speed_mps), &law, &r);
+                assert!(
+                    rel(again.max_deformation_m, target) < 1e-9,
+                    "{name} {label} {target}: {}",
+                    again.max_deformation_m
+                );
+                assert_eq!(again, rec.simulation.summary);
+                let frictionless = c.speed_for_energy(law.energy_absorbed(target));
+                if r.is_none() {
+                    assert_eq!(rec.impact_speed_mps, frictionless);
+                } else {
+                    // Eq. 6 no longer gives the speed: the tyres and a held target change it.
+                    assert!(
+                        rel(rec.impact_speed_mps, frictionless) > 1e-6,
+                        "{name} {label}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn simulate_and_reconstruct_json_carry_the_v2_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("braked.toml");
+    let systems = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/systems/A_qs.csv");
+    std::fs::write(
+        &case,
+        format!(
+            "[bullet]\nmass_kg = 2453.0\nimpact_speed_mps = 1.7\nbrake_mu = 0.7\nbrake_onset_s = -0.3\n\
+             [target]\nmass_kg = 977.0\nbrake_mu = 0.6\nrolling_resistance = 0.015\n\
+             [bumper_system]\ncurve = {:?}\nrestitution = 0.54\n",
+            systems.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let sim_json = dir.path().join("sim.json");
+    let rec_json = dir.path().join("rec.json");
+    crate::common::run_ok(crate::common::fender().args([
+        "simulate",
+        case.to_str().unwrap(),
+        "--json",
+        sim_json.to_str().unwrap(),
+    ]));
+    crate::common::run_ok(crate::common::fender().args([
+        "reconstruct",
+        case.to_str().unwrap(),
+        "--max-deformation",
+        "0.069",
+        "--json",
+        rec_json.to_str().unwrap(),
+    ]));
+    let free = run(
+        &Collision::from_case(&load("A2")),
+        &load("A2").law_with(None).unwrap(),
+        &Resistance::default(),
+    );
+    for path in [&sim_json, &rec_json] {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        for key in [
+            "mean_accel_bullet_g",
+            "mean_accel_target_g",
+            "time_to_peak_force_s",
+            "energy_balance_error",
+            "peak_accel_bullet_g",
+            "peak_accel_target_g",
+            "pulse_duration_s",
+        ] {
+            assert!(v[key].is_f64(), "{}: {key} missing", path.display());
+        }
+        assert!(v["energy_balance_error"].as_f64().unwrap() <= 5e-3);
+        for key in [
+            "initial_kinetic_j",
+            "final_kinetic_bullet_j",
+            "final_kinetic_target_j",
+            "law_absorbed_j",
+            "law_returned_j",
+            "tyre_work_j",
+            "contact_friction_work_j",
+        ] {
+            assert!(
+                v["energy"][key].is_f64(),
+                "{}: energy.{key}",
+                path.display()
+            );
+        }
+        assert!(v["energy"]["tyre_work_j"].as_f64().unwrap() > 0.0);
+    }
+    // The case's braking reaches the CLI: the braked target gains less than the free one.
+    let sim: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sim_json).unwrap()).unwrap();
+    assert!(sim["delta_v_target_mps"].as_f64().unwrap() < free.delta_v_target_mps);
 }
