@@ -2,35 +2,56 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The energy ledger of the first contact, J. Keys are shared by the 1-D and 3-D models
-/// (docs/model.md); every term is positive as named.
+/// The energy ledger of a run, J. The keys are those of the 3-D model's ledger (docs/3d.md), so
+/// both models' `energy` objects read alike; a term the 1-D model does not have (rotation, wheel
+/// spin, potential energy, face friction, body contact, suspension) is 0 there. The per-vehicle
+/// final energies are a 1-D extension.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyLedger {
     /// Kinetic energy of both vehicles at first contact.
     pub initial_kinetic_j: f64,
-    /// The bullet's kinetic energy at the end of contact.
+    /// Kinetic energy at the end of the contact.
+    pub final_kinetic_j: f64,
+    /// Of which the bullet's.
     pub final_kinetic_bullet_j: f64,
-    /// The target's kinetic energy at the end of contact (0 for a barrier).
+    /// Of which the target's (0 for a barrier).
     pub final_kinetic_target_j: f64,
+    /// Of which translational (all of it in 1-D).
+    pub final_translational_j: f64,
+    /// Of which body rotation (0 in 1-D).
+    pub final_rotational_j: f64,
+    /// Of which wheel spin (0 in 1-D).
+    pub final_wheels_j: f64,
+    /// Gain of gravitational and suspension-spring energy (0 in 1-D).
+    pub potential_change_j: f64,
     /// Work done on the bumper law while the deformation grows (loading and reloading).
-    pub law_absorbed_j: f64,
+    pub absorbed_by_law_j: f64,
     /// Work the law gives back while the deformation falls.
-    pub law_returned_j: f64,
-    /// Energy dissipated by braking and rolling resistance (1-D) or the tyre forces (3-D).
-    pub tyre_work_j: f64,
-    /// Energy dissipated by friction between the bumper faces (3-D; 0 in 1-D).
-    pub contact_friction_work_j: f64,
+    pub returned_by_law_j: f64,
+    /// Work of the friction between the bumper faces (0 in 1-D).
+    pub contact_friction_j: f64,
+    /// Work of body-to-body contact (0 in 1-D).
+    pub body_contact_j: f64,
+    /// Work of braking and rolling resistance at the tyres.
+    pub tyre_j: f64,
+    /// Energy dissipated in the suspension dampers (0 in 1-D).
+    pub suspension_j: f64,
 }
 
 impl EnergyLedger {
-    /// The relative balance error: |initial − (final + absorbed − returned + friction work)| /
-    /// initial.
+    /// The energy that left the vehicles' motion by the accounted routes, J.
+    pub fn dissipated_j(&self) -> f64 {
+        self.absorbed_by_law_j - self.returned_by_law_j
+            + self.contact_friction_j
+            + self.body_contact_j
+            + self.tyre_j
+            + self.suspension_j
+    }
+
+    /// The signed relative balance error: (initial kinetic energy − final kinetic energy −
+    /// potential change − everything dissipated) / initial kinetic energy.
     pub fn balance_error(&self) -> f64 {
-        let accounted =
-            self.final_kinetic_bullet_j + self.final_kinetic_target_j + self.law_absorbed_j
-                - self.law_returned_j
-                + self.tyre_work_j
-                + self.contact_friction_work_j;
-        (self.initial_kinetic_j - accounted).abs() / self.initial_kinetic_j
+        let explained = self.final_kinetic_j + self.potential_change_j + self.dissipated_j();
+        (self.initial_kinetic_j - explained) / self.initial_kinetic_j
     }
 }

@@ -122,13 +122,15 @@ fn summarise(collision: &Collision, law: &BumperLaw, solution: &Solution) -> Sum
             peak_a_t = peak_a_t.max(a_t.abs());
         }
         let work = piece.law_work();
-        ledger.law_absorbed_j += work.max(0.0);
-        ledger.law_returned_j += (-work).max(0.0);
-        ledger.tyre_work_j += piece.tyre_work(m_b, m_t);
+        ledger.absorbed_by_law_j += work.max(0.0);
+        ledger.returned_by_law_j += (-work).max(0.0);
+        ledger.tyre_j += piece.tyre_work(m_b, m_t);
     }
     let end = contact.last().expect("at least one piece").end;
     ledger.final_kinetic_bullet_j = 0.5 * m_b * end.v_bullet_mps * end.v_bullet_mps;
     ledger.final_kinetic_target_j = m_t.map_or(0.0, |m| 0.5 * m * end.v_target_mps.powi(2));
+    ledger.final_kinetic_j = ledger.final_kinetic_bullet_j + ledger.final_kinetic_target_j;
+    ledger.final_translational_j = ledger.final_kinetic_j;
     let delta_v_bullet = end.v_bullet_mps - v_impact;
     let delta_v_target = if m_t.is_some() { end.v_target_mps } else { 0.0 };
     let pulse = solution.contact_end_s;

@@ -664,7 +664,7 @@ fn energy_ledger_closes_within_half_a_percent_on_every_paper_case_with_and_witho
             let s = run(&c, &law, &r);
             let ledger = s.energy.expect("the 1-D model keeps a ledger");
             let error = s.energy_balance_error.unwrap();
-            assert!(error <= 5e-3, "{name} {label}: balance error {error}");
+            assert!(error.abs() <= 5e-3, "{name} {label}: balance error {error}");
             assert_eq!(error, ledger.balance_error());
             assert!(
                 rel(
@@ -672,20 +672,20 @@ fn energy_ledger_closes_within_half_a_percent_on_every_paper_case_with_and_witho
                     0.5 * c.bullet_mass_kg * c.impact_speed_mps.powi(2)
                 ) < 1e-12
             );
-            assert_eq!(ledger.contact_friction_work_j, 0.0);
+            assert_eq!(ledger.contact_friction_j, 0.0);
             if r.is_none() {
                 // Without braking the law's terms are Eq. 6's E_afc and the rebound energy.
-                assert_eq!(ledger.tyre_work_j, 0.0);
+                assert_eq!(ledger.tyre_j, 0.0);
                 assert!(
-                    rel(ledger.law_absorbed_j, s.energy_absorbed_j) < 1e-9,
+                    rel(ledger.absorbed_by_law_j, s.energy_absorbed_j) < 1e-9,
                     "{name}"
                 );
                 assert!(
-                    rel(ledger.law_returned_j, s.energy_returned_j) < 1e-9,
+                    rel(ledger.returned_by_law_j, s.energy_returned_j) < 1e-9,
                     "{name}"
                 );
             } else {
-                assert!(ledger.tyre_work_j > 0.0, "{name} {label}");
+                assert!(ledger.tyre_j > 0.0, "{name} {label}");
             }
             // Momentum: the only external forces are the tyres', which resist the motion.
             let momentum = c.bullet_mass_kg * s.delta_v_bullet_mps
@@ -882,15 +882,16 @@ fn simulate_and_reconstruct_json_carry_the_v2_fields() {
         ] {
             assert!(v[key].is_f64(), "{}: {key} missing", path.display());
         }
-        assert!(v["energy_balance_error"].as_f64().unwrap() <= 5e-3);
+        assert!(v["energy_balance_error"].as_f64().unwrap().abs() <= 5e-3);
         for key in [
             "initial_kinetic_j",
+            "final_kinetic_j",
             "final_kinetic_bullet_j",
             "final_kinetic_target_j",
-            "law_absorbed_j",
-            "law_returned_j",
-            "tyre_work_j",
-            "contact_friction_work_j",
+            "absorbed_by_law_j",
+            "returned_by_law_j",
+            "tyre_j",
+            "contact_friction_j",
         ] {
             assert!(
                 v["energy"][key].is_f64(),
@@ -898,7 +899,7 @@ fn simulate_and_reconstruct_json_carry_the_v2_fields() {
                 path.display()
             );
         }
-        assert!(v["energy"]["tyre_work_j"].as_f64().unwrap() > 0.0);
+        assert!(v["energy"]["tyre_j"].as_f64().unwrap() > 0.0);
     }
     // The case's braking reaches the CLI: the braked target gains less than the free one.
     let sim: serde_json::Value =
