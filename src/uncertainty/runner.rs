@@ -7,7 +7,7 @@ use crate::error::{read_text, Error, InputError, Result};
 use crate::law::{
     segment_fit::fit_segments, BumperLaw, PiecewiseLinear, QsMeasurement, ReboundRule,
 };
-use crate::model::paper_model::Piece;
+use crate::model::piecewise::Piece;
 use crate::model::reconstruct::reconstruct;
 use crate::model::replay_1d::replay_1d;
 use crate::model::summary::STANDARD_GRAVITY;

@@ -8,7 +8,6 @@ use super::crash_steps::{
     run_steps, Override, StepRecord, StepSettings, COARSE_ITERATIONS, COARSE_STEP_S,
 };
 use super::crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions};
-use super::energy_ledger::EnergyLedger;
 use super::face_friction::DEFAULT_FACE_FRICTION;
 use super::orientation::OrientationRule;
 use super::vehicle::{BumperFace, Vehicle};
@@ -16,8 +15,9 @@ use super::vehicle_catalog::{vehicle_for, BUCKS, TARGETS};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::law::{BumperLaw, ReboundRule};
-use crate::model::summary::{Summary, STANDARD_GRAVITY};
+use crate::model::summary::{mean_accel_g, Summary, STANDARD_GRAVITY};
 use crate::model::Collision;
+use crate::model::EnergyLedger;
 use crate::replay::Replay;
 use crate::trace::Trace;
 use serde::Serialize;
@@ -390,6 +390,15 @@ fn summarise(
             ReboundRule::QsBranch => "qs".into(),
         },
         warnings,
+        mean_accel_bullet_g: mean_accel_g(v_bullet_sep - v_bullet0, t_sep),
+        mean_accel_target_g: if world.barrier {
+            0.0
+        } else {
+            mean_accel_g(v_target_sep - v_target0, t_sep)
+        },
+        time_to_peak_force_s: record.peak_force_time_s,
+        energy_balance_error: Some(record.ledger.balance_error()),
+        energy: Some(record.ledger),
         peak_pitch_bullet_deg: Some(peak(0)),
         peak_pitch_target_deg: Some(peak(1)),
         peak_yaw_bullet_deg: Some(peak(2)),

@@ -6,10 +6,11 @@
 use super::bumper_contact::BumperContact;
 use super::crash_recorder::{Recorder, StepForces};
 use super::crash_world::{attitude, CrashWorld};
-use super::energy_ledger::{EnergyLedger, WorkMeter};
+use super::energy_ledger::WorkMeter;
 use super::face_friction::FaceFriction;
 use crate::error::{Error, Result};
 use crate::law::{BumperLaw, LawState};
+use crate::model::EnergyLedger;
 use rapier3d_f64::math::Vector;
 use serde::Serialize;
 
@@ -51,6 +52,8 @@ pub struct StepRecord {
     pub max_deformation: (f64, f64, f64),
     /// Peak law (normal) force, N.
     pub peak_force_n: f64,
+    /// When the normal force peaked, s after first contact.
+    pub peak_force_time_s: f64,
     /// Peak chassis accelerations [bullet, target], m/s².
     pub peak_accel: [f64; 2],
     /// Separation time and the vehicles' x-velocities then, s and m/s.
@@ -130,6 +133,7 @@ pub fn run_steps(
     let (mut tyre_j, mut damper_j) = (0.0, 0.0);
     let mut max_deformation = (0.0f64, 0.0, 0.0);
     let mut peak_force_n = 0.0f64;
+    let mut peak_force_time_s = 0.0;
     let mut peak_accel = [0.0f64; 2];
     let mut separation: Option<(f64, f64, f64)> = None;
     let mut override_event = None;
@@ -191,7 +195,10 @@ pub fn run_steps(
         if chi > max_deformation.0 && separation.is_none() {
             max_deformation = (chi, t, normal_n);
         }
-        peak_force_n = peak_force_n.max(normal_n).max(crossed_peak);
+        let step_peak = normal_n.max(crossed_peak);
+        if step_peak > peak_force_n {
+            (peak_force_n, peak_force_time_s) = (step_peak, t);
+        }
         let closing =
             world.vehicle_velocity(&world.bullet).x - world.vehicle_velocity(&world.target).x;
         if loaded
@@ -284,6 +291,8 @@ pub fn run_steps(
     let ledger = EnergyLedger {
         initial_kinetic_j: energy0.translational_j + energy0.rotational_j + energy0.wheels_j,
         final_kinetic_j: end.translational_j + end.rotational_j + end.wheels_j,
+        final_kinetic_bullet_j: end.bullet_kinetic_j,
+        final_kinetic_target_j: end.target_kinetic_j,
         final_translational_j: end.translational_j,
         final_rotational_j: end.rotational_j,
         final_wheels_j: end.wheels_j,
@@ -299,6 +308,7 @@ pub fn run_steps(
         recorder,
         max_deformation,
         peak_force_n,
+        peak_force_time_s,
         peak_accel,
         separation: separation.expect("the loop ends after separation"),
         initial_velocity,

@@ -48,6 +48,10 @@ pub struct WorldEnergy {
     pub wheels_j: f64,
     /// Gravitational potential energy relative to first contact plus spring energy.
     pub potential_j: f64,
+    /// Kinetic energy of the bullet's bodies (chassis and wheels, all motions).
+    pub bullet_kinetic_j: f64,
+    /// Kinetic energy of the target's bodies (0 for a barrier).
+    pub target_kinetic_j: f64,
 }
 
 impl WorldEnergy {
@@ -578,11 +582,12 @@ impl CrashWorld {
     pub fn energy(&self) -> WorldEnergy {
         let mut e = WorldEnergy::default();
         let g = STANDARD_GRAVITY;
-        for v in [&self.bullet, &self.target] {
+        for (i, v) in [&self.bullet, &self.target].into_iter().enumerate() {
             let chassis = &self.world.bodies[v.chassis];
             if !chassis.is_dynamic() {
                 continue;
             }
+            let kinetic_before = e.translational_j + e.rotational_j + e.wheels_j;
             let (t, r) = split_kinetic(chassis);
             e.translational_j += t;
             e.rotational_j += r;
@@ -599,6 +604,12 @@ impl CrashWorld {
                 e.potential_j += body.mass() * g * body.translation().z;
                 let travel = (pose.inverse() * body.translation() - wheel.center_m).z;
                 e.potential_j += 0.5 * k * (travel - target).powi(2);
+            }
+            let kinetic = e.translational_j + e.rotational_j + e.wheels_j - kinetic_before;
+            if i == 0 {
+                e.bullet_kinetic_j = kinetic;
+            } else {
+                e.target_kinetic_j = kinetic;
             }
         }
         e.potential_j -= self.potential_zero_j;
