@@ -37,7 +37,8 @@ pub struct Crash3d {
     pub offsets: Offsets,
     /// Things the user should know about how the crash was set up (default vehicles, masses).
     pub notes: Vec<String>,
-    /// Coulomb friction between the bumper faces; `None` for the URDFs' value or the default.
+    /// Coulomb friction between the bumper faces (a case always gives one: its
+    /// `bumper_system.face_friction`, default 0.3); `None` for the URDFs' value or the default.
     pub face_friction: Option<f64>,
     /// Brakes and rolling resistance of [bullet, target].
     pub drivetrains: [Drivetrain; 2],
@@ -72,8 +73,20 @@ impl Crash3d {
                 lateral_m: case.bullet.lateral_offset_m,
             },
             notes,
-            face_friction: None,
-            drivetrains: [Drivetrain::default(); 2],
+            face_friction: Some(case.bumper_system.face_friction),
+            drivetrains: [
+                Drivetrain {
+                    brake_mu: case.bullet.brake_mu,
+                    brake_onset_s: case.bullet.brake_onset_s,
+                    rolling_resistance: case.bullet.rolling_resistance,
+                },
+                Drivetrain {
+                    brake_mu: case.target.brake_mu,
+                    // The target is held on its brakes from the start.
+                    brake_onset_s: f64::NEG_INFINITY,
+                    rolling_resistance: case.target.rolling_resistance,
+                },
+            ],
         })
     }
 
@@ -176,7 +189,13 @@ pub struct Results3d {
     pub max_body_penetration_m: f64,
     /// The face friction coefficient used.
     pub face_friction: f64,
-    /// Relative error of the energy ledger.
+    /// Time from first contact to the peak normal force, s (interchange v2).
+    pub time_to_peak_force_s: f64,
+    /// |ΔV| of the bullet over the pulse duration, g (interchange v2).
+    pub mean_accel_bullet_g: f64,
+    /// |ΔV| of the target over the pulse duration, g (0 for a barrier; interchange v2).
+    pub mean_accel_target_g: f64,
+    /// Relative error of the energy ledger, first contact to separation.
     pub energy_balance_error: f64,
     /// The energy ledger.
     pub energy: EnergyLedger,
@@ -406,6 +425,13 @@ fn summarise(
         overlap_lost_s: record.overlap_lost_s,
         max_body_penetration_m: record.max_body_penetration_m,
         face_friction: settings.face_friction,
+        time_to_peak_force_s: record.peak_force_time_s,
+        mean_accel_bullet_g: mean_accel_g(v_bullet_sep - v_bullet0, t_sep),
+        mean_accel_target_g: if world.barrier {
+            0.0
+        } else {
+            mean_accel_g(v_target_sep - v_target0, t_sep)
+        },
         energy_balance_error: record.ledger.balance_error(),
         energy: record.ledger,
     };
@@ -424,6 +450,15 @@ fn summarise(
         trace,
         replay,
         steps: record.steps,
+    }
+}
+
+/// |ΔV| over the pulse duration in g (0 for a pulse of no duration).
+fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
+    if pulse_duration_s > 0.0 {
+        delta_v_mps.abs() / pulse_duration_s / STANDARD_GRAVITY
+    } else {
+        0.0
     }
 }
 

@@ -5,7 +5,7 @@
 
 use super::bumper_contact::BumperContact;
 use super::crash_recorder::{Recorder, StepForces};
-use super::crash_world::{attitude, CrashWorld};
+use super::crash_world::{attitude, CrashWorld, WorldEnergy};
 use super::energy_ledger::{EnergyLedger, WorkMeter};
 use super::face_friction::FaceFriction;
 use crate::error::{Error, Result};
@@ -49,8 +49,10 @@ pub struct StepRecord {
     pub recorder: Recorder,
     /// Largest deformation before separation, its time, and the force there.
     pub max_deformation: (f64, f64, f64),
-    /// Peak law (normal) force, N.
+    /// Peak law (normal) force, N, and when it acted, s.
     pub peak_force_n: f64,
+    /// Time of the peak law force, s.
+    pub peak_force_time_s: f64,
     /// Peak chassis accelerations [bullet, target], m/s².
     pub peak_accel: [f64; 2],
     /// Separation time and the vehicles' x-velocities then, s and m/s.
@@ -137,6 +139,8 @@ pub fn run_steps(
     let mut max_body_penetration_m = 0.0f64;
     let mut loaded = false;
     let mut previous = (0.0, start.deformation_m);
+    let mut ledger_at_separation = None;
+    let mut peak_force_time_s = 0.0;
     if settings.missed {
         override_event = Some(override_at(world, 0.0));
     }
@@ -191,7 +195,10 @@ pub fn run_steps(
         if chi > max_deformation.0 && separation.is_none() {
             max_deformation = (chi, t, normal_n);
         }
-        peak_force_n = peak_force_n.max(normal_n).max(crossed_peak);
+        let step_peak = normal_n.max(crossed_peak);
+        if step_peak > peak_force_n {
+            (peak_force_n, peak_force_time_s) = (step_peak, t);
+        }
         let closing =
             world.vehicle_velocity(&world.bullet).x - world.vehicle_velocity(&world.target).x;
         if loaded
@@ -214,6 +221,14 @@ pub fn run_steps(
                 world.vehicle_velocity(&world.bullet).x,
                 world.vehicle_velocity(&world.target).x,
             ));
+            let works = Works {
+                law: law_work,
+                friction: friction_work,
+                body: body_work,
+                tyre_j,
+                damper_j,
+            };
+            ledger_at_separation = Some(close_ledger(world, &energy0, &works));
         }
         let power_before = powers(world, &forces);
         let wheel_power = world.apply_contact_forces(&forces.applied);
@@ -280,25 +295,12 @@ pub fn run_steps(
         }
     }
     world.set_step_s(fine_step, fine_iterations);
-    let end = world.energy();
-    let ledger = EnergyLedger {
-        initial_kinetic_j: energy0.translational_j + energy0.rotational_j + energy0.wheels_j,
-        final_kinetic_j: end.translational_j + end.rotational_j + end.wheels_j,
-        final_translational_j: end.translational_j,
-        final_rotational_j: end.rotational_j,
-        final_wheels_j: end.wheels_j,
-        potential_change_j: end.potential_j - energy0.potential_j,
-        absorbed_by_law_j: law_work.positive_j,
-        returned_by_law_j: law_work.negative_j,
-        contact_friction_j: friction_work.net_j(),
-        body_contact_j: body_work.net_j(),
-        tyre_j,
-        suspension_j: damper_j,
-    };
+    let ledger = ledger_at_separation.expect("the ledger is closed at separation");
     Ok(StepRecord {
         recorder,
         max_deformation,
         peak_force_n,
+        peak_force_time_s,
         peak_accel,
         separation: separation.expect("the loop ends after separation"),
         initial_velocity,
@@ -319,6 +321,39 @@ fn compression_peak(law: &BumperLaw, from: f64, to: f64) -> f64 {
         .filter(|&&d| d > from && d < to)
         .map(|&d| curve.force(d))
         .fold(curve.force(from.max(0.0)).max(curve.force(to)), f64::max)
+}
+
+/// The works integrated so far.
+struct Works {
+    law: WorkMeter,
+    friction: WorkMeter,
+    body: WorkMeter,
+    tyre_j: f64,
+    damper_j: f64,
+}
+
+/// The ledger from first contact (`energy0`) to now.
+fn close_ledger(world: &CrashWorld, energy0: &[WorldEnergy; 2], works: &Works) -> EnergyLedger {
+    let now = world.energy();
+    let kinetic = |e: &WorldEnergy| e.translational_j + e.rotational_j + e.wheels_j;
+    let sum = |f: fn(&WorldEnergy) -> f64| f(&now[0]) + f(&now[1]);
+    EnergyLedger {
+        initial_kinetic_j: kinetic(&energy0[0]) + kinetic(&energy0[1]),
+        final_kinetic_bullet_j: kinetic(&now[0]),
+        final_kinetic_target_j: kinetic(&now[1]),
+        final_translational_j: sum(|e| e.translational_j),
+        final_rotational_j: sum(|e| e.rotational_j),
+        final_wheels_j: sum(|e| e.wheels_j),
+        potential_change_j: sum(|e| e.potential_j)
+            - energy0[0].potential_j
+            - energy0[1].potential_j,
+        law_absorbed_j: works.law.positive_j,
+        law_returned_j: works.law.negative_j,
+        tyre_work_j: works.tyre_j,
+        contact_friction_work_j: works.friction.net_j(),
+        body_contact_work_j: works.body.net_j(),
+        suspension_damping_j: works.damper_j,
+    }
 }
 
 /// Which bumper is above when engagement is lost at time `t`.

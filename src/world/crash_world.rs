@@ -256,7 +256,8 @@ impl CrashWorld {
         crash.place_at_contact(impact_speed_mps, approached);
         crash.bullet_dive_rad = attitude(&crash.chassis_pose(&crash.bullet))[0] - settled;
         crash.potential_zero_j = 0.0;
-        crash.potential_zero_j = crash.energy().potential_j;
+        let [b, t] = crash.energy();
+        crash.potential_zero_j = b.potential_j + t.potential_j;
         crash
     }
 
@@ -573,35 +574,43 @@ impl CrashWorld {
             .collect()
     }
 
-    /// The energy the world holds now: kinetic (chassis translation and rotation, wheel
-    /// spin), gravity relative to first contact and the suspension springs.
-    pub fn energy(&self) -> WorldEnergy {
+    /// The energy [bullet, target] hold now: kinetic (chassis translation and rotation, wheel
+    /// spin), gravity and the suspension springs (potential relative to first contact, summed
+    /// over both in the bullet's entry).
+    pub fn energy(&self) -> [WorldEnergy; 2] {
+        let mut both = [
+            self.vehicle_energy(&self.bullet),
+            self.vehicle_energy(&self.target),
+        ];
+        both[0].potential_j -= self.potential_zero_j;
+        both
+    }
+
+    /// The energy one vehicle holds now (potential from the world's zero), J.
+    fn vehicle_energy(&self, v: &VehicleBodies) -> WorldEnergy {
         let mut e = WorldEnergy::default();
         let g = STANDARD_GRAVITY;
-        for v in [&self.bullet, &self.target] {
-            let chassis = &self.world.bodies[v.chassis];
-            if !chassis.is_dynamic() {
-                continue;
-            }
-            let (t, r) = split_kinetic(chassis);
-            e.translational_j += t;
-            e.rotational_j += r;
-            e.potential_j += chassis.mass() * g * chassis.center_of_mass().z;
-            let pose = *chassis.position();
-            for wheel in &v.wheel_bodies {
-                let (Some(h), (k, _, target)) = (wheel.body, wheel.spring) else {
-                    continue;
-                };
-                let body = &self.world.bodies[h];
-                let (t, r) = split_kinetic(body);
-                e.translational_j += t;
-                e.wheels_j += r;
-                e.potential_j += body.mass() * g * body.translation().z;
-                let travel = (pose.inverse() * body.translation() - wheel.center_m).z;
-                e.potential_j += 0.5 * k * (travel - target).powi(2);
-            }
+        let chassis = &self.world.bodies[v.chassis];
+        if !chassis.is_dynamic() {
+            return e;
         }
-        e.potential_j -= self.potential_zero_j;
+        let (t, r) = split_kinetic(chassis);
+        e.translational_j += t;
+        e.rotational_j += r;
+        e.potential_j += chassis.mass() * g * chassis.center_of_mass().z;
+        let pose = *chassis.position();
+        for wheel in &v.wheel_bodies {
+            let (Some(h), (k, _, target)) = (wheel.body, wheel.spring) else {
+                continue;
+            };
+            let body = &self.world.bodies[h];
+            let (t, r) = split_kinetic(body);
+            e.translational_j += t;
+            e.wheels_j += r;
+            e.potential_j += body.mass() * g * body.translation().z;
+            let travel = (pose.inverse() * body.translation() - wheel.center_m).z;
+            e.potential_j += 0.5 * k * (travel - target).powi(2);
+        }
         e
     }
 

@@ -1,4 +1,7 @@
-//! `EnergyLedger`: where the energy of a 3-D crash went, and how well the books close.
+//! `EnergyLedger`: where the energy of a 3-D crash went from first contact to separation, and
+//! how well the books close. The keys it shares with the 1-D model's ledger (docs/model.md)
+//! mean the same; the 3-D model adds the split of the final kinetic energy, the potential
+//! energy, the body contact and the suspension dampers.
 //!
 //! Every term is measured on its own: kinetic and potential energy from the bodies' states,
 //! and each dissipation as the integral of the power of a force fender applies (the law, the
@@ -8,50 +11,55 @@
 
 use serde::Serialize;
 
-/// The energy ledger of one run, J. Keys shared with the 1-D model's ledger mean the same.
+/// The energy ledger of one run, first contact to separation, J.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct EnergyLedger {
     /// Kinetic energy at first contact (both vehicles, all bodies).
     pub initial_kinetic_j: f64,
-    /// Kinetic energy at the end of the run.
-    pub final_kinetic_j: f64,
-    /// Of which translational (chassis and wheel centres).
+    /// The bullet's kinetic energy at separation (translational + rotational + wheels).
+    pub final_kinetic_bullet_j: f64,
+    /// The target's kinetic energy at separation (0 for a barrier).
+    pub final_kinetic_target_j: f64,
+    /// Of the final kinetic energy: translational (chassis and wheel centres).
     pub final_translational_j: f64,
-    /// Of which chassis rotation (pitch, roll, yaw).
+    /// Of the final kinetic energy: chassis rotation (pitch, roll, yaw).
     pub final_rotational_j: f64,
-    /// Of which wheel spin.
+    /// Of the final kinetic energy: wheel spin.
     pub final_wheels_j: f64,
-    /// Gain of gravitational and suspension-spring energy from first contact to the end.
+    /// Gain of gravitational and suspension-spring energy.
     pub potential_change_j: f64,
-    /// Work the bumpers absorbed while the law's force did negative work on the vehicles.
-    pub absorbed_by_law_j: f64,
-    /// Work the law gave back in rebound.
-    pub returned_by_law_j: f64,
+    /// Work done on the bumper law while the deformation grows.
+    pub law_absorbed_j: f64,
+    /// Work the law gives back while the deformation falls.
+    pub law_returned_j: f64,
+    /// Work of the brakes and rolling resistance at the tyres.
+    pub tyre_work_j: f64,
     /// Work of the friction between the bumper faces.
-    pub contact_friction_j: f64,
+    pub contact_friction_work_j: f64,
     /// Work of the body-to-body contact (after override or past the bumpers).
-    pub body_contact_j: f64,
-    /// Work of brakes and rolling resistance at the tyres.
-    pub tyre_j: f64,
+    pub body_contact_work_j: f64,
     /// Energy dissipated in the suspension dampers.
-    pub suspension_j: f64,
+    pub suspension_damping_j: f64,
 }
 
 impl EnergyLedger {
     /// The energy that left the vehicles' motion by the measured routes, J.
     pub fn dissipated_j(&self) -> f64 {
-        self.absorbed_by_law_j - self.returned_by_law_j
-            + self.contact_friction_j
-            + self.body_contact_j
-            + self.tyre_j
-            + self.suspension_j
+        self.law_absorbed_j - self.law_returned_j
+            + self.contact_friction_work_j
+            + self.body_contact_work_j
+            + self.tyre_work_j
+            + self.suspension_damping_j
     }
 
-    /// The relative balance error: initial kinetic energy against final kinetic energy, the
-    /// potential change and everything dissipated, relative to the initial kinetic energy.
+    /// The relative balance error: |initial kinetic energy − (final kinetic energy + potential
+    /// change + everything dissipated)| / initial kinetic energy.
     pub fn balance_error(&self) -> f64 {
-        let explained = self.final_kinetic_j + self.potential_change_j + self.dissipated_j();
-        (self.initial_kinetic_j - explained) / self.initial_kinetic_j
+        let explained = self.final_kinetic_bullet_j
+            + self.final_kinetic_target_j
+            + self.potential_change_j
+            + self.dissipated_j();
+        (self.initial_kinetic_j - explained).abs() / self.initial_kinetic_j
     }
 }
 
@@ -90,16 +98,17 @@ mod tests {
     fn a_ledger_that_accounts_for_everything_has_no_error() {
         let ledger = EnergyLedger {
             initial_kinetic_j: 1000.0,
-            final_kinetic_j: 300.0,
-            absorbed_by_law_j: 800.0,
-            returned_by_law_j: 200.0,
-            contact_friction_j: 50.0,
-            tyre_j: 50.0,
+            final_kinetic_bullet_j: 100.0,
+            final_kinetic_target_j: 200.0,
+            law_absorbed_j: 800.0,
+            law_returned_j: 200.0,
+            contact_friction_work_j: 50.0,
+            tyre_work_j: 50.0,
             ..EnergyLedger::default()
         };
         assert!(ledger.balance_error().abs() < 1e-12);
         let missing = EnergyLedger {
-            tyre_j: 0.0,
+            tyre_work_j: 0.0,
             ..ledger
         };
         assert!((missing.balance_error() - 0.05).abs() < 1e-12);

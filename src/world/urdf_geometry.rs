@@ -21,62 +21,35 @@ pub struct Range {
     pub unit: &'static str,
 }
 
+impl Range {
+    const fn new(what: &'static str, low: f64, high: f64, unit: &'static str) -> Range {
+        Range {
+            what,
+            low,
+            high,
+            unit,
+        }
+    }
+}
+
 /// Chassis (sprung) mass, kg.
-pub const CHASSIS_MASS: Range = Range {
-    what: "chassis mass",
-    low: 50.0,
-    high: 60_000.0,
-    unit: "kg",
-};
+pub const CHASSIS_MASS: Range = Range::new("chassis mass", 50.0, 60_000.0, "kg");
 /// Chassis principal moment of inertia, kg·m².
-pub const CHASSIS_INERTIA: Range = Range {
-    what: "chassis moment of inertia",
-    low: 1.0,
-    high: 1e6,
-    unit: "kg·m²",
-};
+pub const CHASSIS_INERTIA: Range = Range::new("chassis moment of inertia", 1.0, 1e6, "kg·m²");
 /// Wheel mass, kg.
-pub const WHEEL_MASS: Range = Range {
-    what: "wheel mass",
-    low: 1.0,
-    high: 500.0,
-    unit: "kg",
-};
+pub const WHEEL_MASS: Range = Range::new("wheel mass", 1.0, 500.0, "kg");
 /// Tyre radius, m.
-pub const WHEEL_RADIUS: Range = Range {
-    what: "tyre radius",
-    low: 0.1,
-    high: 1.5,
-    unit: "m",
-};
+pub const WHEEL_RADIUS: Range = Range::new("tyre radius", 0.1, 1.5, "m");
 /// Wheel principal moment of inertia, kg·m².
-pub const WHEEL_INERTIA: Range = Range {
-    what: "wheel moment of inertia",
-    low: 0.01,
-    high: 500.0,
-    unit: "kg·m²",
-};
+pub const WHEEL_INERTIA: Range = Range::new("wheel moment of inertia", 0.01, 500.0, "kg·m²");
 /// One side of a collision box, m.
-pub const BOX_SIZE: Range = Range {
-    what: "box size",
-    low: 0.001,
-    high: 30.0,
-    unit: "m",
-};
+pub const BOX_SIZE: Range = Range::new("box size", 0.001, 30.0, "m");
 /// A position in the vehicle frame, m.
-pub const POSITION: Range = Range {
-    what: "position",
-    low: -30.0,
-    high: 30.0,
-    unit: "m",
-};
+pub const POSITION: Range = Range::new("position", -30.0, 30.0, "m");
+/// A part's roll, pitch or yaw, rad.
+pub const ANGLE: Range = Range::new("angle", -std::f64::consts::PI, std::f64::consts::PI, "rad");
 /// Face friction coefficient of a bumper.
-pub const FACE_FRICTION: Range = Range {
-    what: "face friction coefficient",
-    low: 0.0,
-    high: 2.0,
-    unit: "",
-};
+pub const FACE_FRICTION: Range = Range::new("face friction coefficient", 0.0, 2.0, "");
 
 /// Checks `value` against `range`; the error names `location` (link and element) and `key`.
 pub fn check(path: &Path, location: &str, key: &str, value: f64, range: Range) -> Result<f64> {
@@ -187,13 +160,7 @@ pub fn bumper_parts(
         }
         for (i, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
             let angle = c.origin.rpy.0[i];
-            let range = Range {
-                what: "angle",
-                low: -std::f64::consts::PI,
-                high: std::f64::consts::PI,
-                unit: "rad",
-            };
-            check(path, &location, &format!("origin rpy {axis}"), angle, range)?;
+            check(path, &location, &format!("origin rpy {axis}"), angle, ANGLE)?;
         }
         parts.push(BumperPart {
             name,

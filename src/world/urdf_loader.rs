@@ -4,7 +4,7 @@
 
 use super::urdf_extension::{read_extensions, Extensions};
 use super::urdf_geometry::{
-    bounding_box, bumper_parts, check, BOX_SIZE, CHASSIS_INERTIA, CHASSIS_MASS, POSITION,
+    bounding_box, bumper_parts, check, Range, BOX_SIZE, CHASSIS_INERTIA, CHASSIS_MASS, POSITION,
     WHEEL_INERTIA, WHEEL_MASS, WHEEL_RADIUS,
 };
 use super::vehicle::{Bumper, BumperFace, Vehicle, VehicleBox, Wheel};
@@ -139,17 +139,12 @@ pub fn parse_vehicle(path: &Path, text: &str) -> Result<Vehicle> {
                 mass,
                 WHEEL_MASS,
             )?;
-            let i = &child.inertial.inertia;
-            let mut inertia = [i.ixx, i.iyy, i.izz];
-            for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
-                *value = check(
-                    path,
-                    &wheel_at("<inertial>/<inertia>"),
-                    key,
-                    *value,
-                    WHEEL_INERTIA,
-                )?;
-            }
+            let inertia = principal_inertia(
+                path,
+                &wheel_at("<inertial>/<inertia>"),
+                &child.inertial.inertia,
+                WHEEL_INERTIA,
+            )?;
             if inertia[1] > mass * radius * radius {
                 return Err(bad(
                     wheel_at("<inertial>/<inertia>"),
@@ -196,17 +191,12 @@ pub fn parse_vehicle(path: &Path, text: &str) -> Result<Vehicle> {
         inertial.mass.value,
         CHASSIS_MASS,
     )?;
-    let i = &inertial.inertia;
-    let mut inertia = [i.ixx, i.iyy, i.izz];
-    for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
-        *value = check(
-            path,
-            &chassis_at("<inertial>/<inertia>"),
-            key,
-            *value,
-            CHASSIS_INERTIA,
-        )?;
-    }
+    let inertia = principal_inertia(
+        path,
+        &chassis_at("<inertial>/<inertia>"),
+        &inertial.inertia,
+        CHASSIS_INERTIA,
+    )?;
     let mut com = inertial.origin.xyz.0;
     for (value, key) in com.iter_mut().zip(["x", "y", "z"]) {
         *value = check(
@@ -228,6 +218,20 @@ pub fn parse_vehicle(path: &Path, text: &str) -> Result<Vehicle> {
         rear_bumper,
         wheels,
     })
+}
+
+/// The principal moments `ixx`, `iyy`, `izz`, each checked against `range`.
+fn principal_inertia(
+    path: &Path,
+    location: &str,
+    i: &urdf_rs::Inertia,
+    range: Range,
+) -> Result<[f64; 3]> {
+    let mut inertia = [i.ixx, i.iyy, i.izz];
+    for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
+        *value = check(path, location, key, *value, range)?;
+    }
+    Ok(inertia)
 }
 
 /// The extension's reference height must lie on the box's face and its width match the box.

@@ -602,17 +602,21 @@ fn simulate_3d_json_has_the_1d_fields_and_the_3d_fields() {
         "pitch_bullet_deg",
         "pitch_target_deg",
         "energy_balance_error",
+        "time_to_peak_force_s",
+        "mean_accel_bullet_g",
+        "mean_accel_target_g",
     ] {
         assert!(json[key].is_number(), "{key} missing");
     }
     assert!(json["override"].is_null(), "aligned A2 has no override");
     for key in [
         "initial_kinetic_j",
-        "final_kinetic_j",
-        "absorbed_by_law_j",
-        "returned_by_law_j",
-        "contact_friction_j",
-        "tyre_j",
+        "final_kinetic_bullet_j",
+        "final_kinetic_target_j",
+        "law_absorbed_j",
+        "law_returned_j",
+        "tyre_work_j",
+        "contact_friction_work_j",
     ] {
         assert!(json["energy"][key].is_number(), "energy.{key} missing");
     }
@@ -752,15 +756,16 @@ fn the_energy_ledger_closes_on_every_paper_case() {
             let s = run_3d(&case(name), Offsets::default(), &options);
             let e = &s.results.energy;
             println!(
-                "{name} {:?}: error {:+.5}, KE {:.1} -> {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
+                "{name} {:?}: error {:.5}, KE {:.1} -> {:.1} + {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
                 options.world.suspension,
                 s.results.energy_balance_error,
                 e.initial_kinetic_j,
-                e.final_kinetic_j,
-                e.absorbed_by_law_j,
-                e.returned_by_law_j,
-                e.contact_friction_j,
-                e.suspension_j,
+                e.final_kinetic_bullet_j,
+                e.final_kinetic_target_j,
+                e.law_absorbed_j,
+                e.law_returned_j,
+                e.contact_friction_work_j,
+                e.suspension_damping_j,
                 e.final_wheels_j
             );
             if options.world.suspension == fender::world::Suspension::Locked {
@@ -768,7 +773,7 @@ fn the_energy_ledger_closes_on_every_paper_case() {
             }
             // The law's measured work matches its curve: absorbed up to D_max, returned after.
             assert!(
-                rel(e.absorbed_by_law_j, s.summary.energy_absorbed_j) < 0.01,
+                rel(e.law_absorbed_j, s.summary.energy_absorbed_j) < 0.01,
                 "{name}"
             );
         }
@@ -810,7 +815,7 @@ fn pre_impact_braking_dips_the_nose_before_contact() {
     assert!(braked.results.pitch_bullet_at_contact_deg > 0.2);
     assert!(free.results.pitch_bullet_at_contact_deg.abs() < 0.01);
     assert!(braked.summary.delta_v_target_mps < free.summary.delta_v_target_mps);
-    assert!(braked.results.energy.tyre_j > 0.0);
+    assert!(braked.results.energy.tyre_work_j > 0.0);
 }
 
 #[test]
