@@ -845,3 +845,59 @@ fn impossible_urdf_numbers_are_refused_naming_the_key() {
     );
     assert!(urdf_error(&friction).contains("face_friction"));
 }
+
+/// ΔV of a target held by a Coulomb brake force μ·m·g, by a direct two-mass integration of the
+/// same law (an independent 1-D reference: 1 µs steps, the brake acts only while the target
+/// moves forward or the push exceeds it).
+fn one_d_braked_target_delta_v(case: &Case, brake_mu: f64) -> f64 {
+    let law = case.law_with(None).unwrap();
+    let (mb, mt) = (case.bullet.mass_kg, case.target_mass().unwrap());
+    let brake = brake_mu * mt * 9.80665;
+    let (mut xb, mut vb, mut xt, mut vt) = (0.0f64, case.bullet.impact_speed_mps, 0.0f64, 0.0f64);
+    let mut state = fender::law::LawState::new();
+    let dt = 1e-6;
+    let mut loaded = false;
+    loop {
+        let force = law.update(xb - xt, &mut state);
+        if force > 0.0 {
+            loaded = true;
+        } else if loaded {
+            return vt;
+        }
+        let resist = if vt > 0.0 { brake } else { force.min(brake) };
+        vb -= force / mb * dt;
+        vt += (force - resist) / mt * dt;
+        vt = vt.max(0.0);
+        xb += vb * dt;
+        xt += vt * dt;
+    }
+}
+
+#[test]
+fn a_braked_target_in_3d_gains_the_delta_v_of_the_1d_reference() {
+    let c = case("A2");
+    let law = c.law_with(None).unwrap();
+    let mut crash = Crash3d::from_case(&c).unwrap();
+    crash.drivetrains[1].brake_mu = 0.6;
+    crash.drivetrains[1].brake_onset_s = f64::NEG_INFINITY;
+    let reference = one_d_braked_target_delta_v(&c, 0.6);
+    let free = one_d_braked_target_delta_v(&c, 0.0);
+    for options in [Options3d::one_d_equivalent(), Options3d::default()] {
+        let s = simulate_3d(&crash, &law, &OrientationRule::AreaScaling, &options).unwrap();
+        let dv = s.summary.delta_v_target_mps;
+        println!(
+            "{:?}: braked target ΔV 3-D {dv:.4} m/s, 1-D reference {reference:.4} (free {free:.4}), difference {:+.2} %, ledger {:.4}",
+            options.world.suspension,
+            100.0 * (dv - reference) / reference,
+            s.results.energy_balance_error
+        );
+        if options.world.suspension == fender::world::Suspension::Locked {
+            assert!(rel(dv, reference) < 0.02, "3-D {dv} vs 1-D {reference}");
+            assert!(s.results.energy_balance_error <= 0.005);
+        }
+    }
+    assert!(
+        reference < free - 0.05,
+        "the brake matters: {reference} vs {free}"
+    );
+}
