@@ -41,7 +41,10 @@ fn crash(c: &mut Criterion) {
                 || simulate_3d(&crash, &law, &OrientationRule::AreaScaling, &options).unwrap();
             let runs = 20;
             if let Some(start) = thread_cpu_ms() {
-                let sim = (0..runs).map(|_| run()).last().unwrap();
+                let mut sim = run();
+                for _ in 1..runs {
+                    sim = run();
+                }
                 let cpu = thread_cpu_ms().unwrap_or(start) - start;
                 println!(
                     "A2 0.3 s {name}, step {:.1} ms: {:.1} ms CPU per run ({} crash + {} coarse steps)",

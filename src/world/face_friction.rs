@@ -54,8 +54,9 @@ impl FaceFriction {
             self.stretch_m = Vector::ZERO;
             return Vector::ZERO;
         }
-        let tangential = |v: Vector| v - normal * v.dot(normal);
-        self.stretch_m = tangential(self.stretch_m + slip_velocity * dt_s);
+        // The spring stays in the tangent plane of the current normal.
+        let stretched = self.stretch_m + slip_velocity * dt_s;
+        self.stretch_m = stretched - normal * stretched.dot(normal);
         let force = self.stretch_m * self.stiffness_npm;
         let size = force.length();
         if size > limit {
