@@ -17,7 +17,6 @@ use crate::error::{Error, Result};
 use crate::law::{BumperLaw, ReboundRule};
 use crate::model::summary::{mean_accel_g, Summary, STANDARD_GRAVITY};
 use crate::model::Collision;
-use crate::model::EnergyLedger;
 use crate::replay::Replay;
 use crate::trace::Trace;
 use serde::Serialize;
@@ -37,7 +36,8 @@ pub struct Crash3d {
     pub offsets: Offsets,
     /// Things the user should know about how the crash was set up (default vehicles, masses).
     pub notes: Vec<String>,
-    /// Coulomb friction between the bumper faces; `None` for the URDFs' value or the default.
+    /// Coulomb friction between the bumper faces (a case always gives one: its
+    /// `bumper_system.face_friction`, default 0.3); `None` for the URDFs' value or the default.
     pub face_friction: Option<f64>,
     /// Brakes and rolling resistance of [bullet, target].
     pub drivetrains: [Drivetrain; 2],
@@ -72,8 +72,20 @@ impl Crash3d {
                 lateral_m: case.bullet.lateral_offset_m,
             },
             notes,
-            face_friction: None,
-            drivetrains: [Drivetrain::default(); 2],
+            face_friction: Some(case.bumper_system.face_friction),
+            drivetrains: [
+                Drivetrain {
+                    brake_mu: case.bullet.brake_mu,
+                    brake_onset_s: case.bullet.brake_onset_s,
+                    rolling_resistance: case.bullet.rolling_resistance,
+                },
+                Drivetrain {
+                    brake_mu: case.target.brake_mu,
+                    // The target is held on its brakes from the start.
+                    brake_onset_s: f64::NEG_INFINITY,
+                    rolling_resistance: case.target.rolling_resistance,
+                },
+            ],
         })
     }
 
@@ -176,10 +188,6 @@ pub struct Results3d {
     pub max_body_penetration_m: f64,
     /// The face friction coefficient used.
     pub face_friction: f64,
-    /// Relative error of the energy ledger.
-    pub energy_balance_error: f64,
-    /// The energy ledger.
-    pub energy: EnergyLedger,
 }
 
 /// The result of a 3-D run.
@@ -415,8 +423,6 @@ fn summarise(
         overlap_lost_s: record.overlap_lost_s,
         max_body_penetration_m: record.max_body_penetration_m,
         face_friction: settings.face_friction,
-        energy_balance_error: record.ledger.balance_error(),
-        energy: record.ledger,
     };
     let dt = settings.sample_dt_s;
     let replay = record.recorder.replay(

@@ -54,6 +54,7 @@ impl FaceFriction {
             self.stretch_m = Vector::ZERO;
             return Vector::ZERO;
         }
+        // The spring stays in the tangent plane of the current normal.
         let stretched = self.stretch_m + slip_velocity * dt_s;
         self.stretch_m = stretched - normal * stretched.dot(normal);
         let force = self.stretch_m * self.stiffness_npm;

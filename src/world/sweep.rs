@@ -173,7 +173,9 @@ const COLUMNS: [(&str, Field); 18] = [
         r.override_event.map_or(f64::NAN, |o| o.offset_m)
     }),
     ("max_body_penetration_m", |_, r| r.max_body_penetration_m),
-    ("energy_balance_error", |_, r| r.energy_balance_error),
+    ("energy_balance_error", |s, _| {
+        s.energy_balance_error.unwrap_or(f64::NAN)
+    }),
 ];
 
 /// The sweep as CSV text: offsets, status, then one column per headline result (empty cells

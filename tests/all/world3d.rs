@@ -602,17 +602,21 @@ fn simulate_3d_json_has_the_1d_fields_and_the_3d_fields() {
         "pitch_bullet_deg",
         "pitch_target_deg",
         "energy_balance_error",
+        "time_to_peak_force_s",
+        "mean_accel_bullet_g",
+        "mean_accel_target_g",
     ] {
         assert!(json[key].is_number(), "{key} missing");
     }
     assert!(json["override"].is_null(), "aligned A2 has no override");
     for key in [
         "initial_kinetic_j",
-        "final_kinetic_j",
+        "final_kinetic_bullet_j",
+        "final_kinetic_target_j",
         "absorbed_by_law_j",
         "returned_by_law_j",
-        "contact_friction_j",
         "tyre_j",
+        "contact_friction_j",
     ] {
         assert!(json["energy"][key].is_number(), "energy.{key} missing");
     }
@@ -750,13 +754,14 @@ fn the_energy_ledger_closes_on_every_paper_case() {
     for name in ["A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"] {
         for options in [Options3d::one_d_equivalent(), Options3d::default()] {
             let s = run_3d(&case(name), Offsets::default(), &options);
-            let e = &s.results.energy;
+            let e = s.summary.energy.as_ref().unwrap();
             println!(
-                "{name} {:?}: error {:+.5}, KE {:.1} -> {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
+                "{name} {:?}: error {:.5}, KE {:.1} -> {:.1} + {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
                 options.world.suspension,
-                s.results.energy_balance_error,
+                s.summary.energy_balance_error.unwrap(),
                 e.initial_kinetic_j,
-                e.final_kinetic_j,
+                e.final_kinetic_bullet_j,
+                e.final_kinetic_target_j,
                 e.absorbed_by_law_j,
                 e.returned_by_law_j,
                 e.contact_friction_j,
@@ -764,7 +769,10 @@ fn the_energy_ledger_closes_on_every_paper_case() {
                 e.final_wheels_j
             );
             if options.world.suspension == fender::world::Suspension::Locked {
-                assert!(s.results.energy_balance_error.abs() <= 0.005, "{name}");
+                assert!(
+                    s.summary.energy_balance_error.unwrap().abs() <= 0.005,
+                    "{name}"
+                );
             }
             // The law's measured work matches its curve: absorbed up to D_max, returned after.
             assert!(
@@ -805,12 +813,12 @@ fn pre_impact_braking_dips_the_nose_before_contact() {
         free.results.pitch_bullet_at_contact_deg,
         braked.summary.delta_v_target_mps,
         free.summary.delta_v_target_mps,
-        braked.results.energy_balance_error
+        braked.summary.energy_balance_error.unwrap()
     );
     assert!(braked.results.pitch_bullet_at_contact_deg > 0.2);
     assert!(free.results.pitch_bullet_at_contact_deg.abs() < 0.01);
     assert!(braked.summary.delta_v_target_mps < free.summary.delta_v_target_mps);
-    assert!(braked.results.energy.tyre_j > 0.0);
+    assert!(braked.summary.energy.unwrap().tyre_j > 0.0);
 }
 
 #[test]
@@ -839,4 +847,60 @@ fn impossible_urdf_numbers_are_refused_naming_the_key() {
         "width_m=\"1.3\" face_friction=\"-1\"/>\n  </link>\n  <joint name=\"rear",
     );
     assert!(urdf_error(&friction).contains("face_friction"));
+}
+
+/// ΔV of a target held by a Coulomb brake force μ·m·g, by a direct two-mass integration of the
+/// same law (an independent 1-D reference: 1 µs steps, the brake acts only while the target
+/// moves forward or the push exceeds it).
+fn one_d_braked_target_delta_v(case: &Case, brake_mu: f64) -> f64 {
+    let law = case.law_with(None).unwrap();
+    let (mb, mt) = (case.bullet.mass_kg, case.target_mass().unwrap());
+    let brake = brake_mu * mt * 9.80665;
+    let (mut xb, mut vb, mut xt, mut vt) = (0.0f64, case.bullet.impact_speed_mps, 0.0f64, 0.0f64);
+    let mut state = fender::law::LawState::new();
+    let dt = 1e-6;
+    let mut loaded = false;
+    loop {
+        let force = law.update(xb - xt, &mut state);
+        if force > 0.0 {
+            loaded = true;
+        } else if loaded {
+            return vt;
+        }
+        let resist = if vt > 0.0 { brake } else { force.min(brake) };
+        vb -= force / mb * dt;
+        vt += (force - resist) / mt * dt;
+        vt = vt.max(0.0);
+        xb += vb * dt;
+        xt += vt * dt;
+    }
+}
+
+#[test]
+fn a_braked_target_in_3d_gains_the_delta_v_of_the_1d_reference() {
+    let c = case("A2");
+    let law = c.law_with(None).unwrap();
+    let mut crash = Crash3d::from_case(&c).unwrap();
+    crash.drivetrains[1].brake_mu = 0.6;
+    crash.drivetrains[1].brake_onset_s = f64::NEG_INFINITY;
+    let reference = one_d_braked_target_delta_v(&c, 0.6);
+    let free = one_d_braked_target_delta_v(&c, 0.0);
+    for options in [Options3d::one_d_equivalent(), Options3d::default()] {
+        let s = simulate_3d(&crash, &law, &OrientationRule::AreaScaling, &options).unwrap();
+        let dv = s.summary.delta_v_target_mps;
+        println!(
+            "{:?}: braked target ΔV 3-D {dv:.4} m/s, 1-D reference {reference:.4} (free {free:.4}), difference {:+.2} %, ledger {:.4}",
+            options.world.suspension,
+            100.0 * (dv - reference) / reference,
+            s.summary.energy_balance_error.unwrap()
+        );
+        if options.world.suspension == fender::world::Suspension::Locked {
+            assert!(rel(dv, reference) < 0.02, "3-D {dv} vs 1-D {reference}");
+            assert!(s.summary.energy_balance_error.unwrap().abs() <= 0.005);
+        }
+    }
+    assert!(
+        reference < free - 0.05,
+        "the brake matters: {reference} vs {free}"
+    );
 }
