@@ -2,6 +2,7 @@
 
 use crate::error::{read_text, Error, InputError, Result};
 use crate::law::{segment_fit::fit_segments, BumperLaw, QsMeasurement, ReboundRule};
+use crate::limits;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -22,6 +23,17 @@ pub struct Bullet {
     /// 3-D only: the bullet's bumper shifted to its left (+) or right (−), m.
     #[serde(default)]
     pub lateral_offset_m: f64,
+    /// Friction coefficient the bullet's brakes develop at its wheels, ≥ 0 (default 0: rolling
+    /// free). Interchange v2.
+    #[serde(default)]
+    pub brake_mu: f64,
+    /// When the bullet's braking starts, relative to first contact, s (negative: before it).
+    /// Default 0. The closing speed at first contact is still `impact_speed_mps`. Interchange v2.
+    #[serde(default)]
+    pub brake_onset_s: f64,
+    /// Rolling-resistance coefficient, ≥ 0 (default 0). Interchange v2.
+    #[serde(default)]
+    pub rolling_resistance: f64,
 }
 
 /// The struck vehicle, at rest, or a rigid barrier.
@@ -35,6 +47,21 @@ pub struct Target {
     pub rigid_barrier: bool,
     /// Optional 3-D description (URDF), relative to the case file.
     pub urdf: Option<PathBuf>,
+    /// Friction coefficient of the target's brakes at its wheels, ≥ 0 (default 0: free rolling).
+    /// It also expresses "in gear" as an equivalent coefficient (docs/model.md). Interchange v2.
+    #[serde(default)]
+    pub brake_mu: f64,
+    /// Rolling-resistance coefficient, ≥ 0 (default 0). Interchange v2.
+    #[serde(default)]
+    pub rolling_resistance: f64,
+}
+
+/// Default Coulomb friction coefficient between the two bumpers' faces (docs/model.md gives the
+/// grounds).
+pub const DEFAULT_FACE_FRICTION: f64 = 0.3;
+
+fn default_face_friction() -> f64 {
+    DEFAULT_FACE_FRICTION
 }
 
 /// The bumper system: its QS curve and rebound behaviour.
@@ -54,6 +81,10 @@ pub struct BumperSystem {
     /// Extension (3-D): curves measured at several vertical offsets, interpolated at the
     /// bullet's `vertical_offset_m` (format: src/world/orientation.rs). Relative to the case file.
     pub orientations: Option<PathBuf>,
+    /// Coulomb friction coefficient between the two bumpers' faces, ≥ 0 (3-D model; default
+    /// [`DEFAULT_FACE_FRICTION`]). Interchange v2.
+    #[serde(default = "default_face_friction")]
+    pub face_friction: f64,
 }
 
 /// Instrumentation details needed by the paper's equations.
@@ -210,23 +241,30 @@ impl Case {
         let bad = |key: &str, problem: String, fix: &str| -> Error {
             InputError::at(&self.path, key, problem, fix).into()
         };
-        let positive = |key: &str, v: f64, fix: &str| -> Result<()> {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(bad(key, format!("must be > 0, got {v}"), fix))
-            }
+        let within = |key: &str, v: f64, range: limits::Range, fix: &str| -> Result<()> {
+            range
+                .check(v)
+                .map(|_| ())
+                .map_err(|problem| bad(key, problem, fix))
         };
-        positive(
+        let mass = |key: &str, v: f64, fix: &str| within(key, v, limits::MASS_KG, fix);
+        mass(
             "bullet.mass_kg",
             self.bullet.mass_kg,
             "give the bullet's test mass in kg",
         )?;
-        positive(
+        within(
             "bullet.impact_speed_mps",
             self.bullet.impact_speed_mps,
+            limits::IMPACT_SPEED_MPS,
             "give the closing speed at first contact in m/s",
         )?;
+        for (key, v) in [
+            ("bullet.vertical_offset_m", self.bullet.vertical_offset_m),
+            ("bullet.lateral_offset_m", self.bullet.lateral_offset_m),
+        ] {
+            within(key, v, limits::OFFSET_M, "give the bumper offset in metres")?;
+        }
         match (self.target.rigid_barrier, self.target.mass_kg) {
             (false, None) => {
                 return Err(bad(
@@ -235,7 +273,7 @@ impl Case {
                     "give the target's mass in kg, or set rigid_barrier = true",
                 ))
             }
-            (false, Some(m)) => positive("target.mass_kg", m, "give the target's mass in kg")?,
+            (false, Some(m)) => mass("target.mass_kg", m, "give the target's mass in kg")?,
             (true, Some(_)) => {
                 return Err(bad(
                     "target.mass_kg",
@@ -245,6 +283,7 @@ impl Case {
             }
             (true, None) => {}
         }
+        self.validate_resistance()?;
         if let Some(e) = self.bumper_system.restitution {
             if !(e > 0.0 && e <= 1.0) {
                 return Err(bad(
@@ -263,23 +302,95 @@ impl Case {
                 ));
             }
         }
-        if self.bumper_system.segments == Some(0) {
-            return Err(bad(
+        if let Some(n) = self.bumper_system.segments {
+            within(
                 "bumper_system.segments",
-                "must be ≥ 1".into(),
+                n as f64,
+                limits::SEGMENTS,
                 "give the number of straight lines to fit",
-            ));
+            )?;
         }
         if let Some(spec) = &self.recording {
             self.validate_recording(spec)?;
         }
         if let Some(i) = &self.instrumentation {
-            if !(i.plate_mass_kg.is_finite() && i.plate_mass_kg >= 0.0) {
+            within(
+                "instrumentation.plate_mass_kg",
+                i.plate_mass_kg,
+                limits::PLATE_MASS_KG,
+                "give M_BP in kg",
+            )?;
+            if i.plate_mass_kg >= self.bullet.mass_kg {
                 return Err(bad(
                     "instrumentation.plate_mass_kg",
-                    format!("must be ≥ 0, got {}", i.plate_mass_kg),
-                    "give M_BP in kg",
+                    format!(
+                        "{} kg is not less than the bullet's mass ({} kg)",
+                        i.plate_mass_kg, self.bullet.mass_kg
+                    ),
+                    "M_BP is the part of the bullet between its load cells and its bumper",
                 ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Range checks of the v2 braking, rolling-resistance and face-friction keys.
+    fn validate_resistance(&self) -> Result<()> {
+        let bad = |key: &str, problem: String, fix: &str| -> Error {
+            InputError::at(&self.path, key, problem, fix).into()
+        };
+        let coefficients = [
+            (
+                "bullet.brake_mu",
+                self.bullet.brake_mu,
+                "give the braking friction coefficient at the wheels (0 = rolling free)",
+            ),
+            (
+                "bullet.rolling_resistance",
+                self.bullet.rolling_resistance,
+                "give the rolling-resistance coefficient (typically 0.01-0.02)",
+            ),
+            (
+                "target.brake_mu",
+                self.target.brake_mu,
+                "give the braking friction coefficient at the wheels (0 = free rolling)",
+            ),
+            (
+                "target.rolling_resistance",
+                self.target.rolling_resistance,
+                "give the rolling-resistance coefficient (typically 0.01-0.02)",
+            ),
+            (
+                "bumper_system.face_friction",
+                self.bumper_system.face_friction,
+                "give the Coulomb friction coefficient between the bumper faces",
+            ),
+        ];
+        for (key, value, fix) in coefficients {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(bad(key, format!("must be ≥ 0, got {value}"), fix));
+            }
+        }
+        if !self.bullet.brake_onset_s.is_finite() {
+            return Err(bad(
+                "bullet.brake_onset_s",
+                format!("must be a finite time, got {}", self.bullet.brake_onset_s),
+                "give the braking onset in s relative to first contact (negative: before it)",
+            ));
+        }
+        if self.target.rigid_barrier {
+            for (key, value) in [
+                ("target.brake_mu", self.target.brake_mu),
+                ("target.rolling_resistance", self.target.rolling_resistance),
+            ] {
+                if value != 0.0 {
+                    return Err(bad(
+                        key,
+                        "a rigid barrier does not move, so it has no braking or rolling resistance"
+                            .into(),
+                        "remove the key or set rigid_barrier = false",
+                    ));
+                }
             }
         }
         Ok(())
@@ -298,10 +409,10 @@ impl Case {
                 ));
             }
         }
-        if !spec.contact_time_s.is_finite() {
+        if let Err(problem) = limits::TIME_S.check(spec.contact_time_s) {
             return Err(bad(
                 "recording.contact_time_s".into(),
-                "must be a finite number of seconds".into(),
+                problem,
                 "give the time of first contact on the file's clock",
             ));
         }
@@ -336,10 +447,14 @@ impl Case {
                     "select the source channels by number or by description pattern",
                 ));
             }
-            if !(map.scale.is_finite() && map.scale != 0.0) {
+            if limits::CHANNEL_SCALE.check(map.scale).is_err() || map.scale == 0.0 {
                 return Err(bad(
                     format!("{key}.scale"),
-                    format!("must be a non-zero finite number, got {}", map.scale),
+                    format!(
+                        "must be non-zero and {}, got {}",
+                        limits::CHANNEL_SCALE.expected(),
+                        map.scale
+                    ),
                     "use 1 or -1 to keep or flip the sign",
                 ));
             }
@@ -382,7 +497,16 @@ impl Case {
     /// The bumper law with the rebound rule the case asks for, given the restitution to use when
     /// the case gives none (for example one measured from the recording).
     pub fn law_with(&self, fallback_restitution: Option<f64>) -> Result<BumperLaw> {
-        let m = self.measurement()?;
+        self.law_from(self.measurement()?, fallback_restitution)
+    }
+
+    /// The bumper law from an already read measurement `m` of the case's curve (see
+    /// [`Case::law_with`]).
+    pub fn law_from(
+        &self,
+        m: QsMeasurement,
+        fallback_restitution: Option<f64>,
+    ) -> Result<BumperLaw> {
         let restitution = self.bumper_system.restitution.or(fallback_restitution);
         let rule =
             match (self.bumper_system.rebound.as_deref(), restitution) {

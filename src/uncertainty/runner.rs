@@ -86,6 +86,12 @@ fn set_known_key(case: &mut Case, path: &[String], x: f64) -> bool {
         ("bullet", "impact_speed_mps") => &mut case.bullet.impact_speed_mps,
         ("bullet", "vertical_offset_m") => &mut case.bullet.vertical_offset_m,
         ("bullet", "lateral_offset_m") => &mut case.bullet.lateral_offset_m,
+        ("bullet", "brake_mu") => &mut case.bullet.brake_mu,
+        ("bullet", "brake_onset_s") => &mut case.bullet.brake_onset_s,
+        ("bullet", "rolling_resistance") => &mut case.bullet.rolling_resistance,
+        ("target", "brake_mu") => &mut case.target.brake_mu,
+        ("target", "rolling_resistance") => &mut case.target.rolling_resistance,
+        ("bumper_system", "face_friction") => &mut case.bumper_system.face_friction,
         ("target", "mass_kg") if case.target.mass_kg.is_some() => {
             case.target.mass_kg.get_or_insert(x)
         }
@@ -362,8 +368,20 @@ impl Runner {
         })
     }
 
-    /// Runs the sample with input `values` and returns its outputs.
+    /// Runs the sample with input `values` and returns its outputs; an output that is not a
+    /// finite number is an error.
     pub fn run(&self, values: &[f64]) -> Result<Outputs> {
+        let outputs = self.run_model(values)?;
+        match outputs.iter().position(|x| !x.is_finite()) {
+            Some(i) => Err(Error::Solver(format!(
+                "the result `{}` is not a finite number; the draw lies outside what the model can compute",
+                OUTPUTS[i]
+            ))),
+            None => Ok(outputs),
+        }
+    }
+
+    fn run_model(&self, values: &[f64]) -> Result<Outputs> {
         let s = self.sampled(values)?;
         let collision = Collision::from_case(&s.case);
         match &self.model {
