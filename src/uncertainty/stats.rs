@@ -56,7 +56,7 @@ impl Sorted {
         let n = self.values.len();
         let p = percent / 100.0;
         let half = Z95 * (n as f64 * p * (1.0 - p)).sqrt();
-        let rank = |r: f64| (r.max(1.0).min(n as f64) as usize).saturating_sub(1);
+        let rank = |r: f64| (r.clamp(1.0, n as f64) as usize) - 1;
         let lo = rank((n as f64 * p - half).floor());
         let hi = rank((n as f64 * p + half).ceil());
         [self.values[lo], self.values[hi]]

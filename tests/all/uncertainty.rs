@@ -373,7 +373,7 @@ fn early_stop_reaches_the_requested_precision_with_fewer_samples() {
     );
     let v = json_of(&json);
     let n = v["samples"].as_u64().unwrap();
-    assert!(n < 20_000 && n % 1024 == 0, "{n}");
+    assert!(n < 20_000 && n.is_multiple_of(1024), "{n}");
     assert_eq!(v["precision"]["reached"], true);
     assert!(v["precision"]["achieved"].as_f64().unwrap() <= 0.01);
 }
