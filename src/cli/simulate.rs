@@ -3,7 +3,7 @@
 use crate::case::Case;
 use crate::error::Result;
 use crate::model::replay_1d::replay_1d;
-use crate::model::{simulate, Collision, SimOptions};
+use crate::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
 use crate::recording::{
     self,
     quantities::{PaperQuantities, TestInputs},
@@ -138,22 +138,25 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let recording = case.recording.as_ref().map(recording::load).transpose()?;
     let law = case.law_with(restitution_from(&case, recording.as_ref()))?;
-    let (summary, trace, replay) = match args.model {
+    let (summary, trace, replay, json) = match args.model {
         Model::OneD => {
             let options = SimOptions {
                 sample_dt_s: args.dt,
                 duration_s: None,
             };
             let collision = Collision::from_case(&case);
-            let sim = simulate(&collision, &law, &options)?;
+            let resistance = Resistance::from_case(&case);
+            let sim = simulate_with_resistance(&collision, &resistance, &law, &options)?;
             let replay = replay_1d(&sim, &collision);
-            (sim.summary, sim.trace, replay)
+            let json = sim.summary.to_json();
+            (sim.summary, sim.trace, replay, json)
         }
         Model::ThreeD => {
             let crash = Crash3d::from_case(&case)?;
             let rule = OrientationRule::for_case(&case)?;
             let sim = simulate_3d(&crash, &law, &rule, &args.suspension.options(args.dt))?;
-            (sim.summary, sim.trace, sim.replay)
+            let json = sim.to_json();
+            (sim.summary, sim.trace, sim.replay, json)
         }
     };
     let mut summary = summary;
@@ -163,7 +166,7 @@ pub fn run(args: Args) -> Result<()> {
     super::vet_summary(&args.case, &mut summary)?;
     print!("{}", summary_table(&case.name, &summary));
     if let Some(path) = &args.json {
-        super::write_json(path, &summary.to_json())?;
+        super::write_json(path, &json)?;
     }
     if args.visuals.any() {
         let mut run = RunView::new(&case.name, &trace)
