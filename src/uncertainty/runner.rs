@@ -7,13 +7,11 @@ use crate::error::{read_text, Error, InputError, Result};
 use crate::law::{
     segment_fit::fit_segments, BumperLaw, PiecewiseLinear, QsMeasurement, ReboundRule,
 };
-use crate::model::piecewise::Piece;
 use crate::model::reconstruct::reconstruct;
 use crate::model::replay_1d::replay_1d;
-use crate::model::summary::STANDARD_GRAVITY;
 use crate::model::{simulate, Collision, SimOptions, Summary};
 use crate::replay::Replay;
-use crate::trace::{names, Trace};
+use crate::trace::Trace;
 use crate::world::{simulate_3d, Crash3d, Options3d, OrientationRule, OrientationSet};
 
 /// The outputs every sample reports, by their interchange names.
@@ -109,49 +107,19 @@ struct Sampled {
     max_deformation_m: Option<f64>,
 }
 
-/// Time of the peak force of an exact 1-D solution: the force is linear in χ on each piece and
-/// χ is monotonic on it, so the peak lies at a piece's end.
-fn time_to_peak_1d(pieces: &[Piece]) -> f64 {
-    let mut best = (0.0, f64::NEG_INFINITY);
-    for p in pieces {
-        let (chi1, _) = p.motion.state_at(p.t1_s);
-        for (t, f) in [
-            (p.motion.t0_s, p.motion.force(p.motion.chi0_m)),
-            (p.t1_s, p.motion.force(chi1)),
-        ] {
-            if f > best.1 {
-                best = (t, f);
-            }
-        }
-    }
-    best.0
-}
-
-/// Time of the largest contact force of a sampled trace.
-fn time_to_peak_trace(trace: &Trace) -> f64 {
-    let force = trace.values(names::CONTACT_FORCE).unwrap_or(&[]);
-    let i = force
-        .iter()
-        .enumerate()
-        .fold(0, |best, (i, f)| if *f > force[best] { i } else { best });
-    trace.time(i)
-}
-
-/// The reported outputs of a run. Mean acceleration is |ΔV| over the pulse duration (first
-/// contact to separation), in g.
-fn outputs(s: &Summary, time_to_peak_s: f64) -> Outputs {
-    let mean_accel = |dv: f64| dv.abs() / s.pulse_duration_s / STANDARD_GRAVITY;
+/// The reported outputs of a run, from its summary (pulse metrics as the models define them).
+fn outputs(s: &Summary) -> Outputs {
     [
         s.delta_v_target_mps,
         s.delta_v_bullet_mps,
         s.max_deformation_m,
         s.peak_force_n,
-        mean_accel(s.delta_v_target_mps),
-        mean_accel(s.delta_v_bullet_mps),
+        s.mean_accel_target_g,
+        s.mean_accel_bullet_g,
         s.peak_accel_target_g,
         s.peak_accel_bullet_g,
         s.pulse_duration_s,
-        time_to_peak_s,
+        s.time_to_peak_force_s,
         s.restitution,
         s.energy_absorbed_j,
         s.impact_speed_mps,
@@ -395,7 +363,7 @@ impl Runner {
                     Some(d) => reconstruct(&collision, &s.law, d, &options)?.simulation,
                     None => simulate(&collision, &s.law, &options)?,
                 };
-                Ok(outputs(&sim.summary, time_to_peak_1d(&sim.pieces)))
+                Ok(outputs(&sim.summary))
             }
             ModelRun::ThreeD {
                 options,
@@ -403,7 +371,7 @@ impl Runner {
             } => {
                 let crash = Crash3d::from_case(&s.case)?;
                 let sim = simulate_3d(&crash, &s.law, orientation, options)?;
-                Ok(outputs(&sim.summary, time_to_peak_trace(&sim.trace)))
+                Ok(outputs(&sim.summary))
             }
         }
     }
