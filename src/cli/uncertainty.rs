@@ -28,7 +28,7 @@ pub struct Args {
     pub model: Model,
     /// Reconstruct mode: each sample finds the impact speed that reaches this maximum
     /// deformation (m); `max_deformation_m` in `[uncertainty]` distributes it.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::limits::parse_max_deformation)]
     pub max_deformation: Option<f64>,
     /// Sampling design: Owen-scrambled Sobol, Latin hypercube (per batch) or plain Monte Carlo.
     #[arg(long, value_enum, default_value_t = Sampler::Sobol)]
