@@ -501,6 +501,26 @@ const TARGET_BRAKED: Resistance = Resistance {
     target_rolling: 0.0,
 };
 
+/// Asserts that `a` lies within relative `tolerance` of `b`.
+fn assert_rel(a: f64, b: f64, tolerance: f64, what: &str) {
+    assert!(rel(a, b) < tolerance, "{what}: {a} vs {b}");
+}
+
+/// Runs `check` on each of `cases` with every resistance variant:
+/// `check(case name, variant label, collision, law, resistance)`.
+fn each_variant(
+    cases: &[&str],
+    mut check: impl FnMut(&str, &str, &Collision, &fender::law::BumperLaw, &Resistance),
+) {
+    for name in cases {
+        let case = load(name);
+        let (c, law) = (Collision::from_case(&case), case.law_with(None).unwrap());
+        for (label, r) in resistance_variants() {
+            check(name, label, &c, &law, &r);
+        }
+    }
+}
+
 /// Resistance variants every physics check runs on.
 fn resistance_variants() -> [(&'static str, Resistance); 5] {
     let none = Resistance::default();
@@ -613,90 +633,74 @@ fn zero_resistance_keeps_the_paper_model_and_its_table() {
 
 #[test]
 fn braked_runs_agree_with_the_independent_integrator_and_it_converges() {
-    for name in ["A2", "B3", "C3"] {
-        for (label, r) in resistance_variants() {
-            let (c, law, _) = braked(name, r);
-            let exact = run(&c, &law, &r);
-            let coarse = simulate_numeric(&c, &r, &law, 2e-5, 2.0);
-            let fine = simulate_numeric(&c, &r, &law, 1e-5, 2.0);
-            for (what, a, b, e) in [
-                (
-                    "ΔV_T",
-                    coarse.delta_v_target_mps,
-                    fine.delta_v_target_mps,
-                    exact.delta_v_target_mps,
-                ),
-                (
-                    "ΔV_B",
-                    coarse.delta_v_bullet_mps,
-                    fine.delta_v_bullet_mps,
-                    exact.delta_v_bullet_mps,
-                ),
-                (
-                    "D_max",
-                    coarse.max_deformation_m,
-                    fine.max_deformation_m,
-                    exact.max_deformation_m,
-                ),
-            ] {
-                // Converging: halving the step changes little, and towards the exact answer.
-                assert!(rel(a, b) < 2e-3, "{name} {label} {what}: {a} vs {b}");
-                assert!(
-                    rel(b, e) < 2e-3,
-                    "{name} {label} {what}: numeric {b} vs exact {e}"
-                );
-            }
+    each_variant(&["A2", "B3", "C3"], |name, label, c, law, r| {
+        let exact = run(c, law, r);
+        let coarse = simulate_numeric(c, r, law, 2e-5, 2.0);
+        let fine = simulate_numeric(c, r, law, 1e-5, 2.0);
+        for (what, a, b, e) in [
+            (
+                "ΔV_T",
+                coarse.delta_v_target_mps,
+                fine.delta_v_target_mps,
+                exact.delta_v_target_mps,
+            ),
+            (
+                "ΔV_B",
+                coarse.delta_v_bullet_mps,
+                fine.delta_v_bullet_mps,
+                exact.delta_v_bullet_mps,
+            ),
+            (
+                "D_max",
+                coarse.max_deformation_m,
+                fine.max_deformation_m,
+                exact.max_deformation_m,
+            ),
+        ] {
+            // Converging: halving the step changes little, and towards the exact answer.
+            assert!(rel(a, b) < 2e-3, "{name} {label} {what}: {a} vs {b}");
             assert!(
-                (fine.pulse_duration_s - exact.pulse_duration_s).abs() < 2e-4,
-                "{name} {label} pulse {} vs {}",
-                fine.pulse_duration_s,
-                exact.pulse_duration_s
+                rel(b, e) < 2e-3,
+                "{name} {label} {what}: numeric {b} vs exact {e}"
             );
         }
-    }
+        assert!(
+            (fine.pulse_duration_s - exact.pulse_duration_s).abs() < 2e-4,
+            "{name} {label} pulse {} vs {}",
+            fine.pulse_duration_s,
+            exact.pulse_duration_s
+        );
+    });
 }
 
 #[test]
 fn energy_ledger_closes_within_half_a_percent_on_every_paper_case_with_and_without_braking() {
-    for name in PAPER_CASES {
-        for (label, r) in resistance_variants() {
-            let (c, law, _) = braked(name, r);
-            let s = run(&c, &law, &r);
-            let ledger = s.energy.expect("the 1-D model keeps a ledger");
-            let error = s.energy_balance_error.unwrap();
-            assert!(error.abs() <= 5e-3, "{name} {label}: balance error {error}");
-            assert_eq!(error, ledger.balance_error());
-            assert!(
-                rel(
-                    ledger.initial_kinetic_j,
-                    0.5 * c.bullet_mass_kg * c.impact_speed_mps.powi(2)
-                ) < 1e-12
-            );
-            assert_eq!(ledger.contact_friction_j, 0.0);
-            if r.is_none() {
-                // Without braking the law's terms are Eq. 6's E_afc and the rebound energy.
-                assert_eq!(ledger.tyre_j, 0.0);
-                assert!(
-                    rel(ledger.absorbed_by_law_j, s.energy_absorbed_j) < 1e-9,
-                    "{name}"
-                );
-                assert!(
-                    rel(ledger.returned_by_law_j, s.energy_returned_j) < 1e-9,
-                    "{name}"
-                );
-            } else {
-                assert!(ledger.tyre_j > 0.0, "{name} {label}");
-            }
-            // Momentum: the only external forces are the tyres', which resist the motion.
-            let momentum = c.bullet_mass_kg * s.delta_v_bullet_mps
-                + c.target_mass_kg.unwrap() * s.delta_v_target_mps;
-            if r.is_none() {
-                assert!(momentum.abs() < 1e-6 * c.bullet_mass_kg, "{name}");
-            } else {
-                assert!(momentum < 0.0, "{name} {label}: {momentum}");
-            }
+    each_variant(&PAPER_CASES, |name, label, c, law, r| {
+        let s = run(c, law, r);
+        let ledger = s.energy.expect("the 1-D model keeps a ledger");
+        let error = s.energy_balance_error.unwrap();
+        assert!(error.abs() <= 5e-3, "{name} {label}: balance error {error}");
+        assert_eq!(error, ledger.balance_error());
+        let kinetic = 0.5 * c.bullet_mass_kg * c.impact_speed_mps.powi(2);
+        assert_rel(ledger.initial_kinetic_j, kinetic, 1e-12, name);
+        assert_eq!(ledger.contact_friction_j, 0.0);
+        if r.is_none() {
+            // Without braking the law's terms are Eq. 6's E_afc and the rebound energy.
+            assert_eq!(ledger.tyre_j, 0.0);
+            assert_rel(ledger.absorbed_by_law_j, s.energy_absorbed_j, 1e-9, name);
+            assert_rel(ledger.returned_by_law_j, s.energy_returned_j, 1e-9, name);
+        } else {
+            assert!(ledger.tyre_j > 0.0, "{name} {label}");
         }
-    }
+        // Momentum: the only external forces are the tyres', which resist the motion.
+        let momentum = c.bullet_mass_kg * s.delta_v_bullet_mps
+            + c.target_mass_kg.unwrap() * s.delta_v_target_mps;
+        if r.is_none() {
+            assert!(momentum.abs() < 1e-6 * c.bullet_mass_kg, "{name}");
+        } else {
+            assert!(momentum < 0.0, "{name} {label}: {momentum}");
+        }
+    });
 }
 
 #[test]
@@ -749,87 +753,81 @@ fn brake_onset_before_contact_keeps_the_impact_speed_and_a_late_onset_does_nothi
 
 #[test]
 fn pulse_metrics_follow_their_documented_conventions() {
-    for name in PAPER_CASES {
-        for (label, r) in resistance_variants() {
-            let (c, law, _) = braked(name, r);
-            let sim = simulate_with_resistance(&c, &r, &law, &SimOptions::default()).unwrap();
-            let s = &sim.summary;
-            let g = fender::model::summary::STANDARD_GRAVITY;
-            assert_eq!(g, 9.80665);
-            let mean_b = s.delta_v_bullet_mps.abs() / s.pulse_duration_s / g;
-            let mean_t = s.delta_v_target_mps.abs() / s.pulse_duration_s / g;
-            assert!(rel(s.mean_accel_bullet_g, mean_b) < 1e-12, "{name} {label}");
-            assert!(rel(s.mean_accel_target_g, mean_t) < 1e-12, "{name} {label}");
-            // A mean never exceeds the peak.
-            assert!(
-                s.mean_accel_bullet_g <= s.peak_accel_bullet_g,
-                "{name} {label}"
-            );
-            assert!(
-                s.mean_accel_target_g <= s.peak_accel_target_g,
-                "{name} {label}"
-            );
-            // Time to peak force: inside the pulse, and the exact solution's force there is the
-            // peak, which no sample exceeds.
-            assert!(s.time_to_peak_force_s > 0.0 && s.time_to_peak_force_s < s.pulse_duration_s);
-            let t_peak = s.time_to_peak_force_s;
-            let piece = sim
-                .pieces
-                .iter()
-                .find(|p| p.motion.t0_s <= t_peak && t_peak <= p.t1_s)
-                .unwrap();
-            let (chi, _) = piece.state_at(t_peak);
-            assert!(
-                rel(piece.force(chi), s.peak_force_n) < 1e-9,
-                "{name} {label}: force {} at the time to peak, peak {}",
-                piece.force(chi),
-                s.peak_force_n
-            );
-            let force = sim.trace.values("contact_force_n").unwrap();
-            let f_peak = force.iter().fold(0.0f64, |m, &f| m.max(f));
-            assert!(f_peak <= s.peak_force_n * (1.0 + 1e-12));
-            // The sampled accelerations never exceed the reported peaks.
-            for (channel, peak) in [
-                ("bullet_accel_mps2", s.peak_accel_bullet_g),
-                ("target_accel_mps2", s.peak_accel_target_g),
-            ] {
-                let sampled = sim.trace.values(channel).unwrap();
-                let max = sampled.iter().fold(0.0f64, |m, a| m.max(a.abs()));
-                assert!(max / g <= peak * (1.0 + 1e-9), "{name} {label} {channel}");
-            }
+    each_variant(&PAPER_CASES, |name, label, c, law, r| {
+        let sim = simulate_with_resistance(c, r, law, &SimOptions::default()).unwrap();
+        let s = &sim.summary;
+        let g = fender::model::summary::STANDARD_GRAVITY;
+        assert_eq!(g, 9.80665);
+        let mean_b = s.delta_v_bullet_mps.abs() / s.pulse_duration_s / g;
+        let mean_t = s.delta_v_target_mps.abs() / s.pulse_duration_s / g;
+        assert!(rel(s.mean_accel_bullet_g, mean_b) < 1e-12, "{name} {label}");
+        assert!(rel(s.mean_accel_target_g, mean_t) < 1e-12, "{name} {label}");
+        // A mean never exceeds the peak.
+        assert!(
+            s.mean_accel_bullet_g <= s.peak_accel_bullet_g,
+            "{name} {label}"
+        );
+        assert!(
+            s.mean_accel_target_g <= s.peak_accel_target_g,
+            "{name} {label}"
+        );
+        // Time to peak force: inside the pulse, and the exact solution's force there is the
+        // peak, which no sample exceeds.
+        assert!(s.time_to_peak_force_s > 0.0 && s.time_to_peak_force_s < s.pulse_duration_s);
+        let t_peak = s.time_to_peak_force_s;
+        let piece = sim
+            .pieces
+            .iter()
+            .find(|p| p.motion.t0_s <= t_peak && t_peak <= p.t1_s)
+            .unwrap();
+        let (chi, _) = piece.state_at(t_peak);
+        assert!(
+            rel(piece.force(chi), s.peak_force_n) < 1e-9,
+            "{name} {label}: force {} at the time to peak, peak {}",
+            piece.force(chi),
+            s.peak_force_n
+        );
+        let force = sim.trace.values("contact_force_n").unwrap();
+        let f_peak = force.iter().fold(0.0f64, |m, &f| m.max(f));
+        assert!(f_peak <= s.peak_force_n * (1.0 + 1e-12));
+        // The sampled accelerations never exceed the reported peaks.
+        for (channel, peak) in [
+            ("bullet_accel_mps2", s.peak_accel_bullet_g),
+            ("target_accel_mps2", s.peak_accel_target_g),
+        ] {
+            let sampled = sim.trace.values(channel).unwrap();
+            let max = sampled.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+            assert!(max / g <= peak * (1.0 + 1e-9), "{name} {label} {channel}");
         }
-    }
+    });
 }
 
 #[test]
 fn reconstruct_with_braking_round_trips_by_root_finding() {
     use fender::model::reconstruct::reconstruct_with_resistance;
-    for name in ["A2", "B2", "C3"] {
-        for (label, r) in resistance_variants() {
-            let (c, law, _) = braked(name, r);
-            for target in [0.04, 0.07] {
-                let rec = reconstruct_with_resistance(&c, &r, &law, target, &SimOptions::default())
-                    .unwrap();
-                let again = run(&c.at_speed(rec.impact_speed_mps), &law, &r);
+    each_variant(&["A2", "B2", "C3"], |name, label, c, law, r| {
+        for target in [0.04, 0.07] {
+            let rec =
+                reconstruct_with_resistance(c, r, law, target, &SimOptions::default()).unwrap();
+            let again = run(&c.at_speed(rec.impact_speed_mps), law, r);
+            assert!(
+                rel(again.max_deformation_m, target) < 1e-9,
+                "{name} {label} {target}: {}",
+                again.max_deformation_m
+            );
+            assert_eq!(again, rec.simulation.summary);
+            let frictionless = c.speed_for_energy(law.energy_absorbed(target));
+            if r.is_none() {
+                assert_eq!(rec.impact_speed_mps, frictionless);
+            } else {
+                // Eq. 6 no longer gives the speed: the tyres and a held target change it.
                 assert!(
-                    rel(again.max_deformation_m, target) < 1e-9,
-                    "{name} {label} {target}: {}",
-                    again.max_deformation_m
+                    rel(rec.impact_speed_mps, frictionless) > 1e-6,
+                    "{name} {label}"
                 );
-                assert_eq!(again, rec.simulation.summary);
-                let frictionless = c.speed_for_energy(law.energy_absorbed(target));
-                if r.is_none() {
-                    assert_eq!(rec.impact_speed_mps, frictionless);
-                } else {
-                    // Eq. 6 no longer gives the speed: the tyres and a held target change it.
-                    assert!(
-                        rel(rec.impact_speed_mps, frictionless) > 1e-6,
-                        "{name} {label}"
-                    );
-                }
             }
         }
-    }
+    });
 }
 
 #[test]
@@ -905,4 +903,14 @@ fn simulate_and_reconstruct_json_carry_the_v2_fields() {
     let sim: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&sim_json).unwrap()).unwrap();
     assert!(sim["delta_v_target_mps"].as_f64().unwrap() < free.delta_v_target_mps);
+}
+
+#[test]
+fn bad_input_negative_brake_mu_on_the_command_line() {
+    let (ok, err, wrote) = run_bad(
+        &good_case("mass_kg = 1500.0\nbrake_mu = -0.2", "restitution = 0.5", ""),
+        &[("curve.csv", CURVE)],
+    );
+    assert!(!ok && !wrote);
+    assert_one_line_error(&err, &["case.toml", "bullet.brake_mu", "≥ 0"]);
 }
