@@ -914,3 +914,49 @@ fn bad_input_negative_brake_mu_on_the_command_line() {
     assert!(!ok && !wrote);
     assert_one_line_error(&err, &["case.toml", "bullet.brake_mu", "≥ 0"]);
 }
+
+#[test]
+fn random_braking_runs_solve_close_their_ledger_and_match_the_integrator() {
+    // A fixed-seed sweep over cases, speeds and resistance (no case tuned anything here).
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = move |lo: f64, hi: f64| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        lo + (hi - lo) * (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for run_index in 0..60 {
+        let name = PAPER_CASES[run_index % PAPER_CASES.len()];
+        let case = load(name);
+        let law = case.law_with(None).unwrap();
+        let c = Collision::from_case(&case).at_speed(uniform(0.3, 4.0));
+        let r = Resistance {
+            bullet_brake_mu: uniform(0.0, 1.0),
+            bullet_brake_onset_s: uniform(-0.2, 0.1),
+            bullet_rolling: uniform(0.0, 0.03),
+            target_brake_mu: uniform(0.0, 1.0),
+            target_rolling: uniform(0.0, 0.03),
+        };
+        let what = format!("{name} at {:.3} m/s with {r:?}", c.impact_speed_mps);
+        let s = simulate_with_resistance(&c, &r, &law, &SimOptions::default())
+            .unwrap_or_else(|e| panic!("{what}: {e}"))
+            .summary;
+        let error = s.energy_balance_error.unwrap();
+        assert!(error.abs() < 1e-9, "{what}: balance {error}");
+        let numeric = simulate_numeric(&c, &r, &law, 1e-5, 5.0);
+        let scale = c.impact_speed_mps;
+        assert!(
+            (numeric.delta_v_target_mps - s.delta_v_target_mps).abs() < 5e-3 * scale,
+            "{what}: ΔV_T numeric {} exact {}",
+            numeric.delta_v_target_mps,
+            s.delta_v_target_mps
+        );
+        assert!(
+            (numeric.delta_v_bullet_mps - s.delta_v_bullet_mps).abs() < 5e-3 * scale,
+            "{what}: ΔV_B numeric {} exact {}",
+            numeric.delta_v_bullet_mps,
+            s.delta_v_bullet_mps
+        );
+        assert_rel(numeric.max_deformation_m, s.max_deformation_m, 5e-3, &what);
+    }
+}
