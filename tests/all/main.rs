@@ -3,7 +3,9 @@
 
 mod common;
 mod diagnosis;
+mod hardening;
 mod paper_model;
 mod recordings;
 mod replay;
+mod uncertainty;
 mod world3d;

@@ -26,8 +26,19 @@ fn run_1d(case: &Case) -> Summary {
 }
 
 fn run_3d(case: &Case, offsets: Offsets, options: &Options3d) -> Simulation3d {
+    run_3d_with_friction(case, offsets, options, None)
+}
+
+/// A 3-D run with the face friction set (`None`: the case's, the URDFs' or the default).
+fn run_3d_with_friction(
+    case: &Case,
+    offsets: Offsets,
+    options: &Options3d,
+    face_friction: Option<f64>,
+) -> Simulation3d {
     let law = case.law_with(None).unwrap();
-    let crash = Crash3d::from_case(case).unwrap().with_offsets(offsets);
+    let mut crash = Crash3d::from_case(case).unwrap().with_offsets(offsets);
+    crash.face_friction = face_friction.or(crash.face_friction);
     simulate_3d(&crash, &law, &OrientationRule::AreaScaling, options).unwrap()
 }
 
@@ -186,20 +197,6 @@ fn a_malformed_extension_is_a_one_line_error_naming_line_link_and_attribute() {
     );
 }
 
-#[test]
-fn the_solver_ignores_the_bumper_pair_it_still_detects() {
-    let sim = run_3d(
-        &case("A2"),
-        Offsets::default(),
-        &Options3d::one_d_equivalent(),
-    );
-    assert!(
-        sim.bumper_pair_filtered > 100,
-        "{}",
-        sim.bumper_pair_filtered
-    );
-}
-
 /// Peak-force time index of a trace.
 fn peak_index(sim: &Simulation3d) -> usize {
     let f = sim.trace.values("contact_force_n").unwrap();
@@ -209,16 +206,18 @@ fn peak_index(sim: &Simulation3d) -> usize {
 #[test]
 fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force() {
     // System B: the Escape's bumper (14 cm) raised 5 cm over the Civic's (12 cm) overlaps 8 cm.
+    // Without face friction the moments are the normal force's alone.
     let c = case("B2");
     let options = Options3d::default();
-    let level = run_3d(&c, Offsets::default(), &options);
-    let raised = run_3d(
+    let level = run_3d_with_friction(&c, Offsets::default(), &options, Some(0.0));
+    let raised = run_3d_with_friction(
         &c,
         Offsets {
             vertical_m: 0.05,
             lateral_m: 0.0,
         },
         &options,
+        Some(0.0),
     );
     let moment = |sim: &Simulation3d, name: &str| sim.trace.values(name).unwrap()[peak_index(sim)];
     let per_newton = |sim: &Simulation3d, name: &str| {
@@ -255,17 +254,19 @@ fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force
 
 #[test]
 fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_left() {
-    // On a frictionless ground (locked wheels) nothing but the bumper force acts in the
-    // ground plane, so the yaw is the bumper moment's alone. (With sprung wheels the tyres'
-    // Coulomb friction holds the yaw at this force level; see the README, section The 3-D model.)
+    // On a frictionless ground (locked wheels) and frictionless faces nothing but the bumper's
+    // normal force acts in the ground plane, so the yaw is the bumper moment's alone. (With
+    // sprung wheels the tyres' Coulomb friction holds the yaw at this force level, and face
+    // friction resists the faces' sideways slide; see docs/3d.md.)
     let c = case("A2");
-    let sim = run_3d(
+    let sim = run_3d_with_friction(
         &c,
         Offsets {
             vertical_m: 0.0,
             lateral_m: 0.4,
         },
         &Options3d::one_d_equivalent(),
+        Some(0.0),
     );
     let last = |name: &str| *sim.trace.values(name).unwrap().last().unwrap();
     // The contact lies left of the target's centre line and right of the bullet's: the push
@@ -278,13 +279,14 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
     assert!(last("target_yaw_deg") < -0.05);
     assert!(last("bullet_yaw_deg") < -0.01);
     assert!(sim.summary.peak_yaw_target_deg.unwrap() > 0.05);
-    let mirrored = run_3d(
+    let mirrored = run_3d_with_friction(
         &c,
         Offsets {
             vertical_m: 0.0,
             lateral_m: -0.4,
         },
         &Options3d::one_d_equivalent(),
+        Some(0.0),
     );
     let yaw = *mirrored
         .trace
@@ -301,12 +303,8 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
 #[test]
 fn the_same_case_gives_byte_identical_json() {
     let c = case("C3");
-    let a = run_3d(&c, Offsets::default(), &Options3d::default())
-        .summary
-        .to_json();
-    let b = run_3d(&c, Offsets::default(), &Options3d::default())
-        .summary
-        .to_json();
+    let a = run_3d(&c, Offsets::default(), &Options3d::default()).to_json();
+    let b = run_3d(&c, Offsets::default(), &Options3d::default()).to_json();
     assert_eq!(a, b);
 }
 
@@ -318,8 +316,9 @@ fn the_3d_world_converges_in_the_time_step() {
         o.world.step_s = step_s;
         run_3d(&c, Offsets::default(), &o).summary
     };
-    let coarse = at(4e-4);
-    let default = at(1e-4);
+    let step = Options3d::default().world.step_s;
+    let coarse = at(2.0 * step);
+    let default = at(step);
     let fine = at(2.5e-5);
     let quantities = |s: &Summary| {
         [
@@ -517,8 +516,10 @@ fn a_braked_target_gains_less_speed_and_then_slides_to_rest_at_mu_g() {
     let c = case("A2");
     let mut braked = Options3d::default();
     braked.world.target_braked = true;
-    let free = run_3d(&c, Offsets::default(), &Options3d::default());
-    let held = run_3d(&c, Offsets::default(), &braked);
+    // Frictionless faces: with face friction the crash leaves the target's rear pushed down,
+    // and its rebound on the springs raises the tyre loads in the window measured below.
+    let free = run_3d_with_friction(&c, Offsets::default(), &Options3d::default(), Some(0.0));
+    let held = run_3d_with_friction(&c, Offsets::default(), &braked, Some(0.0));
     println!(
         "ΔV target free {:.3} braked {:.3}",
         free.summary.delta_v_target_mps, held.summary.delta_v_target_mps
@@ -597,8 +598,23 @@ fn simulate_3d_json_has_the_1d_fields_and_the_3d_fields() {
         "peak_yaw_target_deg",
         "peak_vertical_force_n",
         "overlap_fraction",
+        "vertical_force_target_n",
+        "pitch_bullet_deg",
+        "pitch_target_deg",
+        "energy_balance_error",
     ] {
         assert!(json[key].is_number(), "{key} missing");
+    }
+    assert!(json["override"].is_null(), "aligned A2 has no override");
+    for key in [
+        "initial_kinetic_j",
+        "final_kinetic_j",
+        "absorbed_by_law_j",
+        "returned_by_law_j",
+        "contact_friction_j",
+        "tyre_j",
+    ] {
+        assert!(json["energy"][key].is_number(), "energy.{key} missing");
     }
     assert_eq!(json["model"], "3d");
     // The default vehicles are announced.
@@ -637,4 +653,190 @@ fn sweep_rrd_holds_one_recording_per_offset() {
             .iter()
             .any(|p| p.starts_with("/world/") || p.starts_with("world/")));
     }
+}
+
+/// A2 with the bullet's bumper moved by `raise_m`, sprung suspension, default face friction.
+fn a2_raised(raise_m: f64) -> Simulation3d {
+    run_3d(
+        &case("A2"),
+        Offsets {
+            vertical_m: raise_m,
+            lateral_m: 0.0,
+        },
+        &Options3d::default(),
+    )
+}
+
+#[test]
+fn the_vertical_force_follows_the_face_geometry_above_and_below() {
+    // The van's face bar is flat over its lower 19 cm and leans back over its top 5 cm
+    // (models/vehicles/README.md). Lowered 5 cm, the Tercel's cover supports (top 6 cm below
+    // the bar's top when aligned) meet the inclined top: the normal tilts up, the target is
+    // pushed up and forward, the van down and back. Raised 5 cm, they meet the flat face: only
+    // the face friction acts vertically, and it resists the faces' relative slide.
+    let level = a2_raised(0.0);
+    let low = a2_raised(-0.05);
+    let high = a2_raised(0.05);
+    for (name, s) in [("aligned", &level), ("-5 cm", &low), ("+5 cm", &high)] {
+        println!(
+            "{name}: ΔV T {:.4} B {:.4} m/s, peak normal {:.0} N, vertical on target {:+.0} N, pitch B {:+.3}° T {:+.3}°, override {:?}",
+            s.summary.delta_v_target_mps,
+            s.summary.delta_v_bullet_mps,
+            s.summary.peak_force_n,
+            s.results.vertical_force_target_n,
+            s.results.pitch_bullet_deg,
+            s.results.pitch_target_deg,
+            s.results.override_event
+        );
+    }
+    let ratio = |s: &Simulation3d| s.results.vertical_force_target_n / s.summary.peak_force_n;
+    assert!(
+        ratio(&low) >= 0.03,
+        "lowered: vertical/normal {}",
+        ratio(&low)
+    );
+    assert!(
+        low.results.vertical_force_target_n * high.results.vertical_force_target_n < 0.0,
+        "the vertical force changes sign between -5 and +5 cm"
+    );
+    // Lowered: the target's rear is lifted (pitch nose-down, +) and the van's nose pushed down.
+    assert!(
+        low.results.pitch_target_deg > 0.0,
+        "{}",
+        low.results.pitch_target_deg
+    );
+    assert!(low.results.pitch_bullet_deg > level.results.pitch_bullet_deg);
+    assert!(
+        rel(
+            low.summary.delta_v_target_mps,
+            level.summary.delta_v_target_mps
+        ) > 1e-3
+    );
+}
+
+#[test]
+fn a_raise_that_misses_the_beam_is_an_override_and_the_bodies_stop_the_bullet() {
+    // Raised 25 cm the van's face bar (0.61–0.85 m) passes over the Tercel's bumper
+    // (0.42–0.54 m): override at first contact, and the bodies carry the crash.
+    let s = a2_raised(0.25);
+    let o = s.results.override_event.expect("override reported");
+    println!(
+        "override {o:?}; body penetration {:.1} mm; ΔV T {:.3} m/s",
+        s.results.max_body_penetration_m * 1e3,
+        s.summary.delta_v_target_mps
+    );
+    assert_eq!(o.rider, "bullet");
+    assert_eq!(o.time_s, 0.0);
+    assert!(o.offset_m > 0.18, "{}", o.offset_m);
+    let last = case("A2")
+        .law_with(None)
+        .unwrap()
+        .compression()
+        .last_deformation();
+    assert!(
+        s.results.max_body_penetration_m <= last,
+        "{}",
+        s.results.max_body_penetration_m
+    );
+    assert!(s.summary.delta_v_target_mps > 0.5);
+    assert!(s.summary.warnings.iter().any(|w| w.contains("override")));
+}
+
+#[test]
+fn the_energy_ledger_closes_on_every_paper_case() {
+    // In the locked world every force that does work is applied by fender and measured. With
+    // sprung wheels rapier's own tyre contacts and suspension joints also do a little work that
+    // is not measured; those figures are printed and tabulated in docs/3d.md, not asserted.
+    for name in ["A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"] {
+        for options in [Options3d::one_d_equivalent(), Options3d::default()] {
+            let s = run_3d(&case(name), Offsets::default(), &options);
+            let e = &s.results.energy;
+            println!(
+                "{name} {:?}: error {:+.5}, KE {:.1} -> {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
+                options.world.suspension,
+                s.results.energy_balance_error,
+                e.initial_kinetic_j,
+                e.final_kinetic_j,
+                e.absorbed_by_law_j,
+                e.returned_by_law_j,
+                e.contact_friction_j,
+                e.suspension_j,
+                e.final_wheels_j
+            );
+            if options.world.suspension == fender::world::Suspension::Locked {
+                assert!(s.results.energy_balance_error.abs() <= 0.005, "{name}");
+            }
+            // The law's measured work matches its curve: absorbed up to D_max, returned after.
+            assert!(
+                rel(e.absorbed_by_law_j, s.summary.energy_absorbed_j) < 0.01,
+                "{name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn pre_impact_braking_dips_the_nose_before_contact() {
+    let c = case("A2");
+    let law = c.law_with(None).unwrap();
+    let mut crash = Crash3d::from_case(&c).unwrap();
+    let free = simulate_3d(
+        &crash,
+        &law,
+        &OrientationRule::AreaScaling,
+        &Options3d::default(),
+    )
+    .unwrap();
+    crash.drivetrains[0] = fender::world::Drivetrain {
+        brake_mu: 0.7,
+        brake_onset_s: -0.3,
+        rolling_resistance: 0.0,
+    };
+    let braked = simulate_3d(
+        &crash,
+        &law,
+        &OrientationRule::AreaScaling,
+        &Options3d::default(),
+    )
+    .unwrap();
+    println!(
+        "dive at contact {:.3}° (free {:.3}°); ΔV T {:.4} vs {:.4} m/s; ledger {:+.5}",
+        braked.results.pitch_bullet_at_contact_deg,
+        free.results.pitch_bullet_at_contact_deg,
+        braked.summary.delta_v_target_mps,
+        free.summary.delta_v_target_mps,
+        braked.results.energy_balance_error
+    );
+    assert!(braked.results.pitch_bullet_at_contact_deg > 0.2);
+    assert!(free.results.pitch_bullet_at_contact_deg.abs() < 0.01);
+    assert!(braked.summary.delta_v_target_mps < free.summary.delta_v_target_mps);
+    assert!(braked.results.energy.tyre_j > 0.0);
+}
+
+#[test]
+fn impossible_urdf_numbers_are_refused_naming_the_key() {
+    let wheel_mass = tercel_text().replacen("<mass value=\"20.0\"/>", "<mass value=\"0\"/>", 1);
+    let e = urdf_error(&wheel_mass);
+    assert!(
+        e.contains("link `wheel_fl`") && e.contains("<mass>") && e.contains("wheel mass"),
+        "{e}"
+    );
+    let radius = tercel_text().replacen("radius=\"0.28\"", "radius=\"0\"", 1);
+    let e = urdf_error(&radius);
+    assert!(e.contains("`radius`") && e.contains("tyre radius"), "{e}");
+    let inertia = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"NaN\"", 1);
+    assert!(urdf_error(&inertia).contains("`iyy`"));
+    let spin = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"9.0\"", 1);
+    assert!(urdf_error(&spin).contains("mass × radius²"));
+    let negative_box = tercel_text().replace("size=\"0.162 1.3 0.12\"", "size=\"0.162 1.3 -0.12\"");
+    let e = urdf_error(&negative_box);
+    assert!(
+        e.contains("box size z") && e.contains("impact_bar") && !e.contains("reference_height_m"),
+        "{e}"
+    );
+    let friction = tercel_text().replace(
+        "width_m=\"1.3\"/>\n  </link>\n  <joint name=\"rear",
+        "width_m=\"1.3\" face_friction=\"-1\"/>\n  </link>\n  <joint name=\"rear",
+    );
+    assert!(urdf_error(&friction).contains("face_friction"));
 }
