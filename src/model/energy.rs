@@ -55,3 +55,27 @@ impl EnergyLedger {
         (self.initial_kinetic_j - explained) / self.initial_kinetic_j
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ledger_that_accounts_for_everything_has_no_error() {
+        let ledger = EnergyLedger {
+            initial_kinetic_j: 1000.0,
+            final_kinetic_j: 300.0,
+            absorbed_by_law_j: 800.0,
+            returned_by_law_j: 200.0,
+            contact_friction_j: 50.0,
+            tyre_j: 50.0,
+            ..EnergyLedger::default()
+        };
+        assert!(ledger.balance_error().abs() < 1e-12);
+        let missing = EnergyLedger {
+            tyre_j: 0.0,
+            ..ledger
+        };
+        assert!((missing.balance_error() - 0.05).abs() < 1e-12);
+    }
+}

@@ -8,7 +8,6 @@ use super::crash_steps::{
     run_steps, Override, StepRecord, StepSettings, COARSE_ITERATIONS, COARSE_STEP_S,
 };
 use super::crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions};
-use super::energy_ledger::EnergyLedger;
 use super::face_friction::DEFAULT_FACE_FRICTION;
 use super::orientation::OrientationRule;
 use super::vehicle::{BumperFace, Vehicle};
@@ -18,6 +17,7 @@ use crate::error::{Error, Result};
 use crate::law::{BumperLaw, ReboundRule};
 use crate::model::summary::{mean_accel_g, Summary, STANDARD_GRAVITY};
 use crate::model::Collision;
+use crate::model::EnergyLedger;
 use crate::replay::Replay;
 use crate::trace::Trace;
 use serde::Serialize;
@@ -397,8 +397,8 @@ fn summarise(
             mean_accel_g(v_target_sep - v_target0, t_sep)
         },
         time_to_peak_force_s: record.peak_force_time_s,
-        energy_balance_error: None,
-        energy: None,
+        energy_balance_error: Some(record.ledger.balance_error()),
+        energy: Some(record.ledger),
         peak_pitch_bullet_deg: Some(peak(0)),
         peak_pitch_target_deg: Some(peak(1)),
         peak_yaw_bullet_deg: Some(peak(2)),

@@ -6,10 +6,11 @@
 use super::bumper_contact::BumperContact;
 use super::crash_recorder::{Recorder, StepForces};
 use super::crash_world::{attitude, CrashWorld};
-use super::energy_ledger::{EnergyLedger, WorkMeter};
+use super::energy_ledger::WorkMeter;
 use super::face_friction::FaceFriction;
 use crate::error::{Error, Result};
 use crate::law::{BumperLaw, LawState};
+use crate::model::EnergyLedger;
 use rapier3d_f64::math::Vector;
 use serde::Serialize;
 
@@ -51,7 +52,7 @@ pub struct StepRecord {
     pub max_deformation: (f64, f64, f64),
     /// Peak law (normal) force, N.
     pub peak_force_n: f64,
-    /// Time of the peak law force from first contact, s.
+    /// When the normal force peaked, s after first contact.
     pub peak_force_time_s: f64,
     /// Peak chassis accelerations [bullet, target], m/s².
     pub peak_accel: [f64; 2],
@@ -194,8 +195,9 @@ pub fn run_steps(
         if chi > max_deformation.0 && separation.is_none() {
             max_deformation = (chi, t, normal_n);
         }
-        if normal_n.max(crossed_peak) > peak_force_n {
-            (peak_force_n, peak_force_time_s) = (normal_n.max(crossed_peak), t);
+        let step_peak = normal_n.max(crossed_peak);
+        if step_peak > peak_force_n {
+            (peak_force_n, peak_force_time_s) = (step_peak, t);
         }
         let closing =
             world.vehicle_velocity(&world.bullet).x - world.vehicle_velocity(&world.target).x;
@@ -289,6 +291,8 @@ pub fn run_steps(
     let ledger = EnergyLedger {
         initial_kinetic_j: energy0.translational_j + energy0.rotational_j + energy0.wheels_j,
         final_kinetic_j: end.translational_j + end.rotational_j + end.wheels_j,
+        final_kinetic_bullet_j: end.bullet_kinetic_j,
+        final_kinetic_target_j: end.target_kinetic_j,
         final_translational_j: end.translational_j,
         final_rotational_j: end.rotational_j,
         final_wheels_j: end.wheels_j,
