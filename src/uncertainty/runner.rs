@@ -7,9 +7,9 @@ use crate::error::{read_text, Error, InputError, Result};
 use crate::law::{
     segment_fit::fit_segments, BumperLaw, PiecewiseLinear, QsMeasurement, ReboundRule,
 };
-use crate::model::reconstruct::reconstruct;
+use crate::model::reconstruct::reconstruct_with_resistance;
 use crate::model::replay_1d::replay_1d;
-use crate::model::{simulate, Collision, SimOptions, Summary};
+use crate::model::{simulate_with_resistance, Collision, Resistance, SimOptions, Summary};
 use crate::replay::Replay;
 use crate::trace::Trace;
 use crate::world::{simulate_3d, Crash3d, Options3d, OrientationRule, OrientationSet};
@@ -359,9 +359,13 @@ impl Runner {
                     sample_dt_s: 0.05,
                     duration_s: None,
                 };
+                let resistance = Resistance::from_case(&s.case);
                 let sim = match s.max_deformation_m {
-                    Some(d) => reconstruct(&collision, &s.law, d, &options)?.simulation,
-                    None => simulate(&collision, &s.law, &options)?,
+                    Some(d) => {
+                        reconstruct_with_resistance(&collision, &resistance, &s.law, d, &options)?
+                            .simulation
+                    }
+                    None => simulate_with_resistance(&collision, &resistance, &s.law, &options)?,
                 };
                 Ok(outputs(&sim.summary))
             }
@@ -383,9 +387,13 @@ impl Runner {
         match &self.model {
             ModelRun::OneD => {
                 let options = SimOptions::default();
+                let resistance = Resistance::from_case(&s.case);
                 let sim = match s.max_deformation_m {
-                    Some(d) => reconstruct(&collision, &s.law, d, &options)?.simulation,
-                    None => simulate(&collision, &s.law, &options)?,
+                    Some(d) => {
+                        reconstruct_with_resistance(&collision, &resistance, &s.law, d, &options)?
+                            .simulation
+                    }
+                    None => simulate_with_resistance(&collision, &resistance, &s.law, &options)?,
                 };
                 let speed = sim.summary.impact_speed_mps;
                 let replay = replay_1d(&sim, &collision.at_speed(speed));
