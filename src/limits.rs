@@ -22,21 +22,37 @@ impl Range {
         }
         if value <= 0.0 && self.min > 0.0 {
             return Err(format!(
-                "must be > 0 ({}), got {value}",
-                self.expected().trim_start_matches("must be ")
+                "must be > 0 ({}), got {}",
+                self.expected().trim_start_matches("must be "),
+                readable(value)
             ));
         }
         if value < self.min || value > self.max {
-            return Err(format!("{}, got {value}", self.expected()));
+            return Err(format!("{}, got {}", self.expected(), readable(value)));
         }
         Ok(value)
     }
 
     /// "must be in [min, max] unit".
     pub fn expected(&self) -> String {
-        format!("must be in [{}, {}] {}", self.min, self.max, self.unit)
-            .trim_end()
-            .to_string()
+        format!(
+            "must be in [{}, {}] {}",
+            readable(self.min),
+            readable(self.max),
+            self.unit
+        )
+        .trim_end()
+        .to_string()
+    }
+}
+
+/// `v` as a person reads it: plain for ordinary magnitudes, else in exponent form (`1e308`).
+fn readable(v: f64) -> String {
+    let magnitude = v.abs();
+    if v == 0.0 || (1e-3..1e6).contains(&magnitude) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 

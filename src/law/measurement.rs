@@ -63,6 +63,20 @@ impl QsMeasurement {
             )
             .into());
         }
+        if peak == 0 {
+            return Err(InputError::at(
+                path,
+                format!("row {}", DATA_ROW_OFFSET + 1),
+                format!(
+                    "the deformation falls from the first row on ({} m, then {} m): there are no \
+                     compression rows",
+                    rows[0].0, rows[1].0
+                ),
+                "give the compression rows first, deformation increasing from zero, then the \
+                 rebound rows",
+            )
+            .into());
+        }
         // Compressive force is positive by definition; negative readings are noise about zero.
         let compression_rows: Vec<(f64, f64)> = rows[..=peak]
             .iter()
@@ -78,6 +92,9 @@ impl QsMeasurement {
         let compression = PiecewiseLinear::new(&compression_points)
             .map_err(|e| Error::Input(InputError::new(path, e, "check the compression rows")))?;
         let rebound = rebound_branch(&rows[peak..]);
+        if let Some(r) = &rebound {
+            check_rebound(path, &compression, r)?;
+        }
         Ok(QsMeasurement {
             compression,
             rebound,
@@ -91,6 +108,45 @@ impl QsMeasurement {
     pub fn permanent_deformation(&self) -> Option<f64> {
         self.rebound.as_ref().map(|r| r.first_deformation())
     }
+}
+
+/// The file row of data row 0 (after the header line).
+const DATA_ROW_OFFSET: usize = 2;
+
+/// A passive bumper system returns at most the energy its compression absorbed, and its rebound
+/// ends at a deformation of zero or more (it cannot end longer than it started; 1 % of the
+/// maximum deformation is allowed for the sensor's zero).
+fn check_rebound(
+    path: &Path,
+    compression: &PiecewiseLinear,
+    rebound: &PiecewiseLinear,
+) -> Result<()> {
+    let fix = "check the curve's rebound rows (deformation in metres, positive in compression)";
+    let permanent = rebound.first_deformation();
+    if permanent < -0.01 * compression.last_deformation() {
+        return Err(InputError::at(
+            path,
+            "rebound rows",
+            format!("the rebound reaches zero force at a negative deformation ({permanent:.4} m)"),
+            fix,
+        )
+        .into());
+    }
+    let absorbed = compression.total_work();
+    let returned = rebound.total_work();
+    if returned > absorbed {
+        return Err(InputError::at(
+            path,
+            "rebound rows",
+            format!(
+                "the rebound returns {returned:.0} J, more than the compression absorbs \
+                 ({absorbed:.0} J): that would make ε > 1"
+            ),
+            fix,
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// Parses `deformation_m,force_n` rows, naming the row and column of any bad cell.

@@ -43,6 +43,52 @@ fn find_ignoring_case(dir: &Path, name: &str) -> Option<PathBuf> {
         })
 }
 
+/// One `Name of channel NNN :CODE / NAME` line of a `.chn` list.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ListedChannel {
+    /// The channel number NNN.
+    pub number: u32,
+    /// The ISO channel code.
+    pub code: String,
+    /// The channel name (may be empty).
+    pub name: String,
+    /// Where the line is (`line N, field ...`), for messages.
+    pub location: String,
+}
+
+/// Parses the text of a `.chn` channel list; `chn` names the file in messages.
+pub fn parse_channel_list(chn: &Path, text: &str) -> Result<Vec<ListedChannel>> {
+    let mut listed = Vec::new();
+    for (index, line) in text.lines().enumerate() {
+        let Some((key, value)) = key_value(line) else {
+            continue;
+        };
+        let Some(number) = key.strip_prefix("Name of channel").map(str::trim) else {
+            continue;
+        };
+        let location = format!("line {}, field `{key}`", index + 1);
+        let number: u32 = number.parse().map_err(|_| {
+            InputError::at(
+                chn,
+                location.clone(),
+                format!("`{number}` is not a channel number"),
+                "write it as 001, 002, ...",
+            )
+        })?;
+        let (code, name) = match value.split_once(" / ") {
+            Some((c, n)) => (c.trim().to_string(), n.trim().to_string()),
+            None => (value.to_string(), String::new()),
+        };
+        listed.push(ListedChannel {
+            number,
+            code,
+            name,
+            location,
+        });
+    }
+    Ok(listed)
+}
+
 /// Reads the `.mme` file's channel list and every channel's header (not yet the samples).
 pub fn read_test(path: &Path) -> Result<MmeTest> {
     read_text(path)?;
@@ -68,44 +114,26 @@ pub fn read_test(path: &Path) -> Result<MmeTest> {
     let text = read_text(&chn)?;
     let mut channels = Vec::new();
     let mut files = Vec::new();
-    for (index, line) in text.lines().enumerate() {
-        let Some((key, value)) = key_value(line) else {
-            continue;
-        };
-        let Some(number) = key.strip_prefix("Name of channel").map(str::trim) else {
-            continue;
-        };
-        let location = format!("line {}, field `{key}`", index + 1);
-        let number: u32 = number.parse().map_err(|_| {
-            InputError::at(
-                &chn,
-                location.clone(),
-                format!("`{number}` is not a channel number"),
-                "write it as 001, 002, ...",
-            )
-        })?;
-        let file = find_ignoring_case(&channel_dir, &format!("{stem}.{number:03}")).ok_or_else(
-            || -> Error {
+    for listed in parse_channel_list(&chn, &text)? {
+        let file = find_ignoring_case(&channel_dir, &format!("{stem}.{:03}", listed.number))
+            .ok_or_else(|| -> Error {
                 InputError::at(
                     &chn,
-                    location.clone(),
+                    listed.location.clone(),
                     format!(
                         "channel file {} not found",
-                        channel_dir.join(format!("{stem}.{number:03}")).display()
+                        channel_dir
+                            .join(format!("{stem}.{:03}", listed.number))
+                            .display()
                     ),
                     "keep every channel file in the Channel folder, or map a channel that exists",
                 )
                 .into()
-            },
-        )?;
-        let (code, name) = match value.split_once(" / ") {
-            Some((c, n)) => (c.trim().to_string(), n.trim().to_string()),
-            None => (value.to_string(), String::new()),
-        };
+            })?;
         channels.push(SourceChannel {
-            number,
-            description: name,
-            code,
+            number: listed.number,
+            description: listed.name,
+            code: listed.code,
             unit: String::new(),
             unit_at: (file.clone(), String::new()),
         });

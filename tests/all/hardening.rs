@@ -436,3 +436,235 @@ fn the_binary_runs_its_default_case_from_an_empty_folder_away_from_the_source_tr
         "nothing written"
     );
 }
+
+/// Writes `a2.toml` with `edit` applied to the case text into `dir`, and returns its path.
+fn edited_a2(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(dir.join("a2.toml")).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+fn simulate_args(case: &Path, extra: &[&str]) -> Output {
+    fender()
+        .arg("simulate")
+        .arg(case)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn out_of_range_case_numbers_name_the_key_and_the_range() {
+    let dir = a2_dir();
+    let cases = [
+        (
+            "impact_speed_mps = 1.7",
+            "impact_speed_mps = 1e308",
+            "bullet.impact_speed_mps",
+            "[0.001, 30] m/s",
+        ),
+        (
+            "impact_speed_mps = 1.7",
+            "impact_speed_mps = 1e-300",
+            "bullet.impact_speed_mps",
+            "[0.001, 30] m/s",
+        ),
+        (
+            "mass_kg = 2453.0",
+            "mass_kg = 1e308",
+            "bullet.mass_kg",
+            "[1, 100000] kg",
+        ),
+        (
+            "[bullet]",
+            "[bullet]\nvertical_offset_m = nan",
+            "bullet.vertical_offset_m",
+            "not finite",
+        ),
+        (
+            "plate_mass_kg = 190.0",
+            "plate_mass_kg = 3000.0",
+            "instrumentation.plate_mass_kg",
+            "bullet's mass",
+        ),
+    ];
+    for (from, to, key, range) in cases {
+        let case = edited_a2(dir.path(), "bad.toml", |t| t.replacen(from, to, 1));
+        let out = simulate_args(&case, &[]);
+        assert_refused(&out, key);
+        assert_refused(&out, range);
+        assert_eq!(
+            String::from_utf8_lossy(&out.stderr)
+                .trim_end()
+                .lines()
+                .count(),
+            1
+        );
+    }
+}
+
+#[test]
+fn dt_outside_its_range_is_refused_before_anything_runs() {
+    let dir = a2_dir();
+    let case = dir.path().join("a2.toml");
+    for dt in ["0", "-1e-4", "nan", "inf", "1e-12", "1e-9", "1"] {
+        let out = simulate_args(&case, &[&format!("--dt={dt}"), "--rrd", "x.rrd"]);
+        assert_refused(&out, "--dt");
+        assert_refused(&out, "[1e-5, 0.01] s");
+    }
+    assert!(!dir.path().join("x.rrd").exists());
+}
+
+#[test]
+fn a_huge_sweep_grid_is_refused_before_allocating() {
+    let dir = a2_dir();
+    let out = run(&[
+        "sweep".as_ref(),
+        dir.path().join("a2.toml").as_os_str(),
+        "--vertical-offset=-0.05..0.05:1e-13".as_ref(),
+    ]);
+    assert_refused(&out, "more than 10 000 values");
+}
+
+#[test]
+fn a_sweep_in_which_every_point_fails_exits_non_zero_and_writes_nothing() {
+    let dir = a2_dir();
+    let before = snapshot(dir.path());
+    let out = run(&[
+        "sweep".as_ref(),
+        dir.path().join("a2.toml").as_os_str(),
+        "--vertical-offset=0.9..0.95:0.05".as_ref(),
+        "--suspension".as_ref(),
+        "locked".as_ref(),
+        "--out".as_ref(),
+        dir.path().join("s").as_os_str(),
+    ]);
+    assert_refused(&out, "none of the 2 sweep points could be simulated");
+    assert_eq!(snapshot(dir.path()), before);
+}
+
+/// Replaces the case's curve with `rows` and returns the case path.
+fn a2_with_curve(dir: &Path, rows: &str) -> PathBuf {
+    std::fs::write(
+        dir.join("bad.csv"),
+        format!("deformation_m,force_n\n{rows}"),
+    )
+    .unwrap();
+    edited_a2(dir, "curve.toml", |t| {
+        t.replace("qs.csv", "bad.csv")
+            .replace("restitution = 0.54", "")
+    })
+}
+
+#[test]
+fn impossible_curves_are_refused_with_the_file_and_the_row() {
+    let dir = a2_dir();
+    let refusals = [
+        (
+            "0,0\n0.05,1e308\n0.1,76000\n",
+            "bad.csv, row 3, column force_n",
+        ),
+        (
+            "0.10,76000\n0.06,30000\n0.03,10000\n0,0\n",
+            "bad.csv, row 3: the deformation falls",
+        ),
+        (
+            "0,0\n0.03,10000\n0.06,30000\n0.10,76000\n0.05,40000\n0.0,10000\n-0.05,0\n",
+            "bad.csv, rebound rows",
+        ),
+        (
+            "0,0\n0.09,1000\n0.10,76000\n0.05,60000\n0.0,0\n",
+            "more than the compression absorbs",
+        ),
+    ];
+    for (rows, needle) in refusals {
+        let case = a2_with_curve(dir.path(), rows);
+        assert_refused(&simulate_args(&case, &[]), needle);
+    }
+}
+
+/// A recording CSV of a half-sine pulse on the A2 case: `columns` picks what it holds.
+fn pulse_recording(dir: &Path, header: &str, row: impl Fn(f64, f64) -> String) -> PathBuf {
+    let mut text = format!("{header}\n");
+    for i in -100..2000 {
+        let t = f64::from(i) * 1e-4;
+        let f = if (0.0..=0.085).contains(&t) {
+            38e3 * (std::f64::consts::PI * t / 0.085).sin()
+        } else {
+            0.0
+        };
+        text.push_str(&format!("{t:.6},{}\n", row(t, f)));
+    }
+    std::fs::write(dir.join("rec.csv"), text).unwrap();
+    edited_a2(dir, "rec.toml", |t| {
+        t.replace("restitution = 0.54", "") + "\n[recording]\nfile = \"rec.csv\"\n"
+    })
+}
+
+#[test]
+fn a_duplicate_recording_column_is_refused_naming_it() {
+    let dir = a2_dir();
+    let case = pulse_recording(
+        dir.path(),
+        "time_s,contact_force_n,target_accel_mps2,contact_force_n",
+        |_, f| format!("{f},{},0", f / 977.0),
+    );
+    assert_refused(
+        &simulate_args(&case, &[]),
+        "rec.csv, header: column `contact_force_n` appears twice (columns 2 and 4)",
+    );
+}
+
+#[test]
+fn constant_channels_are_dropped_with_a_warning_and_an_all_constant_recording_is_refused() {
+    let dir = a2_dir();
+    let case = pulse_recording(
+        dir.path(),
+        "time_s,bullet_accel_mps2,target_accel_mps2,contact_force_n",
+        |_, f| format!("{},{},0", -f / 2453.0, f / 977.0),
+    );
+    let out = simulate_args(&case, &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("channel contact_force_n is 0 in every one of its 2100 samples"),
+        "{stderr}"
+    );
+    let case = pulse_recording(
+        dir.path(),
+        "time_s,bullet_accel_mps2,contact_force_n",
+        |_, _| "0,0".to_string(),
+    );
+    assert_refused(&simulate_args(&case, &[]), "every channel is constant");
+    assert_refused(
+        &run(&["diagnose".as_ref(), case.as_os_str()]),
+        "every channel is constant",
+    );
+}
+
+#[test]
+fn simulate_says_when_the_recording_cannot_give_epsilon_and_the_rule_changes() {
+    let dir = a2_dir();
+    let case = pulse_recording(dir.path(), "time_s,contact_force_n", |_, f| format!("{f}"));
+    let json = dir.path().join("out.json");
+    let out = simulate_args(&case, &["--json", json.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["rebound_rule"], "qs");
+    let warnings = v["warnings"].to_string();
+    assert!(
+        warnings.contains("ε cannot be measured from the recording"),
+        "{warnings}"
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("ε cannot be measured"));
+}

@@ -39,7 +39,9 @@ struct FuzzCase {
 fuzz_target!(|input: FuzzCase| {
     let mut values = [
         log_between(input.bullet_mass, 50.0, 50_000.0),
-        input.target_mass.map_or(-1.0, |m| log_between(m, 50.0, 50_000.0)),
+        input
+            .target_mass
+            .map_or(-1.0, |m| log_between(m, 50.0, 50_000.0)),
         log_between(input.speed, 0.01, 20.0),
         input.restitution.map_or(-1.0, |e| unit(e).max(1e-3)),
         input.plate_mass.map_or(-1.0, |m| unit(m) * 500.0),
@@ -95,7 +97,10 @@ fuzz_target!(|input: FuzzCase| {
             s.pulse_duration_s,
             s.energy_absorbed_j,
         ] {
-            assert!(v.is_finite(), "non-finite result {v} for {toml} and {rows:?}");
+            assert!(
+                v.is_finite(),
+                "non-finite result {v} for {toml} and {rows:?}"
+            );
         }
     }
 });

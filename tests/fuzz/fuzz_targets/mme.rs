@@ -1,4 +1,5 @@
-//! Fuzz target: any text given to the reader returns a value or an error, never panics.
+//! Fuzz target: any text given to the ISO-MME readers (a `.chn` channel list, a channel data
+//! file) returns a value or an error, never panics.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -6,6 +7,7 @@ use std::path::Path;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
+        let _ = fender::recording::mme::parse_channel_list(Path::new("fuzz.chn"), text);
         let _ = fender::recording::mme::parse_channel(Path::new("fuzz.001"), text);
     }
 });
