@@ -668,3 +668,29 @@ fn simulate_says_when_the_recording_cannot_give_epsilon_and_the_rule_changes() {
     );
     assert!(String::from_utf8_lossy(&out.stdout).contains("ε cannot be measured"));
 }
+
+#[cfg(unix)]
+#[test]
+fn an_output_through_a_symbolic_link_replaces_the_file_and_keeps_the_link() {
+    let dir = a2_dir();
+    let real = dir.path().join("real.json");
+    std::fs::write(&real, "old\n").unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    let out = simulate_args(
+        &dir.path().join("a2.toml"),
+        &["--json", link.to_str().unwrap()],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&real)
+        .unwrap()
+        .contains("delta_v_target_mps"));
+}
