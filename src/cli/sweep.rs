@@ -65,6 +65,7 @@ pub fn run(args: Args) -> Result<()> {
     let description = describe_rule(&rule);
     eprintln!("{description}");
     let total = (vertical.len() * lateral.len()) as u64;
+    check_grid_size(&args.case, total, args.rrd.is_some())?;
     let bar = ProgressBar::new(total).with_style(
         ProgressStyle::with_template(
             "{prefix} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, eta {eta}",
@@ -140,6 +141,33 @@ pub fn run(args: Args) -> Result<()> {
         json_path.display(),
         png_path.display()
     );
+    Ok(())
+}
+
+/// The most points of one sweep (time: about 0.1 s of CPU each).
+const MAX_SWEEP_POINTS: u64 = 10_000;
+/// The most points of a sweep with `--rrd`, which keeps every run in memory (about 1 MB each).
+const MAX_SWEEP_POINTS_WITH_RRD: u64 = 500;
+
+/// Refuses a grid whose time or memory would be unbounded, before anything runs.
+fn check_grid_size(case: &std::path::Path, points: u64, with_rrd: bool) -> Result<()> {
+    let (limit, why) = if with_rrd {
+        (
+            MAX_SWEEP_POINTS_WITH_RRD,
+            "with --rrd every run is kept in memory",
+        )
+    } else {
+        (MAX_SWEEP_POINTS, "each point is a 3-D simulation")
+    };
+    if points > limit {
+        return Err(crate::error::InputError::at(
+            case,
+            "--vertical-offset × --lateral-offset",
+            format!("the sweep grid has {points} points, more than {limit} ({why})"),
+            "use larger steps or a narrower range",
+        )
+        .into());
+    }
     Ok(())
 }
 

@@ -45,6 +45,11 @@ impl OffsetRange {
         if !valid {
             return Err(format!("{}: need STEP > 0 and B ≥ A", usage()));
         }
+        for end in [r.start_m, r.end_m] {
+            crate::limits::OFFSET_M
+                .check(end)
+                .map_err(|problem| format!("`{text}`: an offset {problem}"))?;
+        }
         if r.count() > MAX_SWEEP_VALUES as f64 {
             return Err(format!(
                 "`{text}` has more than 10 000 values; use a larger STEP"

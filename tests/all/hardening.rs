@@ -694,3 +694,42 @@ fn an_output_through_a_symbolic_link_replaces_the_file_and_keeps_the_link() {
         .unwrap()
         .contains("delta_v_target_mps"));
 }
+
+#[test]
+fn sweep_grids_beyond_their_limits_are_refused_before_running() {
+    let dir = a2_dir();
+    let case = dir.path().join("a2.toml");
+    let grid = |extra: &[&str]| {
+        fender()
+            .arg("sweep")
+            .arg(&case)
+            .args([
+                "--vertical-offset=-0.05..0.05:0.001",
+                "--lateral-offset=-0.05..0.05:0.001",
+            ])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert_refused(
+        &grid(&[]),
+        "the sweep grid has 10201 points, more than 10000",
+    );
+    let out = fender()
+        .arg("sweep")
+        .arg(&case)
+        .args(["--vertical-offset=-0.05..0.05:0.0001", "--rrd", "x.rrd"])
+        .output()
+        .unwrap();
+    assert_refused(
+        &out,
+        "more than 500 (with --rrd every run is kept in memory)",
+    );
+    let out = fender()
+        .arg("sweep")
+        .arg(&case)
+        .arg("--vertical-offset=-5..5:0.5")
+        .output()
+        .unwrap();
+    assert_refused(&out, "an offset must be in [-1, 1] m");
+}
