@@ -85,6 +85,9 @@ pub const CHANNEL_SCALE: Range = range(-1e6, 1e6, "");
 /// 10 µs, which bounds a run to 300 000 samples (3 s of simulated time).
 pub const SAMPLE_DT_S: Range = range(1e-5, 1e-2, "s");
 
+/// A recording's sampling interval: 10 MHz to 10 Hz.
+pub const RECORDING_DT_S: Range = range(1e-7, 0.1, "s");
+
 /// The range of an interchange recording or curve channel, by its name.
 pub fn of_channel(name: &str) -> Range {
     if name.starts_with("time") {

@@ -99,6 +99,7 @@ pub fn load_recording(spec: &RecordingSpec) -> Result<Recording> {
             })?
         }
     };
+    source::check_time_base(&recording.trace, &spec.file)?;
     for warning in source::drop_constant_channels(&mut recording.trace, &spec.file)? {
         eprintln!("warning: {warning}");
     }

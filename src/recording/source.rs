@@ -237,6 +237,34 @@ pub fn combine(
     Ok((first.start_s, first.dt_s, out))
 }
 
+/// Refuses a recording whose sampling interval or start time lies outside its physical range
+/// ([`crate::limits::RECORDING_DT_S`], [`crate::limits::TIME_S`]), naming `file`.
+pub fn check_time_base(trace: &crate::trace::Trace, file: &Path) -> Result<()> {
+    for (what, value, range) in [
+        (
+            "sampling interval",
+            trace.dt_s,
+            crate::limits::RECORDING_DT_S,
+        ),
+        (
+            "time of the first sample",
+            trace.start_s,
+            crate::limits::TIME_S,
+        ),
+    ] {
+        if let Err(problem) = range.check(value) {
+            return Err(InputError::at(
+                file,
+                "time base",
+                format!("the {what} {problem}"),
+                "check the time column or header (seconds)",
+            )
+            .into());
+        }
+    }
+    Ok(())
+}
+
 /// Removes the channels of `trace` that hold one value throughout (a dead or unconnected
 /// sensor: no crash leaves a measured quantity exactly constant) and returns a warning for each,
 /// naming `file`. It is an error when no channel is left.

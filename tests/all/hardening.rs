@@ -733,3 +733,20 @@ fn sweep_grids_beyond_their_limits_are_refused_before_running() {
         .unwrap();
     assert_refused(&out, "an offset must be in [-1, 1] m");
 }
+
+#[test]
+fn a_recording_sampled_outside_the_physical_range_is_refused() {
+    let dir = a2_dir();
+    let mut text = String::from("time_s,contact_force_n\n");
+    for i in 0..50 {
+        text.push_str(&format!("{:e},{}\n", f64::from(i) * 1e-9, i * 100));
+    }
+    std::fs::write(dir.path().join("fast.csv"), text).unwrap();
+    let case = edited_a2(dir.path(), "fast.toml", |t| {
+        t + "\n[recording]\nfile = \"fast.csv\"\n"
+    });
+    assert_refused(
+        &simulate_args(&case, &[]),
+        "fast.csv, time base: the sampling interval must be in [1e-7, 0.1] s",
+    );
+}
