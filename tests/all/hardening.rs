@@ -353,7 +353,9 @@ fn interrupt_once(signal: &str, delay: std::time::Duration) -> Option<i32> {
             "{signal} after {delay:?}: json old {old}, {new_files} new files; {status:?}"
         );
         if untouched {
-            assert_eq!(status.code(), Some(130), "{status:?}");
+            // 130 from the handler; or killed by the signal itself when it came before the
+            // handler was installed (the first milliseconds).
+            assert!(matches!(status.code(), Some(130) | None), "{status:?}");
         }
     } else if old {
         // SIGKILL cannot be caught: some outputs may be in place, but never a partial one and
