@@ -22,21 +22,37 @@ impl Range {
         }
         if value <= 0.0 && self.min > 0.0 {
             return Err(format!(
-                "must be > 0 ({}), got {value}",
-                self.expected().trim_start_matches("must be ")
+                "must be > 0 ({}), got {}",
+                self.expected().trim_start_matches("must be "),
+                readable(value)
             ));
         }
         if value < self.min || value > self.max {
-            return Err(format!("{}, got {value}", self.expected()));
+            return Err(format!("{}, got {}", self.expected(), readable(value)));
         }
         Ok(value)
     }
 
     /// "must be in [min, max] unit".
     pub fn expected(&self) -> String {
-        format!("must be in [{}, {}] {}", self.min, self.max, self.unit)
-            .trim_end()
-            .to_string()
+        format!(
+            "must be in [{}, {}] {}",
+            readable(self.min),
+            readable(self.max),
+            self.unit
+        )
+        .trim_end()
+        .to_string()
+    }
+}
+
+/// `v` as a person reads it: plain for ordinary magnitudes, else in exponent form (`1e308`).
+fn readable(v: f64) -> String {
+    let magnitude = v.abs();
+    if v == 0.0 || (1e-3..1e6).contains(&magnitude) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -68,6 +84,9 @@ pub const CHANNEL_SCALE: Range = range(-1e6, 1e6, "");
 /// The trace sampling interval `--dt`: at most 10 ms (a pulse lasts about 100 ms), at least
 /// 10 µs, which bounds a run to 300 000 samples (3 s of simulated time).
 pub const SAMPLE_DT_S: Range = range(1e-5, 1e-2, "s");
+
+/// A recording's sampling interval: 10 MHz to 10 Hz.
+pub const RECORDING_DT_S: Range = range(1e-7, 0.1, "s");
 
 /// The range of an interchange recording or curve channel, by its name.
 pub fn of_channel(name: &str) -> Range {
