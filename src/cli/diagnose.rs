@@ -39,8 +39,26 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
         d.noise_floor,
         d.noise_source
     );
+    s.push_str(&format!(
+        "  held out: {:.4} -> {:.4} ({})\n",
+        d.fit.held_out.rms_before, d.fit.held_out.rms_after, d.fit.held_out.method
+    ));
+    if d.effects.len() > 1 {
+        let names: Vec<String> = d
+            .effects
+            .iter()
+            .map(|e| match &e.vehicle {
+                Some(v) => format!("{} ({v})", e.effect),
+                None => e.effect.clone(),
+            })
+            .collect();
+        s.push_str(&format!("  effects:  {}\n", names.join(" + ")));
+    }
     for (k, v) in &d.parameters {
-        s.push_str(&format!("  {k:<28} {v:.4}\n"));
+        match d.parameter_sd.get(k) {
+            Some(sd) => s.push_str(&format!("  {k:<28} {v:.4} ± {sd:.4}\n")),
+            None => s.push_str(&format!("  {k:<28} {v:.4}\n")),
+        }
     }
     s.push_str(&format!(
         "\n{}\n\nCandidates (best first):\n",
@@ -75,8 +93,9 @@ pub fn run(args: Args) -> Result<()> {
 
 /// Writes the `--rrd` and `--report` outputs of a diagnosis.
 fn write_visuals(args: &Args, case: &Case, recording: &Trace, d: &Diagnosis) -> Result<()> {
-    let baseline = d.baseline.to_trace(recording.start_s, recording.dt_s);
-    let augmented = d.augmented.to_trace(recording.start_s, recording.dt_s);
+    let (start_s, dt_s) = d.time_base_s;
+    let baseline = d.baseline.to_trace(start_s, dt_s);
+    let augmented = d.augmented.to_trace(start_s, dt_s);
     let window = MismatchWindow {
         t0_s: d.window_s[0],
         t1_s: d.window_s[1],

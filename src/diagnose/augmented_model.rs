@@ -3,8 +3,9 @@
 //! force (extra force), a rate term and a failure in the bumper law (changed law), and an
 //! accelerometer offset (changed sensor reading). With every block off it is the paper's model.
 //!
-//! The model is integrated with [`crate::model::numeric::rk4_step`] on the recording's time base
-//! and its channels are filtered to CFC60, exactly as the recording was, before comparison.
+//! The model is integrated with [`crate::model::numeric::rk4_step`] on the comparison time base
+//! and its channels pass through the same filters as the recording (the recording's own class,
+//! then the comparison band; see [`super::observation`]) before comparison.
 
 use crate::law::{BumperLaw, LawState};
 use crate::model::numeric::rk4_step;
@@ -120,9 +121,12 @@ pub struct AugmentedModel {
     pub contact: ContactBlocks,
 }
 
-/// What the model's instruments read, on the recording's time base, filtered to CFC60.
+/// What the model's instruments read, on the comparison time base, filtered like the recording.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
+    /// Time at which the model's bumpers stop touching (the contact force has returned to zero
+    /// after its peak), s; the end of the record when they never separate.
+    pub contact_end_s: f64,
     /// Impact force at the contact, N.
     pub force_n: Vec<f64>,
     /// Bullet accelerometer, m/s².
@@ -313,8 +317,8 @@ impl AugmentedModel {
     }
 
     /// Runs the model on a time base of `n` samples from `start_s` every `dt_s` (first contact at
-    /// zero) and returns what the instruments read, filtered to CFC60.
-    pub fn predict(&self, start_s: f64, dt_s: f64, n: usize) -> Prediction {
+    /// zero) and returns what the instruments read, passed through `filters` in turn.
+    pub fn predict(&self, start_s: f64, dt_s: f64, n: usize, filters: &[Cfc]) -> Prediction {
         let substeps = (dt_s / MAX_STEP_S).ceil().max(1.0) as usize;
         let h = dt_s / substeps as f64;
         let bullet = Body::new(&self.bullet, 1.0);
@@ -351,6 +355,9 @@ impl AugmentedModel {
         let rest_b = bullet.pre_impact_reading(v0);
         let rest_t = target.as_ref().map_or(0.0, |t| t.pre_impact_reading(0.0));
         let mut stepped_to = 0.0;
+        let mut peak_force = 0.0f64;
+        let mut contact_end_s = start_s + (n.saturating_sub(1)) as f64 * dt_s;
+        let mut separated = false;
         for i in 0..n {
             let t = start_s + i as f64 * dt_s;
             if t < -0.5 * dt_s {
@@ -378,12 +385,21 @@ impl AugmentedModel {
                 stepped_to += h;
             }
             let (_, f, rb, rt) = derivative(&s, &state, failed, crushed);
+            peak_force = peak_force.max(f);
+            if !separated && peak_force > 0.0 && f <= 0.0 {
+                separated = true;
+                contact_end_s = t;
+            }
             force.push(f);
             acc_b.push(rb);
             acc_t.push(rt);
             chi.push(s[0] - s[4]);
         }
-        let filter = |x: Vec<f64>| cfc_filter(&x, dt_s, Cfc::C60);
+        let filter = |x: Vec<f64>| {
+            filters
+                .iter()
+                .fold(x, |x, &class| cfc_filter(&x, dt_s, class))
+        };
         let force_n = filter(force);
         let bullet_accel_mps2 = filter(acc_b);
         let target_accel_mps2 = filter(acc_t);
@@ -398,6 +414,7 @@ impl AugmentedModel {
         let bullet_velocity_mps = velocity(&bullet_accel_mps2, v0);
         let target_velocity_mps = velocity(&target_accel_mps2, 0.0);
         Prediction {
+            contact_end_s,
             force_n,
             bullet_accel_mps2,
             target_accel_mps2,

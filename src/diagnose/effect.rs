@@ -2,7 +2,7 @@
 //! parameters and a way to add it to the model. The candidate library (the effects), the fitting
 //! ([`super::fit`]) and the selection ([`super::select`]) are separate parts.
 
-use super::augmented_model::{AugmentedModel, Vehicle};
+use super::augmented_model::{AugmentedModel, Prediction, Vehicle};
 use super::evidence::Evidence;
 use super::observation::Observation;
 
@@ -24,6 +24,8 @@ pub struct Context<'a> {
     pub observation: &'a Observation,
     /// The paper's model for this case.
     pub baseline: &'a AugmentedModel,
+    /// Its prediction on the comparison time base.
+    pub baseline_prediction: &'a Prediction,
     /// The recording's internal-consistency figures.
     pub evidence: &'a Evidence,
 }
@@ -60,6 +62,96 @@ pub trait Effect: Send + Sync {
     }
     /// One or two sentences: what the fitted effect means physically, with its values.
     fn meaning(&self, ctx: &Context, values: &[f64]) -> String;
+    /// What the recording itself shows for this effect, before any model (from the evidence).
+    fn observed(&self, _ctx: &Context) -> String {
+        String::new()
+    }
+    /// Limits of the attribution with the channels this recording has (one sentence each).
+    fn caveats(&self, _ctx: &Context) -> Vec<String> {
+        Vec::new()
+    }
+    /// What this effect cannot be told apart from when the recording has no force channel and
+    /// the impact force is inferred from an accelerometer (`None`: it still can).
+    fn confounded_without_force(&self) -> Option<&'static str> {
+        None
+    }
+}
+
+/// Two effects acting at once: the parameters of the first, then of the second.
+#[derive(Clone, Copy)]
+pub struct Pair<'a> {
+    /// The first effect.
+    pub first: &'a dyn Effect,
+    /// The second effect.
+    pub second: &'a dyn Effect,
+    /// How many parameters the second has in this case.
+    second_parameters: usize,
+}
+
+impl Effect for Pair<'_> {
+    fn name(&self) -> &'static str {
+        self.first.name()
+    }
+
+    fn vehicle(&self) -> Option<Vehicle> {
+        self.first.vehicle()
+    }
+
+    fn parameters(&self, ctx: &Context) -> Vec<Parameter> {
+        let mut p = self.first.parameters(ctx);
+        p.extend(self.second.parameters(ctx));
+        p
+    }
+
+    fn starts(&self, ctx: &Context) -> Vec<Vec<f64>> {
+        let a = self.first.starts(ctx);
+        let b = self.second.starts(ctx);
+        a.iter()
+            .take(3)
+            .flat_map(|x| {
+                b.iter()
+                    .take(3)
+                    .map(move |y| [x.clone(), y.clone()].concat())
+            })
+            .collect()
+    }
+
+    fn augment(&self, model: &mut AugmentedModel, values: &[f64]) {
+        let (a, b) = values.split_at(values.len() - self.second_len());
+        self.first.augment(model, a);
+        self.second.augment(model, b);
+    }
+
+    fn reported(&self, ctx: &Context, values: &[f64]) -> Vec<(&'static str, f64)> {
+        let (a, b) = values.split_at(values.len() - self.second_len());
+        let mut r = self.first.reported(ctx, a);
+        r.extend(self.second.reported(ctx, b));
+        r
+    }
+
+    fn meaning(&self, ctx: &Context, values: &[f64]) -> String {
+        let (a, b) = values.split_at(values.len() - self.second_len());
+        format!(
+            "Two effects act at once. {} {}",
+            self.first.meaning(ctx, a),
+            self.second.meaning(ctx, b)
+        )
+    }
+}
+
+impl<'a> Pair<'a> {
+    /// `first` and `second` together, for the case of `ctx`.
+    pub fn new(ctx: &Context, first: &'a dyn Effect, second: &'a dyn Effect) -> Self {
+        Pair {
+            first,
+            second,
+            second_parameters: second.parameters(ctx).len(),
+        }
+    }
+
+    fn second_len(&self) -> usize {
+        self.second_parameters
+    }
 }
 
 /// The vehicles a per-vehicle effect can be fitted to in this case: the bullet, and the target
@@ -84,5 +176,30 @@ pub fn blocks_mut(
     match vehicle {
         Vehicle::Bullet => &mut model.bullet,
         Vehicle::Target => model.target.as_mut().expect("target present"),
+    }
+}
+
+/// The caveat of an effect that shows before impact and after separation alike, when the
+/// recording has no pre-impact samples.
+pub fn without_pre_impact(ctx: &Context) -> Vec<String> {
+    let has_pre = ctx
+        .evidence
+        .vehicles
+        .iter()
+        .any(|v| v.pre_impact_accel_mps2.is_some());
+    if has_pre {
+        Vec::new()
+    } else {
+        vec!["Without pre-impact samples an accelerometer offset and a tire force look alike after separation.".into()]
+    }
+}
+
+/// The caveat of a bumper-law effect when χ was not recorded.
+pub fn deformation_integrated(ctx: &Context) -> Vec<String> {
+    use super::observation::ChannelKind;
+    if ctx.observation.channel(ChannelKind::Deformation).is_some() {
+        Vec::new()
+    } else {
+        vec!["Deformation was not recorded; it was integrated from the accelerometers.".into()]
     }
 }

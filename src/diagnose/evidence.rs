@@ -73,7 +73,7 @@ fn mean(x: &[f64], min: usize) -> Option<f64> {
 
 /// Computes the evidence of `obs` against the QS law.
 pub fn gather(obs: &Observation, law: &BumperLaw) -> Evidence {
-    let force = &obs.channel(ChannelKind::ImpactForce).expect("IF").values;
+    let force = &obs.force_n;
     let zero = obs.contact_index;
     let sep = obs.separation_index();
     let peak_i = obs.index_at(obs.peak_force_s);

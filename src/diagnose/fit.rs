@@ -4,7 +4,7 @@
 
 use super::augmented_model::{AugmentedModel, Prediction};
 use super::effect::{Context, Effect, Parameter};
-use super::residual::{fit_residuals, rms};
+use super::residual::{fit_residuals, rms, Subset};
 use crate::law::ReboundRule;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -69,7 +69,7 @@ pub fn augmented(ctx: &Context, effect: &dyn Effect, x: &[f64]) -> AugmentedMode
 /// Runs `model` on the recording's time base.
 pub fn predict(ctx: &Context, model: &AugmentedModel) -> Prediction {
     let o = ctx.observation;
-    model.predict(o.start_s, o.dt_s, o.len)
+    model.predict(o.start_s, o.dt_s, o.len, &o.model_filters)
 }
 
 /// Starting points descended from, after screening all of them by their initial residual.
@@ -79,6 +79,7 @@ struct Problem<'a> {
     ctx: &'a Context<'a>,
     effect: &'a dyn Effect,
     bounds: Vec<Parameter>,
+    subset: Subset,
     u: DVector<f64>,
     residuals: Vec<f64>,
 }
@@ -97,10 +98,7 @@ impl Problem<'_> {
     }
 
     fn residuals_at(&self, u: &DVector<f64>) -> Vec<f64> {
-        let model = augmented(self.ctx, self.effect, &self.values(u));
-        let mut r = Vec::new();
-        fit_residuals(self.ctx.observation, &predict(self.ctx, &model), &mut r);
-        r
+        residuals_at_values(self.ctx, self.effect, &self.values(u), self.subset)
     }
 }
 
@@ -139,14 +137,26 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 }
 
-/// Fits `effect` from each of its starting points and keeps the best.
-pub fn fit_effect(ctx: &Context, effect: &dyn Effect) -> Fit {
+/// The fit's residual vector at parameter values `x` (the effect's, then the restitution).
+fn residuals_at_values(ctx: &Context, effect: &dyn Effect, x: &[f64], subset: Subset) -> Vec<f64> {
+    let model = augmented(ctx, effect, x);
+    let mut r = Vec::new();
+    fit_residuals(ctx.observation, &predict(ctx, &model), subset, &mut r);
+    r
+}
+
+/// The bounds fitted for `effect`: its own, then the restitution when the rebound uses one.
+fn fitted_bounds(ctx: &Context, effect: &dyn Effect) -> Vec<Parameter> {
     let mut bounds = effect.parameters(ctx);
-    let k = bounds.len();
-    let restitution = baseline_restitution(ctx);
-    if restitution.is_some() {
+    if baseline_restitution(ctx).is_some() {
         bounds.push(RESTITUTION);
     }
+    bounds
+}
+
+/// Fits `effect` from each of its starting points and keeps the best.
+pub fn fit_effect(ctx: &Context, effect: &dyn Effect) -> Fit {
+    let restitution = baseline_restitution(ctx);
     let starts: Vec<Vec<f64>> = effect
         .starts(ctx)
         .into_iter()
@@ -157,6 +167,26 @@ pub fn fit_effect(ctx: &Context, effect: &dyn Effect) -> Fit {
             start
         })
         .collect();
+    fit_from(ctx, effect, &starts, None, DESCENTS)
+}
+
+/// Refits `effect` on the samples of `subset` only, starting from `fit` (its full-record fit).
+pub fn refit_on(ctx: &Context, effect: &dyn Effect, fit: &Fit, subset: Subset) -> Fit {
+    let start: Vec<f64> = fit.values.iter().copied().chain(fit.restitution).collect();
+    fit_from(ctx, effect, &[start], subset, 1)
+}
+
+/// Fits `effect` from `starts` (each with the restitution appended when it is fitted) to the
+/// samples of `subset`, descending from the best `descents` of them.
+pub fn fit_from(
+    ctx: &Context,
+    effect: &dyn Effect,
+    starts: &[Vec<f64>],
+    subset: Subset,
+    descents: usize,
+) -> Fit {
+    let bounds = fitted_bounds(ctx, effect);
+    let k = effect.parameters(ctx).len();
     let mut problems: Vec<(Problem, f64)> = starts
         .iter()
         .map(|start| {
@@ -168,6 +198,7 @@ pub fn fit_effect(ctx: &Context, effect: &dyn Effect) -> Fit {
                 ctx,
                 effect,
                 bounds: bounds.clone(),
+                subset,
                 u: u0.clone(),
                 residuals: Vec::new(),
             };
@@ -178,7 +209,7 @@ pub fn fit_effect(ctx: &Context, effect: &dyn Effect) -> Fit {
         .collect();
     // Multi-start, screened: descend from the most promising starting points only.
     problems.sort_by(|a, b| a.1.total_cmp(&b.1));
-    problems.truncate(DESCENTS);
+    problems.truncate(descents.max(1));
     let mut best: Option<(Vec<f64>, f64)> = None;
     for (problem, cost) in problems {
         let (values, cost) = if bounds.is_empty() {
@@ -204,5 +235,38 @@ pub fn fit_effect(ctx: &Context, effect: &dyn Effect) -> Fit {
         values,
         restitution,
         prediction,
+    }
+}
+
+/// Standard uncertainties of the effect's fitted parameters, from the Jacobian at the fit:
+/// cov = s²/N_eff · (JᵀJ)⁻¹, with s the fit's residual (taken as the noise it leaves) and N_eff
+/// the recording's effective number of independent samples. The restitution is fitted with
+/// them and so widens them, but is not reported. NaN where JᵀJ is singular.
+pub fn parameter_sd(ctx: &Context, effect: &dyn Effect, fit: &Fit) -> Vec<f64> {
+    let bounds = fitted_bounds(ctx, effect);
+    let k = fit.values.len();
+    let x: Vec<f64> = fit.values.iter().copied().chain(fit.restitution).collect();
+    if x.len() != bounds.len() || k == 0 {
+        return vec![f64::NAN; k];
+    }
+    let r0 = residuals_at_values(ctx, effect, &x, None);
+    let mut j = DMatrix::zeros(r0.len(), x.len());
+    for (col, p) in bounds.iter().enumerate() {
+        let h = 1e-4 * (p.upper - p.lower);
+        let mut xh = x.clone();
+        let step = if xh[col] + h <= p.upper { h } else { -h };
+        xh[col] += step;
+        let r = residuals_at_values(ctx, effect, &xh, None);
+        for i in 0..r0.len() {
+            j[(i, col)] = (r[i] - r0[i]) / step;
+        }
+    }
+    let info = j.transpose() * &j;
+    let scale = fit.rms * fit.rms / ctx.observation.independent_samples();
+    match info.try_inverse() {
+        Some(cov) => (0..k)
+            .map(|i| (scale * cov[(i, i)]).max(0.0).sqrt())
+            .collect(),
+        None => vec![f64::NAN; k],
     }
 }

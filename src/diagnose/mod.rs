@@ -4,14 +4,18 @@
 //! The parts: [`observation`] (the recording with scales and noise floors), [`augmented_model`]
 //! (the paper's model plus optional blocks), [`residual`] (normalisation and location),
 //! [`evidence`] (the recording's internal consistency), [`effect`] and [`effects`] (the candidate
-//! library), [`fit`] (Levenberg-Marquardt, multi-start), [`select`] (BIC and gates) and
-//! [`report`] (the JSON and the explanation).
+//! library), [`fit`] (Levenberg-Marquardt, multi-start, parameter uncertainties), [`select`]
+//! (BIC, adequacy, held-out validation, pairs and the three verdicts), [`misfit`] (what an
+//! unexplained residual looks like), [`measurement`] (the sensors' conventions) and [`report`]
+//! (the JSON and the explanation).
 
 pub mod augmented_model;
 pub mod effect;
 pub mod effects;
 pub mod evidence;
 pub mod fit;
+pub mod measurement;
+pub mod misfit;
 pub mod observation;
 pub mod report;
 pub mod residual;
@@ -33,35 +37,73 @@ pub fn diagnose_case(case: &Case) -> Result<Diagnosis> {
     diagnose(case, &trace)
 }
 
+/// Everything a diagnosis compares against: the prepared recording, the paper's model, its
+/// prediction and the recording's internal-consistency figures.
+pub struct Prepared {
+    /// The recording, prepared.
+    pub observation: Observation,
+    /// The paper's model.
+    pub baseline: AugmentedModel,
+    /// Its prediction on the comparison time base.
+    pub baseline_prediction: augmented_model::Prediction,
+    /// The recording's internal consistency.
+    pub evidence: evidence::Evidence,
+}
+
+impl Prepared {
+    /// Prepares `trace` for `case`.
+    pub fn new(case: &Case, trace: &Trace) -> Result<Self> {
+        let observation = Observation::new(case, trace)?;
+        let law = case.law_with(observation.restitution)?;
+        let baseline = AugmentedModel {
+            law,
+            impact_speed_mps: case.bullet.impact_speed_mps,
+            bullet: VehicleBlocks::rigid(case.bullet.mass_kg),
+            target: case.target_mass().map(VehicleBlocks::rigid),
+            contact: ContactBlocks::default(),
+        };
+        let evidence = evidence::gather(&observation, &baseline.law);
+        let baseline_prediction = baseline.predict(
+            observation.start_s,
+            observation.dt_s,
+            observation.len,
+            &observation.model_filters,
+        );
+        if baseline_prediction.force_n.iter().any(|f| !f.is_finite()) {
+            return Err(Error::Solver(format!(
+                "the paper's model of case {} did not produce a finite force; check the QS curve and impact speed",
+                case.name
+            )));
+        }
+        Ok(Prepared {
+            observation,
+            baseline,
+            baseline_prediction,
+            evidence,
+        })
+    }
+
+    /// The context the effects and the fit read.
+    pub fn context(&self) -> Context<'_> {
+        Context {
+            observation: &self.observation,
+            baseline: &self.baseline,
+            baseline_prediction: &self.baseline_prediction,
+            evidence: &self.evidence,
+        }
+    }
+}
+
 /// Diagnoses `case` against `trace`.
 pub fn diagnose(case: &Case, trace: &Trace) -> Result<Diagnosis> {
-    let observation = Observation::new(case, trace)?;
-    let law = case.law_with(observation.restitution)?;
-    let baseline = AugmentedModel {
-        law,
-        impact_speed_mps: case.bullet.impact_speed_mps,
-        bullet: VehicleBlocks::rigid(case.bullet.mass_kg),
-        target: case.target_mass().map(VehicleBlocks::rigid),
-        contact: ContactBlocks::default(),
-    };
-    let evidence = evidence::gather(&observation, &baseline.law);
-    let ctx = Context {
-        observation: &observation,
-        baseline: &baseline,
-        evidence: &evidence,
-    };
-    let baseline_prediction = fit::predict(&ctx, &baseline);
-    if baseline_prediction.force_n.iter().any(|f| !f.is_finite()) {
-        return Err(Error::Solver(format!(
-            "the paper's model of case {} did not produce a finite force; check the QS curve and impact speed",
-            case.name
-        )));
-    }
-    let mut library = effects::library(&observation);
+    let prepared = Prepared::new(case, trace)?;
+    let ctx = prepared.context();
+    let mut library = effects::library(&prepared.observation);
     library.insert(0, Box::new(effects::no_effect::NoEffect));
     let fits: Vec<fit::Fit> = library
         .par_iter()
         .map(|e| fit::fit_effect(&ctx, e.as_ref()))
         .collect();
-    Ok(report::build(&ctx, &library, fits, baseline_prediction))
+    let selection = select::select(&ctx, &library, fits);
+    Ok(report::build(&ctx, &library, selection))
 }

@@ -1,11 +1,18 @@
 //! `Observation`: the recording prepared for comparison — the impact force of Eq. 1 (or the
-//! contact force), both accelerations, the deformation, the velocities of Eqs. 4 and 5, each with
-//! its normalisation scale and its noise floor estimated from the recording itself.
+//! contact force; inferred from an accelerometer when there is none), both accelerations, the
+//! deformation, the velocities of Eqs. 4 and 5, each with its normalisation scale, its noise
+//! floor and its noise correlation time estimated from the recording itself, on a comparison
+//! time base windowed to the crash (see [`super::measurement`]).
 
 use super::augmented_model::{contact_index, Prediction};
+use super::measurement::{
+    clipped_mask, deformation_convention, ClippedChannel, DeformationConvention, MeasurementModel,
+    AFTER_SEPARATION_KEPT_S, COMPARISON_CFC, COMPARISON_DT_S, FILTER_GUARD_S, PRE_IMPACT_KEPT_S,
+};
 use crate::case::Case;
 use crate::error::{Error, Result};
-use crate::recording::quantities::velocity_from_accel;
+use crate::recording::cfc::{cfc_filter, Cfc};
+use crate::recording::quantities::integrate;
 use crate::trace::{names, Trace};
 
 /// The channels the diagnosis compares.
@@ -64,12 +71,22 @@ impl ChannelKind {
 pub struct ObservedChannel {
     /// Which channel.
     pub kind: ChannelKind,
-    /// Recorded values on the trace's time base.
+    /// Recorded values on the comparison time base (band-filtered, decimated).
     pub values: Vec<f64>,
     /// Normalisation scale (peak magnitude during the crash; the impact speed for velocities).
     pub scale: f64,
     /// Noise floor: standard deviation of the channel's noise, in the channel's unit.
     pub noise: f64,
+    /// Samples the sensor defines (false: clipped, or outside the recorded contact for χ).
+    pub valid: Vec<bool>,
+    /// Number of valid samples.
+    pub valid_count: usize,
+    /// Compared only while the model's bumpers also touch (the deformation: the model's χ is a
+    /// deformation only in contact).
+    pub contact_only: bool,
+    /// Correlation time of the channel's noise in samples (1 + 2·Σρ_k over the noise segment's
+    /// initial positive autocorrelation sequence).
+    pub correlation_samples: f64,
 }
 
 /// The recording, prepared.
@@ -77,7 +94,7 @@ pub struct ObservedChannel {
 pub struct Observation {
     /// Time of the first sample, s.
     pub start_s: f64,
-    /// Sampling interval, s.
+    /// Sampling interval of the comparison time base, s.
     pub dt_s: f64,
     /// Number of samples.
     pub len: usize,
@@ -85,6 +102,11 @@ pub struct Observation {
     pub contact_index: usize,
     /// The channels present.
     pub channels: Vec<ObservedChannel>,
+    /// The impact force the timing and the evidence use: measured (contact force or Eq. 1), or
+    /// inferred from an accelerometer by Eqs. 2–3 when no force was recorded. N.
+    pub force_n: Vec<f64>,
+    /// True when `force_n` was measured (not inferred from an accelerometer).
+    pub force_measured: bool,
     /// Stated bullet mass, kg.
     pub bullet_mass_kg: f64,
     /// Stated target mass, kg; `None` for a barrier.
@@ -101,82 +123,208 @@ pub struct Observation {
     pub restitution: Option<f64>,
     /// How the noise floor was estimated.
     pub noise_source: &'static str,
+    /// The filters the model's channels pass through (the recording's class, the comparison band).
+    pub model_filters: Vec<Cfc>,
+    /// The measurement model, as reported.
+    pub measurement: MeasurementModel,
 }
 
 /// Fewest pre-impact samples that give a usable noise estimate.
 const MIN_PRE_IMPACT_SAMPLES: usize = 20;
-/// Correlation time of CFC60-filtered noise, s (about 1/(2·100 Hz)).
+/// Correlation time of CFC60-filtered noise, s (about 1/(2·100 Hz)); the fallback when no noise
+/// segment gives an autocorrelation.
 pub const NOISE_CORRELATION_S: f64 = 5e-3;
+/// Fewest samples of a recording worth diagnosing.
+const MIN_SAMPLES: usize = 10;
+
+/// A raw channel before windowing: kind, values and the count of clipped samples.
+struct RawChannel {
+    kind: ChannelKind,
+    values: Vec<f64>,
+    valid: Vec<bool>,
+}
 
 impl Observation {
-    /// Prepares `trace` (the case's recording) for comparison.
+    /// Prepares `trace` (the case's recording) for comparison: detects the measurement
+    /// conventions, filters to the comparison band, windows to the crash and decimates.
     pub fn new(case: &Case, trace: &Trace) -> Result<Self> {
         let n = trace.len();
-        if n < 10 {
-            return Err(Error::Solver(format!(
-                "the recording of case {} has {n} samples; diagnosis needs at least 10",
-                case.name
+        let refuse =
+            |what: String| Error::Solver(format!("the recording of case {} {what}", case.name));
+        if n < MIN_SAMPLES {
+            return Err(refuse(format!(
+                "has {n} samples; diagnosis needs at least {MIN_SAMPLES}"
             )));
         }
-        let zero = contact_index(trace.start_s, trace.dt_s, n);
+        let dt = trace.dt_s;
+        if !COMPARISON_CFC.supports(dt) {
+            return Err(refuse(format!(
+                "is sampled at {:.0} Hz, too slow for the comparison band CFC {}",
+                trace.sample_rate_hz(),
+                COMPARISON_CFC.class()
+            )));
+        }
+        let zero = contact_index(trace.start_s, dt, n);
         let m_b = case.bullet.mass_kg;
         let m_t = case.target_mass();
         let v0 = case.bullet.impact_speed_mps;
-        let a_b = trace.values(names::BULLET_ACCEL);
-        let a_t = trace.values(names::TARGET_ACCEL).filter(|_| m_t.is_some());
-        let force = impact_force(case, trace);
-        let Some(force) = force else {
-            return Err(Error::Solver(format!(
-                "the recording of case {} has no impact force: diagnosis needs loadcell_force_n or contact_force_n",
-                case.name
-            )));
+        let guard = ((FILTER_GUARD_S / dt).round() as usize).max(1);
+        let (recording_cfc, recording_cfc_source) = MeasurementModel::recording_class(case);
+        let mut flipped = Vec::new();
+        let mut clipped = Vec::new();
+        let mut raw: Vec<RawChannel> = Vec::new();
+        let mut add = |kind: ChannelKind, name: &str, values: &[f64]| {
+            let (valid, count) = clipped_mask(values, guard);
+            if count > 0 {
+                clipped.push(ClippedChannel {
+                    channel: name.to_string(),
+                    samples: count,
+                });
+            }
+            raw.push(RawChannel {
+                kind,
+                values: cfc_filter(values, dt, COMPARISON_CFC),
+                valid,
+            });
         };
-        let mut raw: Vec<(ChannelKind, Vec<f64>)> = vec![(ChannelKind::ImpactForce, force)];
-        if let Some(a) = a_b {
-            raw.push((ChannelKind::BulletAccel, a.to_vec()));
+        let (force, force_source) = impact_force(case, trace);
+        if let Some(f) = &force {
+            add(ChannelKind::ImpactForce, force_source, f);
         }
-        if let Some(a) = a_t {
-            raw.push((ChannelKind::TargetAccel, a.to_vec()));
+        if let Some(a) = trace.values(names::BULLET_ACCEL) {
+            add(ChannelKind::BulletAccel, names::BULLET_ACCEL, a);
+        }
+        if let (Some(a), Some(_)) = (trace.values(names::TARGET_ACCEL), m_t) {
+            add(ChannelKind::TargetAccel, names::TARGET_ACCEL, a);
         }
         if let Some(d) = trace.values(names::DEFORMATION) {
-            raw.push((ChannelKind::Deformation, d.to_vec()));
+            add(ChannelKind::Deformation, names::DEFORMATION, d);
         }
-        if let Some(a) = a_b {
-            raw.push((
-                ChannelKind::BulletVelocity,
-                velocity_from_accel(trace, a, v0),
+        let get = |raw: &[RawChannel], k: ChannelKind| raw.iter().position(|c| c.kind == k);
+        // The pulse, for polarity and timing: the force, else the target's M·A, else the
+        // bullet's M·|A|.
+        let reference = |raw: &[RawChannel]| -> Option<(Vec<f64>, &'static str, bool)> {
+            if let Some(i) = get(raw, ChannelKind::ImpactForce) {
+                return Some((raw[i].values.clone(), force_source, true));
+            }
+            if let (Some(i), Some(m)) = (get(raw, ChannelKind::TargetAccel), m_t) {
+                return Some((
+                    raw[i].values.iter().map(|a| m * a).collect(),
+                    "inferred: M_T·A_T (Eq. 2), no force channel",
+                    false,
+                ));
+            }
+            let i = get(raw, ChannelKind::BulletAccel)?;
+            Some((
+                raw[i].values.iter().map(|a| -m_b * a).collect(),
+                "inferred: M_B·(−A_B) (Eq. 3), no force channel",
+                false,
+            ))
+        };
+        // Polarity: over the first 0.2 s of contact the force pushes the target forward
+        // (+) and the bullet back (−); a channel whose integral has the other sign is flipped.
+        let span = zero..(zero + (0.2 / dt) as usize).min(n);
+        for c in raw.iter_mut() {
+            let expected = match c.kind {
+                ChannelKind::BulletAccel => -1.0,
+                ChannelKind::ImpactForce | ChannelKind::TargetAccel => 1.0,
+                _ => continue,
+            };
+            let sum: f64 = c.values[span.clone()].iter().sum();
+            if sum * expected < 0.0 {
+                c.values.iter_mut().for_each(|v| *v = -*v);
+                flipped.push(c.kind.name().to_string());
+            }
+        }
+        let Some((force_full, force_label, force_measured)) = reference(&raw) else {
+            return Err(refuse(
+                "has neither a force channel nor an accelerometer: map contact_force_n, loadcell_force_n, bullet_accel_mps2 or target_accel_mps2".into(),
             ));
-        }
-        if let Some(a) = a_t {
-            raw.push((
-                ChannelKind::TargetVelocity,
-                velocity_from_accel(trace, a, 0.0),
-            ));
-        }
-        let force = &raw[0].1;
-        let (peak_i, peak) = force[zero..]
+        };
+        let (peak_i, peak) = force_full[zero..]
             .iter()
             .enumerate()
             .fold((0, 0.0f64), |b, (i, &f)| if f > b.1 { (i, f) } else { b });
+        if peak <= 0.0 {
+            return Err(refuse(format!(
+                "shows no impact: its {force_label} never rises above zero after contact; check the channel mapping and time zero (a broken force channel can be left out: the force is then inferred from the accelerometers)"
+            )));
+        }
         let peak_i = peak_i + zero;
-        let sep_i = (peak_i..n)
-            .find(|&i| force[i] < 0.02 * peak)
+        let sep_full = (peak_i..n)
+            .find(|&i| force_full[i] < 0.02 * peak)
             .unwrap_or(n - 1);
-        let duration_s = (n - 1 - zero) as f64 * trace.dt_s;
-        let accel_noise: Vec<(ChannelKind, f64)> = raw
+        // Window to the crash and decimate, keeping the contact sample on the new time base.
+        let q = ((COMPARISON_DT_S / dt).floor() as usize).max(1);
+        let pre_keep = ((PRE_IMPACT_KEPT_S / dt) as usize).min(zero);
+        let i0 = zero - q * (pre_keep / q);
+        let i1 = (sep_full + (AFTER_SEPARATION_KEPT_S / dt) as usize + 1).min(n);
+        let idx: Vec<usize> = (i0..i1).step_by(q).collect();
+        let len = idx.len();
+        if len < MIN_SAMPLES {
+            return Err(refuse(format!(
+                "has {len} samples around the crash; diagnosis needs at least {MIN_SAMPLES}"
+            )));
+        }
+        let dt_c = q as f64 * dt;
+        let start_s = trace.time(i0);
+        let zero_c = (zero - i0) / q;
+        let pick = |x: &[f64]| idx.iter().map(|&i| x[i]).collect::<Vec<f64>>();
+        let pick_mask = |x: &[bool]| idx.iter().map(|&i| x[i]).collect::<Vec<bool>>();
+        let force_n = pick(&force_full);
+        let sep_c = ((sep_full - i0) / q).min(len - 1);
+        let peak_c = ((peak_i - i0) / q).min(len - 1);
+        let time = |i: usize| start_s + i as f64 * dt_c;
+        let guard_c = ((FILTER_GUARD_S / dt_c).round() as usize).max(1);
+        // Deformation: what the sensor reads outside contact, and where it is compared.
+        let mut convention = DeformationConvention::Absent;
+        let mut columns: Vec<(ChannelKind, Vec<f64>, Vec<bool>)> = raw
             .iter()
-            .filter(|(k, _)| matches!(k, ChannelKind::BulletAccel | ChannelKind::TargetAccel))
-            .map(|(k, v)| (*k, noise_of(v, zero, sep_i)))
+            .map(|c| (c.kind, pick(&c.values), pick_mask(&c.valid)))
             .collect();
-        let noise_source = if zero >= MIN_PRE_IMPACT_SAMPLES {
+        if let Some(col) = columns.iter_mut().find(|c| c.0 == ChannelKind::Deformation) {
+            let peak_d = col.1[zero_c..=sep_c].iter().fold(0.0f64, |m, &d| m.max(d));
+            let tail_from = (sep_c + guard_c).min(len);
+            convention = deformation_convention(&col.1[tail_from..], col.1[sep_c], peak_d);
+            let until = sep_c.saturating_sub(guard_c);
+            for (i, v) in col.2.iter_mut().enumerate() {
+                *v &= i >= zero_c && i <= until;
+            }
+        }
+        // Velocities of Eqs. 4 and 5 from the compared accelerations.
+        let velocity = |a: &[f64], initial: f64| {
+            let mut v = vec![initial; zero_c];
+            v.extend(integrate(&a[zero_c..], dt_c, initial));
+            v
+        };
+        let mut derived = Vec::new();
+        for (accel, vel, initial) in [
+            (ChannelKind::BulletAccel, ChannelKind::BulletVelocity, v0),
+            (ChannelKind::TargetAccel, ChannelKind::TargetVelocity, 0.0),
+        ] {
+            if let Some(c) = columns.iter().find(|c| c.0 == accel) {
+                derived.push((vel, velocity(&c.1, initial), vec![true; len]));
+            }
+        }
+        columns.extend(derived);
+        let duration_s = (len - 1 - zero_c) as f64 * dt_c;
+        let segment_of =
+            |values: &[f64]| -> Vec<f64> { noise_segment(values, zero_c, sep_c).to_vec() };
+        let accel_noise: Vec<(ChannelKind, f64)> = columns
+            .iter()
+            .filter(|(k, _, _)| matches!(k, ChannelKind::BulletAccel | ChannelKind::TargetAccel))
+            .map(|(k, v, _)| (*k, detrended_std(&segment_of(v))))
+            .collect();
+        let noise_source = if zero_c >= MIN_PRE_IMPACT_SAMPLES {
             "pre-impact segment"
         } else {
             "detrended tail after separation"
         };
-        let channels: Vec<ObservedChannel> = raw
+        let fallback_correlation = (NOISE_CORRELATION_S / dt_c).max(1.0);
+        let channels: Vec<ObservedChannel> = columns
             .into_iter()
-            .map(|(kind, values)| {
-                let noise = match kind {
+            .map(|(kind, values, valid)| {
+                let (noise, correlation_samples) = match kind {
                     ChannelKind::BulletVelocity | ChannelKind::TargetVelocity => {
                         let source = if kind == ChannelKind::BulletVelocity {
                             ChannelKind::BulletAccel
@@ -188,39 +336,77 @@ impl Observation {
                             .find(|(k, _)| *k == source)
                             .map_or(0.0, |x| x.1);
                         // Integrated band-limited noise: a random walk over the record.
-                        sa * (duration_s * NOISE_CORRELATION_S).sqrt()
+                        (
+                            sa * (duration_s * NOISE_CORRELATION_S).sqrt(),
+                            f64::INFINITY,
+                        )
                     }
-                    _ => noise_of(&values, zero, sep_i),
+                    _ => {
+                        let segment = segment_of(&values);
+                        (
+                            detrended_std(&segment),
+                            correlation_samples(&segment).unwrap_or(fallback_correlation),
+                        )
+                    }
                 };
                 let scale = match kind {
                     ChannelKind::BulletVelocity | ChannelKind::TargetVelocity => v0,
-                    _ => values[zero..]
+                    _ => values[zero_c..]
                         .iter()
-                        .fold(0.0f64, |m, v| m.max(v.abs()))
+                        .zip(&valid[zero_c..])
+                        .filter(|(_, ok)| **ok)
+                        .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
                         .max(f64::MIN_POSITIVE),
                 };
+                let valid_count = valid.iter().filter(|v| **v).count();
                 ObservedChannel {
+                    contact_only: kind == ChannelKind::Deformation,
                     kind,
                     values,
                     scale,
                     noise,
+                    valid,
+                    valid_count,
+                    correlation_samples,
                 }
             })
             .collect();
+        let measurement = MeasurementModel {
+            recording_cfc: recording_cfc.map(|c| c.class() as u32),
+            recording_cfc_source,
+            comparison_cfc: COMPARISON_CFC.class() as u32,
+            sample_rate_hz: trace.sample_rate_hz(),
+            comparison_rate_hz: 1.0 / dt_c,
+            window_s: [start_s, time(len - 1)],
+            pre_impact_s: (-trace.start_s).max(0.0),
+            force_source: force_label,
+            deformation_convention: convention,
+            deformation_compared: if convention == DeformationConvention::Absent {
+                "not recorded: χ integrated from the accelerometers where needed"
+            } else {
+                "only while the bumpers touch in both the model and the recording (the model's χ is a deformation only in contact), up to 5 ms before the earlier separation"
+            },
+            flipped_channels: flipped,
+            clipped_channels: clipped,
+        };
         let mut obs = Observation {
-            start_s: trace.start_s,
-            dt_s: trace.dt_s,
-            len: n,
-            contact_index: zero,
+            start_s,
+            dt_s: dt_c,
+            len,
+            contact_index: zero_c,
             channels,
+            force_n,
+            force_measured,
             bullet_mass_kg: m_b,
             target_mass_kg: m_t,
             impact_speed_mps: v0,
-            separation_s: trace.time(sep_i),
-            peak_force_s: trace.time(peak_i),
-            max_deformation_s: trace.time(peak_i),
+            separation_s: time(sep_c),
+            peak_force_s: time(peak_c),
+            max_deformation_s: time(peak_c),
             restitution: None,
             noise_source,
+            model_filters: MeasurementModel::model_filters(recording_cfc, dt_c),
+            measurement,
         };
         obs.max_deformation_s = obs.time_of_max_deformation().unwrap_or(obs.peak_force_s);
         obs.restitution = obs.restitution_at_separation();
@@ -247,9 +433,19 @@ impl Observation {
         self.index_at(self.separation_s)
     }
 
-    /// Maximum recorded deformation (from χ, or from the integrated velocities), m.
+    /// Whether sample `i` of channel `c` is compared against prediction `p`: the sensor defines
+    /// it, and for a contact-only channel the model's bumpers still touch (a filter guard
+    /// before the model's separation).
+    pub fn compared(&self, c: &ObservedChannel, p: &Prediction, i: usize) -> bool {
+        c.valid[i] && (!c.contact_only || self.time(i) <= p.contact_end_s - FILTER_GUARD_S)
+    }
+
+    /// Maximum recorded deformation (from χ during contact, or from the integrated velocities), m.
     pub fn max_deformation_m(&self) -> f64 {
-        self.deformation().iter().fold(0.0f64, |m, &d| m.max(d))
+        let d = self.deformation();
+        d[self.contact_index..=self.separation_index().max(self.contact_index)]
+            .iter()
+            .fold(0.0f64, |m, &d| m.max(d))
     }
 
     /// Deformation χ: recorded, or integrated from the closing velocity V_B − V_T.
@@ -272,7 +468,10 @@ impl Observation {
 
     fn time_of_max_deformation(&self) -> Option<f64> {
         let d = self.deformation();
-        let end = self.separation_index().max(self.contact_index + 1);
+        let end = self
+            .separation_index()
+            .max(self.contact_index + 1)
+            .min(self.len - 1);
         let (i, _) = d[self.contact_index..=end]
             .iter()
             .enumerate()
@@ -292,6 +491,14 @@ impl Observation {
         (e > 0.0).then_some(e.min(1.0))
     }
 
+    /// Peak of the impact force (measured or inferred) after contact, N.
+    pub fn peak_force_n(&self) -> f64 {
+        self.force_n[self.contact_index..]
+            .iter()
+            .fold(0.0f64, |m, &f| m.max(f))
+            .max(f64::MIN_POSITIVE)
+    }
+
     /// Combined normalised noise floor: √(mean over channels of (noise/scale)²).
     pub fn noise_floor(&self) -> f64 {
         let s: f64 = self
@@ -302,43 +509,79 @@ impl Observation {
         (s / self.channels.len() as f64).sqrt()
     }
 
-    /// Effective number of independent samples per channel (noise is correlated over
-    /// [`NOISE_CORRELATION_S`]).
+    /// Effective number of independent samples over all channels: each measured channel's
+    /// compared samples divided by its noise correlation time (from the noise segment's
+    /// autocorrelation). Velocities integrated from an accelerometer add nothing: they are the
+    /// same data.
     pub fn independent_samples(&self) -> f64 {
-        (self.len as f64 * self.dt_s / NOISE_CORRELATION_S).max(1.0)
+        self.channels
+            .iter()
+            .filter(|c| !c.kind.is_integrated())
+            .map(|c| c.valid_count as f64 / c.correlation_samples.max(1.0))
+            .sum::<f64>()
+            .max(1.0)
     }
 }
 
 /// IF: `contact_force_n` when present; otherwise Eq. 1 from the load cells, F_LC + M_BP·|A_B|
-/// (M_BP from `[instrumentation]`, zero when absent).
-pub fn impact_force(case: &Case, trace: &Trace) -> Option<Vec<f64>> {
+/// (M_BP from `[instrumentation]`, zero when absent); `None` without a force channel.
+pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static str) {
     if let Some(f) = trace.values(names::CONTACT_FORCE) {
-        return Some(f.to_vec());
+        return (Some(f.to_vec()), "contact_force_n");
     }
-    let lc = trace.values(names::LOADCELL_FORCE)?;
+    let Some(lc) = trace.values(names::LOADCELL_FORCE) else {
+        return (None, "none");
+    };
     let m_bp = case
         .instrumentation
         .as_ref()
         .map_or(0.0, |i| i.plate_mass_kg);
     let a_b = trace.values(names::BULLET_ACCEL);
-    Some(
-        lc.iter()
-            .enumerate()
-            .map(|(i, &f)| f + m_bp * a_b.map_or(0.0, |a| a[i].abs()))
-            .collect(),
+    (
+        Some(
+            lc.iter()
+                .enumerate()
+                .map(|(i, &f)| f + m_bp * a_b.map_or(0.0, |a| a[i].abs()))
+                .collect(),
+        ),
+        "loadcell_force_n with Eq. 1",
     )
 }
 
-/// Noise standard deviation of a channel: from the pre-impact segment when it is long enough,
-/// otherwise from the tail after separation with its linear trend removed.
-fn noise_of(values: &[f64], zero: usize, separation: usize) -> f64 {
-    let segment: &[f64] = if zero >= MIN_PRE_IMPACT_SAMPLES {
+/// The samples a channel's noise is estimated from: the pre-impact segment when it is long
+/// enough, otherwise the last two thirds of the record after separation.
+fn noise_segment(values: &[f64], zero: usize, separation: usize) -> &[f64] {
+    if zero >= MIN_PRE_IMPACT_SAMPLES {
         &values[..zero]
     } else {
         let tail_start = separation + (values.len() - separation) / 3;
         &values[tail_start.min(values.len().saturating_sub(MIN_PRE_IMPACT_SAMPLES))..]
-    };
-    detrended_std(segment)
+    }
+}
+
+/// Correlation time in samples of a noise record, 1 + 2·Σρ_k summed over the initial positive
+/// autocorrelation sequence (the record detrended first); `None` for a flat or short record.
+fn correlation_samples(x: &[f64]) -> Option<f64> {
+    if x.len() < MIN_PRE_IMPACT_SAMPLES {
+        return None;
+    }
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let d: Vec<f64> = x.iter().map(|v| v - mean).collect();
+    let c0: f64 = d.iter().map(|v| v * v).sum();
+    if !(c0 > 0.0) {
+        return None;
+    }
+    let mut tau = 1.0;
+    for k in 1..x.len() / 2 {
+        let ck: f64 = d.iter().zip(&d[k..]).map(|(a, b)| a * b).sum();
+        let rho = ck / c0;
+        if rho <= 0.0 {
+            break;
+        }
+        tau += 2.0 * rho;
+    }
+    Some(tau)
 }
 
 /// Standard deviation about the least-squares line.

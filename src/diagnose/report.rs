@@ -3,10 +3,14 @@
 use super::augmented_model::{Prediction, Vehicle};
 use super::effect::{Context, Effect};
 use super::evidence::Evidence;
-use super::fit::Fit;
-use super::observation::ChannelKind;
+use super::fit::{parameter_sd, Fit};
+use super::measurement::MeasurementModel;
+use super::misfit::{describe, Misfit};
 use super::residual::{channel_rms, locate, phases, rms, Phase};
-use super::select::{bic, verdict, Verdict, INDISTINGUISHABLE};
+use super::select::{
+    bic, effect_of, HeldOut, Scored, Selection, Verdict, ADEQUATE_FRACTION, ADEQUATE_NOISE,
+    INDISTINGUISHABLE,
+};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -17,6 +21,8 @@ pub struct FitFigures {
     pub rms_before: f64,
     /// The same for the augmented model (equal to `rms_before` for `none`).
     pub rms_after: f64,
+    /// The same residual on data the fit did not use.
+    pub held_out: HeldOut,
 }
 
 /// One candidate's result.
@@ -32,6 +38,30 @@ pub struct Candidate {
     pub bic: f64,
     /// Its fitted parameters.
     pub parameters: BTreeMap<String, f64>,
+}
+
+/// One effect named.
+#[derive(Debug, Clone, Serialize)]
+pub struct NamedEffect {
+    /// Effect name.
+    pub effect: String,
+    /// Vehicle, or null.
+    pub vehicle: Option<String>,
+    /// Its fitted parameters.
+    pub parameters: BTreeMap<String, f64>,
+}
+
+/// The adequacy test.
+#[derive(Debug, Clone, Serialize)]
+pub struct Adequacy {
+    /// The rule.
+    pub test: String,
+    /// The model's residual.
+    pub rms_after: f64,
+    /// The limit it had to meet.
+    pub limit: f64,
+    /// Whether the held-out check passed.
+    pub held_out_passed: bool,
 }
 
 /// Residuals of one channel.
@@ -52,7 +82,8 @@ pub struct ChannelFigures {
 /// The diagnosis of one case.
 #[derive(Debug, Clone, Serialize)]
 pub struct Diagnosis {
-    /// The effect found (`none` when the paper's model explains the recording within noise).
+    /// The effect found (`none` when the paper's model explains the recording within noise,
+    /// `unexplained` when nothing in the vocabulary does).
     pub effect: String,
     /// The vehicle it belongs to, or null.
     pub vehicle: Option<String>,
@@ -62,6 +93,10 @@ pub struct Diagnosis {
     pub explanation: String,
     /// The fitted parameters, SI units.
     pub parameters: BTreeMap<String, f64>,
+    /// Standard uncertainty of each fitted parameter, under the keys of `parameters`.
+    pub parameter_sd: BTreeMap<String, f64>,
+    /// Every effect named (two when a pair acts at once); empty for `none` and `unexplained`.
+    pub effects: Vec<NamedEffect>,
     /// Residual before and after.
     pub fit: FitFigures,
     /// Every effect tried, best first (by BIC), `none` included.
@@ -83,12 +118,28 @@ pub struct Diagnosis {
     pub channels: Vec<ChannelFigures>,
     /// Extension: the recording's internal-consistency figures.
     pub evidence: Evidence,
+    /// Extension: why the verdict came out as it did.
+    pub verdict: Verdict,
+    /// Extension: the adequacy test the named model passed (or the best candidate failed).
+    pub adequacy: Adequacy,
+    /// Extension: where and how the chosen (or best partial) model still misfits, when it does.
+    pub misfit: Option<Misfit>,
+    /// Extension: for `unexplained`, the best partial candidate, with its residual.
+    pub best_partial: Option<Candidate>,
+    /// Extension: the measurement model (filters, time base, conventions detected).
+    pub measurement: MeasurementModel,
+    /// Extension: when the recording has no force channel, what each candidate can no longer
+    /// be told apart from.
+    pub confounded_without_force: Vec<String>,
     /// The paper's model's prediction (for plots; not serialised).
     #[serde(skip)]
     pub baseline: Prediction,
     /// The chosen model's prediction (for plots; not serialised).
     #[serde(skip)]
     pub augmented: Prediction,
+    /// Start and interval of the predictions' time base (the comparison time base), s.
+    #[serde(skip)]
+    pub time_base_s: (f64, f64),
 }
 
 impl Diagnosis {
@@ -106,47 +157,50 @@ fn label(effect: &str, vehicle: Option<Vehicle>) -> String {
     }
 }
 
-/// Builds the diagnosis from the fitted candidates; `library[0]` and `fits[0]` are `none`.
-pub fn build(
-    ctx: &Context,
-    library: &[Box<dyn Effect>],
-    mut fits: Vec<Fit>,
-    baseline: Prediction,
-) -> Diagnosis {
-    let obs = ctx.observation;
-    let rms_before = rms(obs, &baseline);
-    let none = fits.remove(0);
-    let library = &library[1..];
-    let none_bic = bic(obs, none.rms, 0);
-    // Best variant per (effect, vehicle).
-    let mut scored: Vec<(usize, Fit, f64)> = Vec::new();
-    for (i, f) in fits.into_iter().enumerate() {
-        let b = bic(obs, f.rms, library[i].parameters(ctx).len());
-        let key = (library[i].name(), library[i].vehicle());
-        match scored
-            .iter_mut()
-            .find(|(j, _, _)| (library[*j].name(), library[*j].vehicle()) == key)
-        {
-            Some(existing) if existing.2 <= b => {}
-            Some(existing) => *existing = (i, f, b),
-            None => scored.push((i, f, b)),
-        }
+/// The label of a scored candidate (a pair as `a + b`).
+fn scored_label(library: &[Box<dyn Effect>], s: &Scored) -> String {
+    let one = |i: usize| label(library[i].name(), library[i].vehicle());
+    match s.second {
+        None => one(s.first),
+        Some(j) => format!("{} + {}", one(s.first), one(j)),
     }
-    scored.sort_by(|a, b| a.2.total_cmp(&b.2));
-    let mut candidates: Vec<Candidate> = scored
+}
+
+fn map(pairs: Vec<(&'static str, f64)>) -> BTreeMap<String, f64> {
+    pairs.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+}
+
+/// The candidate entry of a scored fit.
+fn candidate(ctx: &Context, library: &[Box<dyn Effect>], s: &Scored) -> Candidate {
+    let chosen = effect_of(ctx, library, s);
+    let e = chosen.effect();
+    let mut parameters = map(e.reported(ctx, &s.fit.values));
+    if let Some(r) = s.fit.restitution {
+        parameters.insert("restitution".into(), r);
+    }
+    Candidate {
+        effect: match s.second {
+            None => e.name().into(),
+            Some(j) => format!("{}+{}", e.name(), library[j].name()),
+        },
+        vehicle: e.vehicle().map(|v| v.name().into()),
+        rms_after: s.fit.rms,
+        bic: s.bic,
+        parameters,
+    }
+}
+
+/// Builds the diagnosis from the selection; `library[0]` is `none`.
+pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diagnosis {
+    let obs = ctx.observation;
+    let baseline = ctx.baseline_prediction.clone();
+    let rms_before = rms(obs, &baseline);
+    let none = sel.none.clone();
+    let none_bic = bic(ctx, none.rms, 0);
+    let mut candidates: Vec<Candidate> = sel
+        .singles
         .iter()
-        .map(|(i, f, b)| Candidate {
-            effect: library[*i].name().into(),
-            vehicle: library[*i].vehicle().map(|v| v.name().into()),
-            rms_after: f.rms,
-            bic: *b,
-            parameters: library[*i]
-                .reported(ctx, &f.values)
-                .into_iter()
-                .chain(f.restitution.map(|e| ("restitution", e)))
-                .map(|(k, v)| (k.to_string(), v))
-                .collect(),
-        })
+        .map(|s| candidate(ctx, library, s))
         .collect();
     candidates.push(Candidate {
         effect: "none".into(),
@@ -160,44 +214,89 @@ pub fn build(
             .collect(),
     });
     candidates.sort_by(|a, b| a.bic.total_cmp(&b.bic));
-    let why = scored
-        .first()
-        .map(|(_, f, b)| verdict(obs, none.rms, f.rms, *b, none_bic))
-        .unwrap_or(Verdict::WithinNoise);
-    let chosen = scored
-        .first()
-        .filter(|_| why == Verdict::Effect)
-        .map(|(i, f, _)| (*i, f));
-    if chosen.is_none() {
+    if sel.verdict != Verdict::Effect {
         // `none` heads the list when it is the verdict.
         let k = candidates.iter().position(|c| c.effect == "none").unwrap();
         let first = candidates.remove(k);
         candidates.insert(0, first);
     }
+    let named = sel
+        .chosen
+        .as_ref()
+        .filter(|_| sel.verdict == Verdict::Effect);
     let mismatch = locate(obs, &baseline, None);
-    let (effect, vehicle, parameters, chosen_fit, window, explanation, alike) = match chosen {
-        Some((i, f)) => {
-            let e = library[i].as_ref();
-            let window = locate(obs, &f.prediction, Some(&none.prediction))
+    let confounded: Vec<String> = if obs.force_measured {
+        Vec::new()
+    } else {
+        let mut seen = Vec::new();
+        for e in &library[1..] {
+            if let Some(t) = e.confounded_without_force() {
+                let line = format!("{}: {t}", e.name());
+                if !seen.contains(&line) {
+                    seen.push(line);
+                }
+            }
+        }
+        seen
+    };
+    let adequacy_limit =
+        |reference: f64| (ADEQUATE_NOISE * sel.floor).max(ADEQUATE_FRACTION * reference);
+    let (
+        effect,
+        vehicle,
+        parameters,
+        parameter_sd,
+        effects,
+        chosen_prediction,
+        window,
+        explanation,
+        alike,
+    ) = match named {
+        Some(s) => {
+            let chosen = effect_of(ctx, library, s);
+            let e = chosen.effect();
+            let window = locate(obs, &s.fit.prediction, Some(&none.prediction))
                 .or(mismatch)
                 .unwrap_or((0.0, obs.separation_s));
-            let alike: Vec<String> = scored
+            let alike: Vec<String> = sel
+                .singles
                 .iter()
-                .skip(1)
-                .filter(|(j, g, _)| {
-                    library[*j].name() != e.name() && g.rms <= f.rms * (1.0 + INDISTINGUISHABLE)
+                .filter(|g| {
+                    g.first != s.first
+                        && library[g.first].name() != e.name()
+                        && g.fit.rms <= s.fit.rms * (1.0 + INDISTINGUISHABLE)
                 })
-                .map(|(j, _, _)| label(library[*j].name(), library[*j].vehicle()))
+                .map(|g| scored_label(library, g))
                 .collect();
-            let text = explain_effect(ctx, e, f, rms_before, window, &alike);
+            let sd = parameter_sd(ctx, e, &s.fit);
+            let names: Vec<&'static str> = e.parameters(ctx).iter().map(|p| p.name).collect();
+            let parameter_sd: BTreeMap<String, f64> = names
+                .iter()
+                .zip(&sd)
+                .map(|(k, v)| (k.to_string(), *v))
+                .collect();
+            let mut effects = Vec::new();
+            let split = library[s.first].parameters(ctx).len();
+            effects.push(NamedEffect {
+                effect: library[s.first].name().into(),
+                vehicle: library[s.first].vehicle().map(|v| v.name().into()),
+                parameters: map(library[s.first].reported(ctx, &s.fit.values[..split])),
+            });
+            if let Some(j) = s.second {
+                effects.push(NamedEffect {
+                    effect: library[j].name().into(),
+                    vehicle: library[j].vehicle().map(|v| v.name().into()),
+                    parameters: map(library[j].reported(ctx, &s.fit.values[split..])),
+                });
+            }
+            let text = explain_effect(ctx, e, &s.fit, rms_before, window, &alike, &sel);
             (
                 e.name().to_string(),
                 e.vehicle().map(|v| v.name().to_string()),
-                e.reported(ctx, &f.values)
-                    .into_iter()
-                    .map(|(k, v)| (k.to_string(), v))
-                    .collect(),
-                f,
+                map(e.reported(ctx, &s.fit.values)),
+                parameter_sd,
+                effects,
+                s.fit.prediction.clone(),
                 window,
                 text,
                 alike,
@@ -205,21 +304,53 @@ pub fn build(
         }
         None => {
             let window = mismatch.unwrap_or((0.0, obs.separation_s));
-            let best = scored.first().map(|(i, f, _)| (library[*i].as_ref(), f));
-            let text = explain_none(ctx, none.rms, why, best, mismatch);
+            let best = sel
+                .singles
+                .first()
+                .map(|s| (scored_label(library, s), s.fit.rms));
+            let (name, text) = if sel.verdict == Verdict::Unexplained {
+                let partial = sel
+                    .chosen
+                    .as_ref()
+                    .map(|s| (scored_label(library, s), &s.fit));
+                (
+                    "unexplained",
+                    explain_unexplained(ctx, none.rms, partial, &sel),
+                )
+            } else {
+                (
+                    "none",
+                    explain_none(ctx, none.rms, sel.verdict, best, mismatch),
+                )
+            };
             (
-                "none".to_string(),
+                name.to_string(),
                 None,
                 BTreeMap::new(),
-                &none,
+                BTreeMap::new(),
+                Vec::new(),
+                none.prediction.clone(),
                 window,
                 text,
                 Vec::new(),
             )
         }
     };
-    let augmented = chosen_fit.prediction.clone();
-    let restitution = chosen_fit.restitution.unwrap_or(f64::NAN);
+    let misfit_of = match (&sel.chosen, sel.verdict) {
+        (Some(s), Verdict::Effect | Verdict::Unexplained) => &s.fit.prediction,
+        _ => &none.prediction,
+    };
+    let misfit = describe(obs, misfit_of);
+    // An unexplained misfit is reported where it is left, not where the paper's model misfits.
+    let window = match (&misfit, sel.verdict) {
+        (Some(m), Verdict::Unexplained) => (m.window_s[0], m.window_s[1]),
+        _ => window,
+    };
+    let augmented = chosen_prediction;
+    let restitution = named
+        .and_then(|s| s.fit.restitution)
+        .or(none.restitution)
+        .unwrap_or(f64::NAN);
     let rms_after = rms(obs, &augmented);
     let before = channel_rms(obs, &baseline);
     let after = channel_rms(obs, &augmented);
@@ -235,15 +366,26 @@ pub fn build(
             rms_after: a.1,
         })
         .collect();
+    let adequacy = Adequacy {
+        test: format!(
+            "named only if the residual is within {ADEQUATE_NOISE} noise floors or below {ADEQUATE_FRACTION} of the paper's model's (refined ε), and held out it predicts better than the paper's model with no channel clearly worse"
+        ),
+        rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
+        limit: adequacy_limit(none.rms),
+        held_out_passed: sel.held_out.passes(),
+    };
     Diagnosis {
         effect,
         vehicle,
         window_s: [window.0, window.1],
         explanation,
         parameters,
+        parameter_sd,
+        effects,
         fit: FitFigures {
             rms_before,
             rms_after,
+            held_out: sel.held_out.clone(),
         },
         candidates,
         phase: phases(obs, window.0, window.1),
@@ -257,8 +399,19 @@ pub fn build(
         restitution,
         channels,
         evidence: ctx.evidence.clone(),
+        verdict: sel.verdict,
+        adequacy,
+        misfit,
+        best_partial: sel
+            .chosen
+            .as_ref()
+            .filter(|_| sel.verdict == Verdict::Unexplained)
+            .map(|s| candidate(ctx, library, s)),
+        measurement: obs.measurement.clone(),
+        confounded_without_force: confounded,
         baseline,
         augmented,
+        time_base_s: (obs.start_s, obs.dt_s),
     }
 }
 
@@ -274,65 +427,40 @@ fn span_words(ctx: &Context, w: (f64, f64)) -> String {
     format!("from {} to {} ms ({})", ms(w.0), ms(w.1), p.join(", "))
 }
 
-/// What the recording itself shows for this effect, before any model.
-fn observed_words(ctx: &Context, effect: &dyn Effect) -> String {
-    let ev = ctx.evidence;
-    let v = effect.vehicle();
-    let ve = v.and_then(|v| ev.vehicle(v));
-    match (effect.name(), ve) {
-        ("sprung_mass", Some(e)) => {
-            let m = if v == Some(Vehicle::Bullet) { "M_B·|A_B|" } else { "M_T·A_T" };
-            format!(
-                "{m} is {:.0} % of IF while the force rises and {:.0} % while it falls; the largest departure, {:+.0} % of the peak force, is at {} ms.",
-                100.0 * e.accel_force_ratio_early,
-                100.0 * e.accel_force_ratio_late,
-                100.0 * e.accel_force_largest_departure,
-                ms(e.accel_force_largest_departure_s)
-            )
-        }
-        ("mass_error", Some(e)) => format!(
-            "M·|A|/IF of the {} is {:.2} while the force rises and {:.2} while it falls — a constant ratio, not a pattern in time — and its M·ΔV is {:.2} of the IF impulse.",
-            e.vehicle, e.accel_force_ratio_early, e.accel_force_ratio_late, e.impulse_ratio
-        ),
-        ("sensor_bias", Some(e)) => format!(
-            "The {} accelerometer reads {} before impact and {} after separation.",
-            e.vehicle,
-            e.pre_impact_accel_mps2
-                .map_or("nothing (no pre-impact samples)".into(), |a| format!("{a:+.2} m/s²")),
-            e.post_separation_accel_mps2
-                .map_or("nothing".into(), |a| format!("{a:+.2} m/s²"))
-        ),
-        ("tire_forces", Some(e)) => format!(
-            "After separation the {} still accelerates at {} (its velocity keeps changing), against {} before impact; momentum imbalance over the contact {}.",
-            e.vehicle,
-            e.post_separation_accel_mps2
-                .map_or("an unknown rate".into(), |a| format!("{a:+.2} m/s²")),
-            e.pre_impact_accel_mps2
-                .map_or("no pre-impact samples".into(), |a| format!("{a:+.2} m/s²")),
-            ev.momentum_imbalance
-                .map_or("not measurable".into(), |p| format!("{:+.1} % of the bullet's momentum", 100.0 * p))
-        ),
-        ("rate_dependence", _) => format!(
-            "IF runs at {:.0} % of the QS curve in fast early compression (χ below 40 % of its maximum) and {:.0} % late in compression; E_afcm/E_afc = {:.2}.",
-            100.0 * ev.early_force_over_qs,
-            100.0 * ev.late_force_over_qs,
-            ev.energy_ratio
-        ),
-        ("fracture", _) => match ev.force_drop {
-            Some(d) => format!(
-                "At {:.1} mm of deformation ({} ms) IF falls suddenly relative to the QS curve and keeps about {:.0} % of it.",
-                d.deformation_m * 1e3,
-                ms(d.time_s),
-                100.0 * d.retained_fraction
-            ),
-            None => format!(
-                "IF runs at {:.0} % of the QS curve late in compression, below its early level of {:.0} %.",
-                100.0 * ev.late_force_over_qs,
-                100.0 * ev.early_force_over_qs
-            ),
-        },
-        _ => String::new(),
+/// Sentences about the measurement conventions that the reader should know.
+fn measurement_words(ctx: &Context) -> String {
+    let m = &ctx.observation.measurement;
+    let mut s = String::new();
+    if m.deformation_convention != super::measurement::DeformationConvention::Absent {
+        s.push_str(&format!(
+            " The deformation sensor {}; χ is compared only while the bumpers touch in both the model and the recording.",
+            m.deformation_convention.words()
+        ));
     }
+    if !m.flipped_channels.is_empty() {
+        s.push_str(&format!(
+            " Channels recorded with the opposite sign convention were flipped: {}.",
+            m.flipped_channels.join(", ")
+        ));
+    }
+    if !m.clipped_channels.is_empty() {
+        let c: Vec<String> = m
+            .clipped_channels
+            .iter()
+            .map(|c| format!("{} ({} samples)", c.channel, c.samples))
+            .collect();
+        s.push_str(&format!(
+            " Clipped samples were left out of the comparison: {}.",
+            c.join(", ")
+        ));
+    }
+    if !ctx.observation.force_measured {
+        s.push_str(&format!(
+            " The recording has no force channel: the impact force is {}.",
+            m.force_source
+        ));
+    }
+    s
 }
 
 fn explain_effect(
@@ -342,15 +470,18 @@ fn explain_effect(
     rms_before: f64,
     window: (f64, f64),
     alike: &[String],
+    sel: &Selection,
 ) -> String {
     let mut s = format!(
-        "The paper's model departs from the recording {}. {} {} The fit with this effect lowers the normalised residual from {:.3} to {:.3} (noise floor {:.3}).",
+        "The paper's model departs from the recording {}. {} {} The fit with this effect lowers the normalised residual from {:.3} to {:.3} (noise floor {:.3}); held out, {:.3} to {:.3}.",
         span_words(ctx, window),
-        observed_words(ctx, effect),
+        effect.observed(ctx),
         effect.meaning(ctx, &fit.values),
         rms_before,
         fit.rms,
-        ctx.observation.noise_floor()
+        ctx.observation.noise_floor(),
+        sel.held_out.rms_before,
+        sel.held_out.rms_after
     );
     if !alike.is_empty() {
         s.push_str(&format!(
@@ -358,21 +489,52 @@ fn explain_effect(
             alike.join(", ")
         ));
     }
-    if effect.name() == "sensor_bias" || effect.name() == "tire_forces" {
-        let has_pre = ctx
-            .evidence
-            .vehicles
-            .iter()
-            .any(|v| v.pre_impact_accel_mps2.is_some());
-        if !has_pre {
-            s.push_str(" Without pre-impact samples an accelerometer offset and a tire force look alike after separation.");
+    for c in effect.caveats(ctx) {
+        s.push(' ');
+        s.push_str(&c);
+    }
+    if !ctx.observation.force_measured {
+        if let Some(t) = effect.confounded_without_force() {
+            s.push_str(&format!(
+                " Without a force channel it cannot be told apart from {t}."
+            ));
         }
     }
-    if ctx.observation.channel(ChannelKind::Deformation).is_none()
-        && matches!(effect.name(), "rate_dependence" | "fracture")
-    {
-        s.push_str(" Deformation was not recorded; it was integrated from the accelerometers.");
+    s.push_str(&measurement_words(ctx));
+    s
+}
+
+fn explain_unexplained(
+    ctx: &Context,
+    none_rms: f64,
+    partial: Option<(String, &Fit)>,
+    sel: &Selection,
+) -> String {
+    let floor = ctx.observation.noise_floor();
+    let mut s = format!(
+        "The paper's model does not fit the recording (normalised residual {none_rms:.3} against a noise floor of {floor:.3}), and no effect in the vocabulary, alone or in a pair, makes the fit adequate."
+    );
+    if let Some((name, f)) = partial {
+        s.push_str(&format!(
+            " The best partial candidate, {name}, leaves {:.3}{}; it is not named.",
+            f.rms,
+            if sel.held_out.passes() {
+                String::new()
+            } else {
+                " and does not hold on the held-out blocks".into()
+            }
+        ));
     }
+    let pred = sel
+        .chosen
+        .as_ref()
+        .map_or(ctx.baseline_prediction, |c| &c.fit.prediction);
+    if let Some(m) = describe(ctx.observation, pred) {
+        s.push(' ');
+        s.push_str(&m.description);
+    }
+    s.push_str(" Physics outside the vocabulary (for example yaw or an offset impact, several structural modes, a test artefact) is the likely cause.");
+    s.push_str(&measurement_words(ctx));
     s
 }
 
@@ -380,7 +542,7 @@ fn explain_none(
     ctx: &Context,
     rms_before: f64,
     why: Verdict,
-    best: Option<(&dyn Effect, &Fit)>,
+    best: Option<(String, f64)>,
     mismatch: Option<(f64, f64)>,
 ) -> String {
     let floor = ctx.observation.noise_floor();
@@ -389,32 +551,19 @@ fn explain_none(
             "The paper's model explains the recording: its normalised residual is {rms_before:.3} against a noise floor of {floor:.3}, within the noise, so no effect is named."
         ),
         _ => format!(
-            "The paper's model does not match the recording within its noise (normalised residual {rms_before:.3} against a noise floor of {floor:.3}), but no candidate effect explains the difference well enough to be named, so the answer is none."
+            "The paper's model matches the recording to {rms_before:.3} against a noise floor of {floor:.3}: a small misfit that no candidate effect explains well enough to be named (an imperfect QS curve does as much), so the answer is none."
         ),
     };
     let detail = match (why, best) {
         (Verdict::WithinNoise, _) | (_, None) => String::new(),
-        (_, Some((e, f))) => format!(
-            " The residual stands above the noise{}; the best candidate, {}, only lowers it to {:.3} (an effect must bring it below {:.0} % and beat its added parameters' BIC penalty).",
+        (_, Some((name, r))) => format!(
+            " The residual stands above the noise{}; the best candidate, {name}, only lowers it to {r:.3} (an effect must bring it below {:.0} % and beat its added parameters' BIC penalty).",
             mismatch.map_or(String::new(), |w| format!(" {}", span_words(ctx, w))),
-            label(e.name(), e.vehicle()),
-            f.rms,
             100.0 * super::select::MIN_IMPROVEMENT
         ),
     };
     s.push_str(&detail);
     for v in &ctx.evidence.vehicles {
-        let (early, late) = (v.accel_force_ratio_early, v.accel_force_ratio_late);
-        if (early < 0.85 && late > 1.1) || (early > 1.15 && late < 0.9) {
-            s.push_str(&format!(
-                " Note: M·|A|/IF of the {} goes from {:.2} while the force rises to {:.2} while it falls (largest departure {:+.0} % of the peak force at {} ms) — the accelerometer does not see the whole mass move as one, the signature of a separately moving mass (sprung_mass), but no two-mass model in the library reproduces the recording well enough to name it; the departure is likely several structural modes or masses at once.",
-                v.vehicle,
-                early,
-                late,
-                100.0 * v.accel_force_largest_departure,
-                ms(v.accel_force_largest_departure_s)
-            ));
-        }
         if (v.impulse_ratio - 1.0).abs() > 0.03 {
             s.push_str(&format!(
                 " M·ΔV of the {} is {:.3} of the IF impulse.",
@@ -422,5 +571,6 @@ fn explain_none(
             ));
         }
     }
+    s.push_str(&measurement_words(ctx));
     s
 }

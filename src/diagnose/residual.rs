@@ -6,57 +6,136 @@
 //! channel's mean squared normalised residual, so every channel present weighs the same.
 
 use super::augmented_model::Prediction;
-use super::observation::{ChannelKind, Observation};
+use super::observation::{ChannelKind, Observation, ObservedChannel};
 use serde::Serialize;
 
-/// Most residual samples per channel used while fitting (CFC60 signals carry nothing above
-/// ~100 Hz, so about 1 kHz of samples loses nothing).
+/// Most residual samples per channel used while fitting (the comparison band carries nothing
+/// above ~100 Hz, so about 1 kHz of samples loses nothing).
 const MAX_FIT_SAMPLES: usize = 600;
 
-/// Normalised residual of one prediction on one channel.
-fn channel_ms(obs: &Observation, pred: &Prediction, kind: ChannelKind) -> f64 {
-    let c = obs.channel(kind).expect("channel present");
-    let p = kind.of(pred);
-    let sum: f64 = c
-        .values
-        .iter()
-        .zip(p)
-        .map(|(o, m)| ((m - o) / c.scale).powi(2))
-        .sum();
-    sum / obs.len as f64
+/// One fold of the blocked cross-validation in time: the record cut into blocks of
+/// `block_samples`, the fold being every block of parity `parity` (0 or 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Fold {
+    /// Samples per block.
+    pub block_samples: usize,
+    /// Which blocks: even (0) or odd (1).
+    pub parity: usize,
 }
 
-/// Per-channel root-mean-square normalised residuals.
+impl Fold {
+    /// True when sample `i` belongs to the fold.
+    pub fn holds(self, i: usize) -> bool {
+        (i / self.block_samples.max(1)) % 2 == self.parity
+    }
+
+    /// The other fold.
+    pub fn other(self) -> Fold {
+        Fold {
+            parity: 1 - self.parity,
+            ..self
+        }
+    }
+}
+
+/// Which samples a residual covers: all (`None`) or one fold.
+pub type Subset = Option<Fold>;
+
+fn in_subset(subset: Subset, i: usize) -> bool {
+    subset.is_none_or(|f| f.holds(i))
+}
+
+/// Mean squared normalised residual of one channel over `subset`, `None` when the channel has no
+/// sample there. Samples the sensor does not define count in neither sum nor denominator; a
+/// contact-only sample after the model's separation counts as zero (the denominator is fixed by
+/// the recording, so the figure does not reward an early separation).
+fn channel_ms(
+    obs: &Observation,
+    pred: &Prediction,
+    c: &ObservedChannel,
+    subset: Subset,
+) -> Option<f64> {
+    let p = c.kind.of(pred);
+    let (mut sum, mut count) = (0.0, 0usize);
+    for i in 0..obs.len {
+        if !c.valid[i] || !in_subset(subset, i) {
+            continue;
+        }
+        count += 1;
+        if obs.compared(c, pred, i) {
+            sum += ((p[i] - c.values[i]) / c.scale).powi(2);
+        }
+    }
+    (count > 0).then(|| sum / count as f64)
+}
+
+/// Per-channel root-mean-square normalised residuals (NaN for a channel with nothing compared).
 pub fn channel_rms(obs: &Observation, pred: &Prediction) -> Vec<(ChannelKind, f64)> {
+    channel_rms_on(obs, pred, None)
+}
+
+/// [`channel_rms`] over a subset of the samples.
+pub fn channel_rms_on(
+    obs: &Observation,
+    pred: &Prediction,
+    subset: Subset,
+) -> Vec<(ChannelKind, f64)> {
     obs.channels
         .iter()
-        .map(|c| (c.kind, channel_ms(obs, pred, c.kind).sqrt()))
+        .map(|c| {
+            (
+                c.kind,
+                channel_ms(obs, pred, c, subset).map_or(f64::NAN, f64::sqrt),
+            )
+        })
         .collect()
 }
 
 /// The combined normalised residual (see the module documentation).
 pub fn rms(obs: &Observation, pred: &Prediction) -> f64 {
-    let ms: f64 = obs
+    rms_on(obs, pred, None)
+}
+
+/// [`rms`] over a subset of the samples.
+pub fn rms_on(obs: &Observation, pred: &Prediction, subset: Subset) -> f64 {
+    let ms: Vec<f64> = obs
         .channels
         .iter()
-        .map(|c| channel_ms(obs, pred, c.kind))
-        .sum();
-    (ms / obs.channels.len() as f64).sqrt()
+        .filter_map(|c| channel_ms(obs, pred, c, subset))
+        .collect();
+    (ms.iter().sum::<f64>() / ms.len().max(1) as f64).sqrt()
 }
 
 /// The residual vector the fit minimises: decimated, normalised and weighted so that the sum of
-/// its squares approximates the square of [`rms`].
-pub fn fit_residuals(obs: &Observation, pred: &Prediction, out: &mut Vec<f64>) {
+/// its squares approximates the square of [`rms_on`] over `subset`. Its length depends only on
+/// the recording and the subset.
+pub fn fit_residuals(obs: &Observation, pred: &Prediction, subset: Subset, out: &mut Vec<f64>) {
     out.clear();
     let stride = obs.len.div_ceil(MAX_FIT_SAMPLES).max(1);
-    let count = obs.len.div_ceil(stride);
-    let weight = 1.0 / ((count * obs.channels.len()) as f64).sqrt();
-    for c in &obs.channels {
+    let used = |c: &ObservedChannel, i: usize| c.valid[i] && in_subset(subset, i);
+    let counts: Vec<usize> = obs
+        .channels
+        .iter()
+        .map(|c| (0..obs.len).step_by(stride).filter(|&i| used(c, i)).count())
+        .collect();
+    let active = counts.iter().filter(|&&k| k > 0).count().max(1) as f64;
+    for (c, &count) in obs.channels.iter().zip(&counts) {
+        if count == 0 {
+            continue;
+        }
+        let weight = 1.0 / (count as f64 * active).sqrt();
         let p = c.kind.of(pred);
         out.extend(
             (0..obs.len)
                 .step_by(stride)
-                .map(|i| weight * (p[i] - c.values[i]) / c.scale),
+                .filter(|&i| used(c, i))
+                .map(|i| {
+                    if obs.compared(c, pred, i) {
+                        weight * (p[i] - c.values[i]) / c.scale
+                    } else {
+                        0.0
+                    }
+                }),
         );
     }
 }
@@ -126,6 +205,7 @@ fn difference_profile(
         .map(|i| {
             let s: f64 = chans
                 .iter()
+                .filter(|c| obs.compared(c, a, i) && b.is_none_or(|b| obs.compared(c, b, i)))
                 .map(|c| {
                     let reference = b.map_or(c.values[i], |b| c.kind.of(b)[i]);
                     ((c.kind.of(a)[i] - reference) / c.scale).powi(2)

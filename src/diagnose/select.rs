@@ -1,58 +1,399 @@
-//! Model selection: a Bayesian information criterion on the normalised residual, with the
-//! effective number of independent samples of band-limited data, plus two physical gates, so
-//! that `none` wins when no effect explains more than noise.
+//! Model selection and the three verdicts.
+//!
+//! - `none`: the paper's model (with its restitution refined) fits within the noise.
+//! - A named effect (or a pair): it passes the gates — the baseline misfits by more than
+//!   [`NOISE_GATE`] noise floors, the effect lowers the residual below [`MIN_IMPROVEMENT`] of the
+//!   baseline's and beats it on BIC by [`BIC_MARGIN`] plus the price of the structures tried —
+//!   and it is **adequate**: its residual is within [`ADEQUATE_NOISE`] noise floors or below
+//!   [`ADEQUATE_FRACTION`] of the baseline's, and on the held-out blocks it predicts better than
+//!   the paper's model with no channel clearly worse ([`WORSE_CHANNEL`]).
+//! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors and no
+//!   candidate, alone or in a pair, is adequate.
+//!
+//! Every threshold here was frozen on the blind seed 1 (and on development runs before it);
+//! figures are reported from other seeds.
 
-use super::observation::Observation;
+use super::effect::{Context, Effect, Pair};
+use super::fit::{self, Fit};
+use super::residual::{channel_rms_on, rms_on, Fold};
+use rayon::prelude::*;
+use serde::Serialize;
 
 /// The baseline must misfit by more than this many noise floors before any effect is named.
 pub const NOISE_GATE: f64 = 2.0;
 /// An effect must bring the residual below this fraction of the baseline's.
 pub const MIN_IMPROVEMENT: f64 = 0.9;
-/// An effect must beat `none` by at least this much BIC ("very strong" evidence).
+/// An effect must beat `none` by at least this much BIC ("very strong" evidence), plus
+/// 2·ln(structures tried).
 pub const BIC_MARGIN: f64 = 10.0;
+/// Adequate when the residual is within this many noise floors, ...
+pub const ADEQUATE_NOISE: f64 = 3.0;
+/// ... or below this fraction of the baseline's residual.
+pub const ADEQUATE_FRACTION: f64 = 0.35;
+/// A held-out channel is clearly worse when its residual exceeds this factor of the paper's
+/// model's, plus two of its noise floors.
+pub const WORSE_CHANNEL: f64 = 1.25;
+/// `unexplained` needs the baseline to misfit by more than this many noise floors.
+pub const UNEXPLAINED_GATE: f64 = 4.0;
 /// Candidates of another effect whose residual is within this relative distance of the best
 /// cannot be told apart from it with the channels present.
 pub const INDISTINGUISHABLE: f64 = 0.1;
+/// How many of the best single effects are combined in pairs.
+const PAIR_POOL: usize = 4;
+/// Length of a cross-validation block, s.
+pub const HELD_OUT_BLOCK_S: f64 = 0.02;
 
 /// BIC of a model with `k` fitted parameters and combined normalised residual `rms`:
-/// N·ln(rms²) + k·ln(N), N the effective independent samples over all channels.
-pub fn bic(obs: &Observation, rms: f64, k: usize) -> f64 {
-    let n = obs.independent_samples() * obs.channels.len() as f64;
+/// N·ln(rms²) + k·ln(N), N the effective independent samples of the recording.
+pub fn bic(ctx: &Context, rms: f64, k: usize) -> f64 {
+    let n = ctx.observation.independent_samples();
     n * (rms * rms).max(1e-300).ln() + k as f64 * n.ln()
 }
 
-/// Why the selection came out as it did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The BIC margin for `structures` tried: [`BIC_MARGIN`] + 2·ln(structures).
+pub fn margin(structures: usize) -> f64 {
+    BIC_MARGIN + 2.0 * (structures.max(1) as f64).ln()
+}
+
+/// The verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Verdict {
-    /// The best candidate passed every gate.
+    /// An effect (or pair) passed every gate and is adequate.
     Effect,
-    /// The baseline already fits within the noise gate.
+    /// The baseline already fits within the noise.
     WithinNoise,
-    /// The best candidate did not improve the residual enough.
+    /// The baseline misfits a little, but no effect improves it enough to be named.
     TooLittleImprovement,
     /// The best candidate did not beat `none` on BIC.
     NotSignificant,
+    /// The baseline misfits well above the noise and nothing in the vocabulary is adequate.
+    Unexplained,
 }
 
-/// Applies the gates to the best candidate (by BIC) against the baseline.
-///
-/// The noise floor used is the smaller of the recording's estimate and the best candidate's
-/// residual: a model that fits below the estimate shows that the estimate held signal (for
-/// example ringing in the tail used when there are no pre-impact samples).
-pub fn verdict(
-    obs: &Observation,
-    rms_before: f64,
-    best_rms: f64,
-    best_bic: f64,
-    none_bic: f64,
-) -> Verdict {
-    if rms_before <= NOISE_GATE * obs.noise_floor().min(best_rms) {
-        Verdict::WithinNoise
-    } else if best_rms > MIN_IMPROVEMENT * rms_before {
-        Verdict::TooLittleImprovement
-    } else if none_bic - best_bic < BIC_MARGIN {
-        Verdict::NotSignificant
-    } else {
-        Verdict::Effect
+/// The held-out residuals of one model (JSON `fit.held_out`).
+#[derive(Debug, Clone, Serialize)]
+pub struct HeldOut {
+    /// How the held-out figure was made.
+    pub method: String,
+    /// The paper's model (nothing fitted) on the held-out samples.
+    pub rms_before: f64,
+    /// The model fitted without those samples, predicting them.
+    pub rms_after: f64,
+    /// Per channel, the same two figures.
+    pub channels: Vec<HeldOutChannel>,
+}
+
+/// Held-out residuals of one channel.
+#[derive(Debug, Clone, Serialize)]
+pub struct HeldOutChannel {
+    /// Channel name.
+    pub channel: String,
+    /// The paper's model.
+    pub rms_before: f64,
+    /// The fitted model predicting what it did not see.
+    pub rms_after: f64,
+    /// True when the channel is clearly worse than with the paper's model.
+    pub worse: bool,
+}
+
+impl HeldOut {
+    /// True when the model predicts the held-out samples better and no channel is clearly worse.
+    pub fn passes(&self) -> bool {
+        self.rms_after < self.rms_before && !self.channels.iter().any(|c| c.worse)
+    }
+}
+
+/// The two folds of the blocked cross-validation.
+fn folds(ctx: &Context) -> [Fold; 2] {
+    let block = ((HELD_OUT_BLOCK_S / ctx.observation.dt_s).round() as usize).max(1);
+    [0, 1].map(|parity| Fold {
+        block_samples: block,
+        parity,
+    })
+}
+
+/// Blocked cross-validation of `effect` (fitted as `fit` on the whole record): refitted on each
+/// fold, it predicts the other; the residuals over the predicted samples are combined.
+pub fn held_out(ctx: &Context, effect: &dyn Effect, fit: &Fit, baseline: &fit::Fit) -> HeldOut {
+    let obs = ctx.observation;
+    let [a, b] = folds(ctx);
+    let (fa, fb) = rayon::join(
+        || fit::refit_on(ctx, effect, fit, Some(a)),
+        || fit::refit_on(ctx, effect, fit, Some(b)),
+    );
+    // Each fold's fit predicts the other fold.
+    let combine = |x: f64, y: f64| ((x * x + y * y) / 2.0).sqrt();
+    let after = combine(
+        rms_on(obs, &fa.prediction, Some(b)),
+        rms_on(obs, &fb.prediction, Some(a)),
+    );
+    let before = combine(
+        rms_on(obs, &baseline.prediction, Some(b)),
+        rms_on(obs, &baseline.prediction, Some(a)),
+    );
+    let per = |p: &Fit, f: Fold| channel_rms_on(obs, &p.prediction, Some(f));
+    let (ab, ba) = (per(&fa, b), per(&fb, a));
+    let (bb, baa) = (per(baseline, b), per(baseline, a));
+    let channels = obs
+        .channels
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| ab[*i].1.is_finite() && ba[*i].1.is_finite())
+        .map(|(i, c)| {
+            let after = combine(ab[i].1, ba[i].1);
+            let before = combine(bb[i].1, baa[i].1);
+            HeldOutChannel {
+                channel: c.kind.name().into(),
+                rms_before: before,
+                rms_after: after,
+                worse: after > WORSE_CHANNEL * before + 2.0 * c.noise / c.scale,
+            }
+        })
+        .collect();
+    HeldOut {
+        method: format!(
+            "2-fold blocked cross-validation in time: the record cut into {:.0} ms blocks, the model fitted on the even blocks predicts the odd ones and the other way round; rms over the predicted samples, against the paper's model (nothing fitted) on the same samples",
+            HELD_OUT_BLOCK_S * 1e3
+        ),
+        rms_before: before,
+        rms_after: after,
+        channels,
+    }
+}
+
+/// One scored candidate: a library effect (`second` = None) or a pair of them.
+#[derive(Clone)]
+pub struct Scored {
+    /// Index of the (first) effect in the library.
+    pub first: usize,
+    /// Index of the second effect of a pair.
+    pub second: Option<usize>,
+    /// The fit.
+    pub fit: Fit,
+    /// Its BIC.
+    pub bic: f64,
+}
+
+/// The outcome of the selection.
+pub struct Selection {
+    /// Every single candidate, best variant per (effect, vehicle), best BIC first.
+    pub singles: Vec<Scored>,
+    /// The pairs tried, best BIC first (empty when a single effect was adequate).
+    pub pairs: Vec<Scored>,
+    /// The chosen model (a single or a pair) when the verdict is `Effect`; for `Unexplained`,
+    /// the best partial explanation.
+    pub chosen: Option<Scored>,
+    /// The held-out figures of the chosen (or, for `none`, of the refined paper's model).
+    pub held_out: HeldOut,
+    /// The verdict.
+    pub verdict: Verdict,
+    /// The noise floor used by the gates (the estimate capped by the best residual).
+    pub floor: f64,
+    /// The BIC margin paid for the structures tried.
+    pub margin: f64,
+    /// The paper's model with its restitution refined.
+    pub none: Fit,
+}
+
+/// Applies the gates to the candidates; `library[0]` and `fits[0]` are `none`.
+pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Selection {
+    let obs = ctx.observation;
+    let k = |i: usize| library[i].parameters(ctx).len();
+    let mut fits = fits.into_iter();
+    let none = fits.next().expect("none is fitted");
+    let none_bic = bic(ctx, none.rms, 0);
+    let mut singles: Vec<Scored> = Vec::new();
+    for (j, f) in fits.enumerate() {
+        let i = j + 1;
+        let b = bic(ctx, f.rms, k(i));
+        let key = (library[i].name(), library[i].vehicle());
+        match singles
+            .iter_mut()
+            .find(|s| (library[s.first].name(), library[s.first].vehicle()) == key)
+        {
+            Some(existing) if existing.bic <= b => {}
+            Some(existing) => *existing = single(i, f, b),
+            None => singles.push(single(i, f, b)),
+        }
+    }
+    singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    let best_rms = singles.first().map_or(none.rms, |s| s.fit.rms);
+    let floor = obs.noise_floor().min(best_rms).max(f64::MIN_POSITIVE);
+    let mut structures = library.len();
+    let mut margin_now = margin(structures);
+    let baseline_fit = Fit {
+        values: Vec::new(),
+        restitution: None,
+        rms: super::residual::rms(obs, ctx.baseline_prediction),
+        prediction: ctx.baseline_prediction.clone(),
+    };
+    let none_effect = library[0].as_ref();
+    // The selection, with the held-out figures of the chosen model (computed here unless the
+    // gates already did).
+    let finish = |chosen: Option<Scored>,
+                  verdict: Verdict,
+                  pairs: Vec<Scored>,
+                  margin: f64,
+                  held: Option<HeldOut>| {
+        let held_out = held.unwrap_or_else(|| match &chosen {
+            Some(c) => held_out(
+                ctx,
+                effect_of(ctx, library, c).effect(),
+                &c.fit,
+                &baseline_fit,
+            ),
+            None => held_out(ctx, none_effect, &none, &baseline_fit),
+        });
+        Selection {
+            singles: singles.clone(),
+            pairs,
+            chosen,
+            held_out,
+            verdict,
+            floor,
+            margin,
+            none: none.clone(),
+        }
+    };
+    if none.rms <= NOISE_GATE * floor {
+        return finish(None, Verdict::WithinNoise, Vec::new(), margin_now, None);
+    }
+    let gates = |s: &Scored, reference_rms: f64, reference_bic: f64, margin: f64| {
+        if s.fit.rms > MIN_IMPROVEMENT * reference_rms {
+            Some(Verdict::TooLittleImprovement)
+        } else if reference_bic - s.bic < margin {
+            Some(Verdict::NotSignificant)
+        } else {
+            None
+        }
+    };
+    let adequate = |s: &Scored| {
+        s.fit.rms <= ADEQUATE_NOISE * floor || s.fit.rms <= ADEQUATE_FRACTION * none.rms
+    };
+    let best = singles.first().cloned();
+    let mut first_failure = Verdict::TooLittleImprovement;
+    if let Some(b) = &best {
+        match gates(b, none.rms, none_bic, margin_now) {
+            Some(v) => first_failure = v,
+            None if adequate(b) => {
+                let h = held_out(
+                    ctx,
+                    effect_of(ctx, library, b).effect(),
+                    &b.fit,
+                    &baseline_fit,
+                );
+                if h.passes() {
+                    return finish(
+                        Some(b.clone()),
+                        Verdict::Effect,
+                        Vec::new(),
+                        margin_now,
+                        Some(h),
+                    );
+                }
+            }
+            None => {}
+        }
+    }
+    // Pairs of the best singles.
+    let pool: Vec<&Scored> = singles.iter().take(PAIR_POOL).collect();
+    let mut jobs = Vec::new();
+    for (x, a) in pool.iter().enumerate() {
+        for b in pool.iter().skip(x + 1) {
+            if library[a.first].name() != library[b.first].name() {
+                jobs.push((*a, *b));
+            }
+        }
+    }
+    structures += jobs.len();
+    margin_now = margin(structures);
+    let mut pairs: Vec<Scored> = jobs
+        .par_iter()
+        .map(|(a, b)| {
+            let pair = Pair::new(ctx, library[a.first].as_ref(), library[b.first].as_ref());
+            let e = 0.5 * (a.fit.restitution.unwrap_or(0.5) + b.fit.restitution.unwrap_or(0.5));
+            let mut start = [a.fit.values.clone(), b.fit.values.clone()].concat();
+            if a.fit.restitution.is_some() {
+                start.push(e);
+            }
+            let f = fit::fit_from(ctx, &pair, &[start], None, 1);
+            let bic = bic(ctx, f.rms, k(a.first) + k(b.first));
+            Scored {
+                first: a.first,
+                second: Some(b.first),
+                fit: f,
+                bic,
+            }
+        })
+        .collect();
+    pairs.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    if let (Some(p), Some(b)) = (pairs.first(), &best) {
+        let beats_single = b.bic - p.bic >= margin_now;
+        if gates(p, none.rms, none_bic, margin_now).is_none() && beats_single && adequate(p) {
+            let h = held_out(
+                ctx,
+                effect_of(ctx, library, p).effect(),
+                &p.fit,
+                &baseline_fit,
+            );
+            if h.passes() {
+                return finish(
+                    Some(p.clone()),
+                    Verdict::Effect,
+                    pairs.clone(),
+                    margin_now,
+                    Some(h),
+                );
+            }
+        }
+    }
+    if none.rms > UNEXPLAINED_GATE * floor {
+        // Report the best partial explanation, single or pair.
+        let partial = match (pairs.first(), &best) {
+            (Some(p), Some(b)) if p.bic < b.bic => Some(p.clone()),
+            (_, b) => b.clone(),
+        };
+        return finish(partial, Verdict::Unexplained, pairs, margin_now, None);
+    }
+    finish(None, first_failure, pairs, margin_now, None)
+}
+
+fn single(i: usize, fit: Fit, bic: f64) -> Scored {
+    Scored {
+        first: i,
+        second: None,
+        fit,
+        bic,
+    }
+}
+
+/// The effect a scored candidate stands for: one of the library, or a pair of them.
+pub enum Chosen<'a> {
+    /// One effect.
+    Single(&'a dyn Effect),
+    /// Two at once.
+    Pair(Pair<'a>),
+}
+
+impl Chosen<'_> {
+    /// As an effect.
+    pub fn effect(&self) -> &dyn Effect {
+        match self {
+            Chosen::Single(e) => *e,
+            Chosen::Pair(p) => p,
+        }
+    }
+}
+
+/// The effect (single or pair) a scored candidate stands for.
+pub fn effect_of<'a>(ctx: &Context, library: &'a [Box<dyn Effect>], s: &Scored) -> Chosen<'a> {
+    match s.second {
+        None => Chosen::Single(library[s.first].as_ref()),
+        Some(j) => Chosen::Pair(Pair::new(
+            ctx,
+            library[s.first].as_ref(),
+            library[j].as_ref(),
+        )),
     }
 }

@@ -5,7 +5,8 @@
 
 use crate::case::{Case, RecordingFormat};
 use crate::recording::quantities::{
-    energy_available_for_crush, DeformationSource, PaperQuantities, TestInputs,
+    energy_available_for_crush, DeformationSource, PaperQuantities, TestInputs, IF_B_SOURCE,
+    IF_LC_SOURCE, IF_T_SOURCE,
 };
 use crate::recording::units::STANDARD_GRAVITY_MPS2;
 use crate::recording::Recording;
@@ -190,11 +191,14 @@ fn forces_agree(q: &PaperQuantities) -> Check {
     let mut figures = Vec::new();
     let mut parts = Vec::new();
     let mut pass = true;
-    let mut others = vec![
-        ("if_b", q.if_b_n.as_ref(), "IF_B = M_B·(−A_B)"),
-        ("if_t", q.if_t_n.as_ref(), "IF_T = M_T·A_T"),
-    ];
-    if q.impact_force_source != "if_lc (Eq. 1)" {
+    let mut others = Vec::new();
+    if q.impact_force_source != IF_B_SOURCE {
+        others.push(("if_b", q.if_b_n.as_ref(), "IF_B = M_B·(−A_B)"));
+    }
+    if q.impact_force_source != IF_T_SOURCE {
+        others.push(("if_t", q.if_t_n.as_ref(), "IF_T = M_T·A_T"));
+    }
+    if q.impact_force_source != IF_LC_SOURCE {
         others.push(("if_lc", q.if_lc_n.as_ref(), "IF_LC (Eq. 1)"));
     }
     for (key, force, label) in others {
@@ -288,6 +292,9 @@ fn momentum_balance(q: &PaperQuantities, inputs: &TestInputs, dt: f64) -> Check 
     let mut figures = vec![("contact_end_time_s", q.time_s[end])];
     let mut parts = Vec::new();
     let mut pass = true;
+    // An IF inferred from an accelerometer is that accelerometer's momentum: comparing them
+    // would check nothing.
+    let impulse = impulse.filter(|_| !q.impact_force_inferred());
     if let (Some(j), Some(dv)) = (impulse, dv_b) {
         let p = -inputs.bullet_mass_kg * dv;
         let rel = (j - p) / p;

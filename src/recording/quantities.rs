@@ -8,6 +8,13 @@ pub const MIN_BIAS_SAMPLES: usize = 10;
 /// After the force peak, contact has ended once the force stays below this fraction of the peak.
 pub const CONTACT_END_FRACTION: f64 = 0.02;
 
+/// `impact_force_source` when IF is Eq. 1 from the load cells.
+pub const IF_LC_SOURCE: &str = "if_lc (Eq. 1)";
+/// `impact_force_source` of an accelerometer-only recording with a target accelerometer.
+pub const IF_T_SOURCE: &str = "if_t (Eq. 2, inferred: no force channel)";
+/// `impact_force_source` of an accelerometer-only recording with only the bullet's.
+pub const IF_B_SOURCE: &str = "if_b (Eq. 3, inferred: no force channel)";
+
 /// Cumulative trapezoidal integral of `values` sampled every `dt`, starting at `initial`.
 pub fn integrate(values: &[f64], dt: f64, initial: f64) -> Vec<f64> {
     let mut out = Vec::with_capacity(values.len());
@@ -95,7 +102,7 @@ pub struct PaperQuantities {
     /// Sample times, s.
     pub time_s: Vec<f64>,
     /// The impact force IF used for energy and the F-D curve: the measured contact force when
-    /// there is one, else IF_LC. N.
+    /// there is one, else IF_LC, else (accelerometer-only) IF_T, else IF_B. N.
     pub impact_force_n: Option<Vec<f64>>,
     /// Which channel `impact_force_n` is.
     pub impact_force_source: &'static str,
@@ -150,7 +157,11 @@ impl PaperQuantities {
         });
         let (impact_force_n, impact_force_source) = match trace.values(names::CONTACT_FORCE) {
             Some(f) => (Some(f.to_vec()), names::CONTACT_FORCE),
-            None => (if_lc_n.clone(), "if_lc (Eq. 1)"),
+            None if if_lc_n.is_some() => (if_lc_n.clone(), IF_LC_SOURCE),
+            // Accelerometer-only recording: IF from Eqs. 2-3, the target's M·A first (the
+            // bullet's accelerometer is behind its crushing front).
+            None if if_t_n.is_some() => (if_t_n.clone(), IF_T_SOURCE),
+            None => (if_b_n.clone(), IF_B_SOURCE),
         };
         let contact_index = trace.index_at(0.0);
         let bullet_bias_mps2 = a_b.and_then(|a| pre_impact_bias(trace, a));
@@ -210,6 +221,11 @@ impl PaperQuantities {
             contact_index,
             end_index,
         }
+    }
+
+    /// True when IF was inferred from an accelerometer (Eqs. 2–3: no force channel).
+    pub fn impact_force_inferred(&self) -> bool {
+        matches!(self.impact_force_source, IF_T_SOURCE | IF_B_SOURCE)
     }
 
     /// Index of the maximum deformation during contact.

@@ -1,7 +1,9 @@
 //! The blind evaluation: generate cases with concealed effects, diagnose each from its files
 //! alone, and score the answers against the truth the diagnosis never saw.
 
-use super::scenario::{random_scenario, Scenario, TrueEffect, EFFECTS};
+use super::scenario::{
+    harder_scenario, random_scenario, Scenario, TrueEffect, EFFECTS, HARDER_KINDS,
+};
 use super::write_case;
 use crate::case::Case;
 use crate::diagnose::{diagnose_case, Diagnosis};
@@ -19,6 +21,14 @@ pub struct CaseResult {
     pub found_effect: String,
     /// The diagnosis' vehicle.
     pub found_vehicle: Option<String>,
+    /// Every effect the diagnosis named, with its vehicle.
+    pub found_effects: Vec<(String, Option<String>)>,
+    /// The case kind: the effect's name, `pair` or `unexplained`.
+    pub kind: String,
+    /// The paper's model's residual over the noise floor (strong cases ≥ [`STRONG`]).
+    pub signal_to_noise: f64,
+    /// Held-out rms_after / rms_before.
+    pub held_out_ratio: f64,
     /// Residual of the paper's model.
     pub rms_before: f64,
     /// Residual after the chosen effect.
@@ -28,18 +38,76 @@ pub struct CaseResult {
 }
 
 impl CaseResult {
-    /// True when the effect name matches the truth.
+    /// True when the answer matches the truth: the effect name (both effects of a pair, in
+    /// any order, with their vehicles), or `unexplained` for out-of-vocabulary physics.
     pub fn effect_correct(&self) -> bool {
-        self.found_effect == self.scenario.effect.name()
+        if self.kind == "pair" {
+            let truth: Vec<(String, Option<String>)> = self
+                .scenario
+                .effects()
+                .iter()
+                .map(|e| {
+                    (
+                        e.name().to_string(),
+                        e.vehicle().map(|w| who(w).to_string()),
+                    )
+                })
+                .collect();
+            return self.found_effects.len() == truth.len()
+                && truth.iter().all(|t| self.found_effects.contains(t));
+        }
+        self.found_effect == self.scenario.expected_name()
+    }
+
+    /// True when the case's effect is strong (the paper's model misfits by ≥ [`STRONG`]
+    /// noise floors).
+    pub fn strong(&self) -> bool {
+        self.signal_to_noise >= STRONG
     }
 
     /// True when the vehicle also matches (or neither has one).
     pub fn vehicle_correct(&self) -> bool {
-        let truth = self.scenario.effect.vehicle().map(|w| match w {
-            super::scenario::Who::Bullet => "bullet",
-            super::scenario::Who::Target => "target",
-        });
+        if self.kind == "pair" {
+            return self.effect_correct();
+        }
+        let truth = self.scenario.effect.vehicle().map(who);
         truth == self.found_vehicle.as_deref()
+    }
+}
+
+/// Cases whose paper-model residual is at least this many noise floors are "strong".
+pub const STRONG: f64 = 5.0;
+
+fn who(w: super::scenario::Who) -> &'static str {
+    match w {
+        super::scenario::Who::Bullet => "bullet",
+        super::scenario::Who::Target => "target",
+    }
+}
+
+/// Which generator an evaluation draws from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Generator {
+    /// [`random_scenario`]: one effect, the interchange's conventions.
+    Standard,
+    /// [`harder_scenario`]: other conventions and forms, pairs, out-of-vocabulary physics.
+    Harder,
+}
+
+impl Generator {
+    /// The case kinds drawn.
+    pub fn kinds(self) -> &'static [&'static str] {
+        match self {
+            Generator::Standard => &EFFECTS,
+            Generator::Harder => &HARDER_KINDS,
+        }
+    }
+
+    fn scenario(self, seed: u64, kind: &str) -> Scenario {
+        match self {
+            Generator::Standard => random_scenario(seed, kind),
+            Generator::Harder => harder_scenario(seed, kind),
+        }
     }
 }
 
@@ -72,9 +140,11 @@ fn parameter_errors(truth: &TrueEffect, s: &Scenario, d: &Diagnosis) -> Vec<(Str
         TrueEffect::RateDependence {
             coefficient,
             exponent,
+            damping_n_s_per_m,
         } => {
             let v = s.impact_speed_mps;
-            let truth_gain = coefficient * v.powf(exponent);
+            let peak_truth = s.curve.iter().fold(0.0f64, |m, p| m.max(p.1));
+            let truth_gain = coefficient * v.powf(exponent) + damping_n_s_per_m * v / peak_truth;
             let peak = d.channels.first().map_or(1.0, |c| c.scale);
             let fit_gain = p("rate_coefficient_s_per_m") * v + p("damping_n_s_per_m") * v / peak;
             vec![(
@@ -119,7 +189,18 @@ fn parameter_errors(truth: &TrueEffect, s: &Scenario, d: &Diagnosis) -> Vec<(Str
 /// Generates `per_effect` cases of every effect (seeded by `seed`) into `dir`, diagnoses each
 /// from its files, and scores them.
 pub fn evaluate(seed: u64, per_effect: usize, dir: &Path) -> Result<BlindReport> {
-    let jobs: Vec<(usize, &str)> = EFFECTS
+    evaluate_with(Generator::Standard, seed, per_effect, dir)
+}
+
+/// [`evaluate`] with the cases of `generator`.
+pub fn evaluate_with(
+    generator: Generator,
+    seed: u64,
+    per_effect: usize,
+    dir: &Path,
+) -> Result<BlindReport> {
+    let jobs: Vec<(usize, &str)> = generator
+        .kinds()
         .iter()
         .enumerate()
         .flat_map(|(k, e)| (0..per_effect).map(move |i| (k * per_effect + i, *e)))
@@ -128,17 +209,31 @@ pub fn evaluate(seed: u64, per_effect: usize, dir: &Path) -> Result<BlindReport>
         .par_iter()
         .map(|&(i, effect)| {
             let case_seed = seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
-            let scenario = random_scenario(case_seed, effect);
+            let scenario = generator.scenario(case_seed, effect);
             let files = write_case(&scenario, case_seed, dir)?;
             let d = diagnose_case(&Case::load(&files.case)?)?;
-            let parameter_errors = if d.effect == scenario.effect.name() {
-                parameter_errors(&scenario.effect, &scenario, &d)
-            } else {
-                Vec::new()
-            };
+            let none_rms = d
+                .candidates
+                .iter()
+                .find(|c| c.effect == "none")
+                .map_or(d.fit.rms_before, |c| c.rms_after);
+            let parameter_errors =
+                if d.effect == scenario.effect.name() && scenario.second.is_none() {
+                    parameter_errors(&scenario.effect, &scenario, &d)
+                } else {
+                    Vec::new()
+                };
             Ok(CaseResult {
                 found_effect: d.effect.clone(),
                 found_vehicle: d.vehicle.clone(),
+                found_effects: d
+                    .effects
+                    .iter()
+                    .map(|e| (e.effect.clone(), e.vehicle.clone()))
+                    .collect(),
+                kind: effect.to_string(),
+                signal_to_noise: none_rms / d.noise_floor.max(f64::MIN_POSITIVE),
+                held_out_ratio: d.fit.held_out.rms_after / d.fit.held_out.rms_before,
                 rms_before: d.fit.rms_before,
                 rms_after: d.fit.rms_after,
                 parameter_errors,
@@ -147,6 +242,15 @@ pub fn evaluate(seed: u64, per_effect: usize, dir: &Path) -> Result<BlindReport>
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(BlindReport { cases })
+}
+
+/// The kind of answer a case got: the effect, or `pair` when two were named.
+fn found_kind(c: &CaseResult) -> &str {
+    if c.found_effects.len() > 1 {
+        "pair"
+    } else {
+        &c.found_effect
+    }
 }
 
 fn median(mut x: Vec<f64>) -> f64 {
@@ -169,6 +273,33 @@ impl BlindReport {
         ok as f64 / self.cases.len().max(1) as f64
     }
 
+    /// Accuracy (effect and vehicle right) over the cases with an effect that are strong
+    /// (`strong = true`) or subtle, and how many there were.
+    pub fn accuracy_by_strength(&self, strong: bool) -> (f64, usize) {
+        let cases: Vec<_> = self
+            .cases
+            .iter()
+            .filter(|c| c.kind != "none" && c.strong() == strong)
+            .collect();
+        let ok = cases
+            .iter()
+            .filter(|c| c.effect_correct() && c.vehicle_correct())
+            .count();
+        (ok as f64 / cases.len().max(1) as f64, cases.len())
+    }
+
+    /// Median held-out rms_after/rms_before over the cases where an in-vocabulary effect is
+    /// present.
+    pub fn median_held_out(&self) -> f64 {
+        median(
+            self.cases
+                .iter()
+                .filter(|c| c.kind != "none" && c.kind != "unexplained")
+                .map(|c| c.held_out_ratio)
+                .collect(),
+        )
+    }
+
     /// Fraction of correctly named per-vehicle effects whose vehicle is also right.
     pub fn vehicle_accuracy(&self) -> f64 {
         let named: Vec<_> = self
@@ -181,11 +312,7 @@ impl BlindReport {
 
     /// Number of `none` cases diagnosed as some effect, and the number of `none` cases.
     pub fn false_positives_on_none(&self) -> (usize, usize) {
-        let none: Vec<_> = self
-            .cases
-            .iter()
-            .filter(|c| c.scenario.effect.name() == "none")
-            .collect();
+        let none: Vec<_> = self.cases.iter().filter(|c| c.kind == "none").collect();
         (
             none.iter().filter(|c| c.found_effect != "none").count(),
             none.len(),
@@ -197,7 +324,7 @@ impl BlindReport {
         median(
             self.cases
                 .iter()
-                .filter(|c| c.scenario.effect.name() != "none")
+                .filter(|c| c.kind != "none" && c.kind != "unexplained")
                 .map(|c| c.rms_after / c.rms_before)
                 .collect(),
         )
@@ -210,17 +337,27 @@ impl BlindReport {
         let short = |e: &str| e.chars().take(9).collect::<String>();
         let _ = writeln!(s, "Confusion matrix (rows: truth, columns: diagnosis)");
         let _ = write!(s, "{:>16}", "");
-        for e in EFFECTS {
+        let kinds: Vec<&str> = {
+            let mut k: Vec<&str> = EFFECTS.to_vec();
+            k.extend(["pair", "unexplained"]);
+            k.retain(|k| {
+                self.cases
+                    .iter()
+                    .any(|c| c.kind == *k || found_kind(c) == *k)
+            });
+            k
+        };
+        for e in &kinds {
             let _ = write!(s, " {:>9}", short(e));
         }
         let _ = writeln!(s);
-        for truth in EFFECTS {
+        for truth in &kinds {
             let _ = write!(s, "{truth:>16}");
-            for found in EFFECTS {
+            for found in &kinds {
                 let n = self
                     .cases
                     .iter()
-                    .filter(|c| c.scenario.effect.name() == truth && c.found_effect == found)
+                    .filter(|c| c.kind == *truth && found_kind(c) == *found)
                     .count();
                 let _ = write!(s, " {n:>9}");
             }
@@ -239,6 +376,19 @@ impl BlindReport {
             100.0 * self.vehicle_accuracy()
         );
         let _ = writeln!(s, "false positives on none: {fp} of {none}");
+        let (strong, n_strong) = self.accuracy_by_strength(true);
+        let (subtle, n_subtle) = self.accuracy_by_strength(false);
+        let _ = writeln!(
+            s,
+            "effect and vehicle right: strong {:.1} % of {n_strong}, subtle {:.1} % of {n_subtle} (strong: paper-model residual ≥ {STRONG} noise floors)",
+            100.0 * strong,
+            100.0 * subtle
+        );
+        let _ = writeln!(
+            s,
+            "median held-out rms_after/rms_before where an effect is present: {:.3}",
+            self.median_held_out()
+        );
         let _ = writeln!(
             s,
             "median rms_after/rms_before where an effect is present: {:.3}",

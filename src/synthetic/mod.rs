@@ -2,7 +2,7 @@
 //!
 //! [`scenario`] randomises a test, [`truth_model`] integrates its physics (a separate code path
 //! from the diagnosis), and this module turns the truth into a recording like a real test's —
-//! noise on every channel, then CFC60 — and writes the case, its QS curve, its recording and,
+//! noise on every channel, then its CFC class — and writes the case, its QS curve, its recording and,
 //! apart, the truth. [`blind`] runs the diagnosis on such cases and scores it.
 
 pub mod blind;
@@ -17,14 +17,35 @@ use crate::trace::{names, Trace};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use scenario::{Scenario, TrueEffect, Who};
+use scenario::{DeformationOutside, Scenario, TrueEffect, Who};
 use std::path::{Path, PathBuf};
 
-/// Adds white noise of standard deviation `sigma` and filters to CFC60.
-fn instrument(x: Vec<f64>, sigma: f64, dt: f64, rng: &mut ChaCha8Rng) -> Vec<f64> {
+/// Adds white noise of standard deviation `sigma` and filters to `cfc`.
+fn instrument(x: Vec<f64>, sigma: f64, dt: f64, cfc: Cfc, rng: &mut ChaCha8Rng) -> Vec<f64> {
     let noise = Normal::new(0.0, sigma.max(0.0)).expect("finite sigma");
     let noisy: Vec<f64> = x.into_iter().map(|v| v + noise.sample(rng)).collect();
-    cfc_filter(&noisy, dt, Cfc::C60)
+    cfc_filter(&noisy, dt, cfc)
+}
+
+/// What the deformation sensor reads: χ in contact, then the scenario's convention.
+fn deformation_reading(chi: &[f64], force: &[f64], outside: DeformationOutside) -> Vec<f64> {
+    let peak = force
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |m, (i, &f)| if f > m.1 { (i, f) } else { m });
+    let end = (peak.0..force.len())
+        .find(|&i| force[i] <= 0.0)
+        .unwrap_or(force.len());
+    let mut out = chi.to_vec();
+    let last = if end > 0 { chi[end - 1] } else { 0.0 };
+    for v in &mut out[end..] {
+        *v = match outside {
+            DeformationOutside::Signed => *v,
+            DeformationOutside::Zero => 0.0,
+            DeformationOutside::Hold => last,
+        };
+    }
+    out
 }
 
 /// The recording of scenario `s` (noise drawn from `seed`).
@@ -33,13 +54,20 @@ pub fn record(s: &Scenario, seed: u64) -> Trace {
     let pre = (s.pre_impact_s / dt).round() as usize;
     let post = (s.duration_s / dt).round() as usize + 1;
     let truth = truth_model::run(s, post);
-    let bias = |who: Who| match s.effect {
-        TrueEffect::SensorBias {
-            vehicle,
-            offset_mps2,
-        } if vehicle == who => offset_mps2,
-        _ => 0.0,
+    let effects = s.effects();
+    let bias = |who: Who| {
+        effects
+            .iter()
+            .map(|e| match *e {
+                TrueEffect::SensorBias {
+                    vehicle,
+                    offset_mps2,
+                } if vehicle == who => offset_mps2,
+                _ => 0.0,
+            })
+            .sum::<f64>()
     };
+    let cfc = Cfc::from_class(s.cfc_class).unwrap_or(Cfc::C60);
     let with_pre = |rest: f64, x: &[f64]| -> Vec<f64> {
         let mut v = vec![rest; pre];
         v.extend_from_slice(x);
@@ -51,7 +79,10 @@ pub fn record(s: &Scenario, seed: u64) -> Trace {
     );
     let a_t_true = with_pre(0.0, &truth.target_accel_mps2);
     let force = with_pre(0.0, &truth.force_n);
-    let chi = with_pre(0.0, &truth.deformation_m);
+    let chi = with_pre(
+        0.0,
+        &deformation_reading(&truth.deformation_m, &truth.force_n, s.deformation_outside),
+    );
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
     let mut trace = Trace::new(-(pre as f64) * dt, dt);
     let b_b = bias(Who::Bullet);
@@ -61,14 +92,15 @@ pub fn record(s: &Scenario, seed: u64) -> Trace {
     trace.set_channel(
         names::BULLET_ACCEL,
         "m/s^2",
-        instrument(a_b, s.accel_noise_mps2, dt, &mut rng),
+        instrument(a_b, s.accel_noise_mps2, dt, cfc, &mut rng),
     );
     trace.set_channel(
         names::TARGET_ACCEL,
         "m/s^2",
-        instrument(a_t, s.accel_noise_mps2, dt, &mut rng),
+        instrument(a_t, s.accel_noise_mps2, dt, cfc, &mut rng),
     );
-    match s.plate_mass_kg {
+    match s.plate_mass_kg.filter(|_| s.has_force) {
+        _ if !s.has_force => {}
         Some(m_bp) => {
             // The load cells sit behind the bumper plate: F_LC = IF − M_BP·|A_plate|.
             let lc: Vec<f64> = force
@@ -79,20 +111,20 @@ pub fn record(s: &Scenario, seed: u64) -> Trace {
             trace.set_channel(
                 names::LOADCELL_FORCE,
                 "N",
-                instrument(lc, s.force_noise_n, dt, &mut rng),
+                instrument(lc, s.force_noise_n, dt, cfc, &mut rng),
             );
         }
         None => trace.set_channel(
             names::CONTACT_FORCE,
             "N",
-            instrument(force, s.force_noise_n, dt, &mut rng),
+            instrument(force, s.force_noise_n, dt, cfc, &mut rng),
         ),
     }
     if s.has_deformation {
         trace.set_channel(
             names::DEFORMATION,
             "m",
-            instrument(chi, s.deformation_noise_m, dt, &mut rng),
+            instrument(chi, s.deformation_noise_m, dt, cfc, &mut rng),
         );
     }
     trace
@@ -162,7 +194,7 @@ pub fn write_case(s: &Scenario, seed: u64, dir: &Path) -> Result<GeneratedCase> 
         "name = \"{name}\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{curve_file}\"\n\n",
         s.bullet_mass_kg, s.impact_speed_mps, s.target_mass_kg
     );
-    if let Some(m) = s.plate_mass_kg {
+    if let Some(m) = s.plate_mass_kg.filter(|_| s.has_force) {
         toml.push_str(&format!("[instrumentation]\nplate_mass_kg = {m:.1}\n\n"));
     }
     toml.push_str(&format!("[recording]\nfile = \"{rec_file}\"\n"));
@@ -170,7 +202,7 @@ pub fn write_case(s: &Scenario, seed: u64, dir: &Path) -> Result<GeneratedCase> 
     write_atomically(&case, toml.as_bytes())?;
     let truth = dir.join(format!("{name}_truth.json"));
     let json = serde_json::json!({
-        "effect": s.effect.name(),
+        "effect": s.expected_name(),
         "vehicle": s.effect.vehicle(),
         "truth": s.effect,
         "scenario": s,

@@ -31,13 +31,17 @@ pub enum TrueEffect {
         frequency_hz: f64,
         /// Mount damping ratio.
         damping_ratio: f64,
+        /// Free play of the mount before it carries force, m (an engine on mounts with a gap).
+        gap_m: f64,
     },
-    /// F = F_static·(1 + coefficient·sign(χ̇)·|χ̇|^exponent), χ̇ in m/s.
+    /// F = F_static·(1 + coefficient·sign(χ̇)·|χ̇|^exponent) + damping·χ̇, χ̇ in m/s.
     RateDependence {
         /// Rate coefficient.
         coefficient: f64,
         /// Rate exponent.
         exponent: f64,
+        /// A viscous damper in parallel, N·s/m (the other physical form of a rate effect).
+        damping_n_s_per_m: f64,
     },
     /// Stick-slip tire or brake force.
     TireForces {
@@ -110,6 +114,41 @@ pub const EFFECTS: [&str; 7] = [
     "sensor_bias",
 ];
 
+/// What a deformation sensor reads once the bumpers separate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeformationOutside {
+    /// The relative displacement, carrying on (negative as the vehicles part).
+    Signed,
+    /// Zero.
+    Zero,
+    /// Its last in-contact value.
+    Hold,
+}
+
+/// Physics outside the diagnosis' vocabulary; the right answer is `unexplained`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum OutOfVocabulary {
+    /// An offset impact: the target yaws, so the bumper force turns away from the x axis by an
+    /// angle growing to `final_angle_rad` at the end of contact, and the accelerometers read
+    /// only its x component while the load cells read all of it.
+    Yaw {
+        /// Angle of the force at the end of the pulse, rad.
+        final_angle_rad: f64,
+    },
+    /// Two contact stages: after `deformation_m` the bumpers slip and the force falls to a
+    /// fraction, then a stiffer structure behind engages `gap_m` later (force rises again).
+    TwoStage {
+        /// Deformation of the first stage's end, m.
+        deformation_m: f64,
+        /// Slack before the second stage, m.
+        gap_m: f64,
+        /// Stiffness multiplier of the second stage.
+        stiffening: f64,
+    },
+}
+
 /// One randomised crash test.
 #[derive(Debug, Clone, Serialize)]
 pub struct Scenario {
@@ -146,6 +185,36 @@ pub struct Scenario {
     pub has_deformation: bool,
     /// Relative noise of the QS measurement rows.
     pub curve_noise: f64,
+    /// A second effect acting at once, if any.
+    pub second: Option<TrueEffect>,
+    /// Physics outside the vocabulary, if any.
+    pub out_of_vocabulary: Option<OutOfVocabulary>,
+    /// What the deformation sensor reads after separation.
+    pub deformation_outside: DeformationOutside,
+    /// Whether a force (load cells or contact force) was recorded; false: accelerometers only.
+    pub has_force: bool,
+    /// The CFC class the recording's channels were filtered to.
+    pub cfc_class: u32,
+}
+
+impl Scenario {
+    /// Every effect acting (none, one or two).
+    pub fn effects(&self) -> Vec<TrueEffect> {
+        std::iter::once(self.effect)
+            .chain(self.second)
+            .filter(|e| *e != TrueEffect::None)
+            .collect()
+    }
+
+    /// The answer a perfect diagnosis gives: `unexplained` for out-of-vocabulary physics, else
+    /// the (first) effect's name.
+    pub fn expected_name(&self) -> &'static str {
+        if self.out_of_vocabulary.is_some() {
+            "unexplained"
+        } else {
+            self.effect.name()
+        }
+    }
 }
 
 /// A random loading curve whose work up to `d_max` equals `energy_j`.
@@ -208,6 +277,7 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
             body_fraction: rng.random_range(0.55..0.9),
             frequency_hz: rng.random_range(5.0..20.0),
             damping_ratio: rng.random_range(0.05..0.4),
+            gap_m: 0.0,
         },
         "rate_dependence" => {
             let exponent = rng.random_range(0.5..1.0);
@@ -215,6 +285,7 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
             TrueEffect::RateDependence {
                 coefficient: gain / v.powf(exponent),
                 exponent,
+                damping_n_s_per_m: 0.0,
             }
         }
         "tire_forces" => {
@@ -270,5 +341,105 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
         plate_mass_kg: plate,
         has_deformation: rng.random_bool(0.8),
         curve_noise: rng.random_range(0.0..0.02),
+        second: None,
+        out_of_vocabulary: None,
+        deformation_outside: DeformationOutside::Signed,
+        has_force: true,
+        cfc_class: 60,
     }
+}
+
+/// Every case kind of the harder generator: the effects, two at once, and out-of-vocabulary
+/// physics (`unexplained`).
+pub const HARDER_KINDS: [&str; 9] = [
+    "none",
+    "sprung_mass",
+    "rate_dependence",
+    "tire_forces",
+    "fracture",
+    "mass_error",
+    "sensor_bias",
+    "pair",
+    "unexplained",
+];
+
+/// A scenario of the harder generator: other measurement conventions (deformation zero or held
+/// after separation, missing channels, accelerometers only, 1–20 kHz, pre-impact records from
+/// none to 0.1 s, CFC 60 to 1000), other physical forms (a damper instead of a rate factor, an
+/// engine on mounts with free play), two effects at once (`kind = "pair"`) and physics outside
+/// the vocabulary (`kind = "unexplained"`).
+pub fn harder_scenario(seed: u64, kind: &str) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6a09_e667_f3bc_c908);
+    let base_effect = match kind {
+        "pair" | "unexplained" => "none",
+        k => k,
+    };
+    let mut s = random_scenario(seed, base_effect);
+    let v = s.impact_speed_mps;
+    match &mut s.effect {
+        TrueEffect::RateDependence {
+            coefficient,
+            exponent,
+            damping_n_s_per_m,
+        } if rng.random_bool(0.5) => {
+            // The same force gain at the impact speed, as a viscous damper.
+            let gain = *coefficient * v.powf(*exponent);
+            let peak = s.curve.iter().fold(0.0f64, |m, p| m.max(p.1));
+            *damping_n_s_per_m = 0.5 * gain * peak / v;
+            *coefficient = 0.0;
+        }
+        TrueEffect::SprungMass { gap_m, .. } if rng.random_bool(0.5) => {
+            *gap_m = rng.random_range(0.002..0.01);
+        }
+        _ => {}
+    }
+    if kind == "pair" {
+        let options = [
+            "sprung_mass",
+            "rate_dependence",
+            "tire_forces",
+            "fracture",
+            "mass_error",
+            "sensor_bias",
+        ];
+        let a = rng.random_range(0..options.len());
+        let mut b = rng.random_range(0..options.len() - 1);
+        if b >= a {
+            b += 1;
+        }
+        // The same seed draws the same masses, speed and curve, so each effect fits this test.
+        s.effect = random_scenario(seed, options[a]).effect;
+        s.second = Some(random_scenario(seed, options[b]).effect);
+    }
+    if kind == "unexplained" {
+        let d_max = s.curve.last().map_or(0.05, |p| p.0) / 1.7;
+        s.out_of_vocabulary = Some(if rng.random_bool(0.5) {
+            OutOfVocabulary::Yaw {
+                final_angle_rad: rng.random_range(0.7..1.1),
+            }
+        } else {
+            OutOfVocabulary::TwoStage {
+                deformation_m: rng.random_range(0.3..0.5) * d_max,
+                gap_m: rng.random_range(0.1..0.25) * d_max,
+                stiffening: rng.random_range(2.0..3.0),
+            }
+        });
+    }
+    s.name = format!("harder-{kind}-{seed}");
+    s.sample_dt_s = [1e-3, 5e-4, 2e-4, 1e-4, 5e-5][rng.random_range(0..5usize)];
+    s.pre_impact_s = [0.0, 0.005, 0.02, 0.05, 0.1][rng.random_range(0..5usize)];
+    s.cfc_class = [60, 60, 180, 600, 1000][rng.random_range(0..5usize)];
+    // CFC 600 and 1000 need fast sampling.
+    while !crate::recording::cfc::Cfc::from_class(s.cfc_class)
+        .is_some_and(|c| c.supports(s.sample_dt_s))
+    {
+        s.sample_dt_s /= 2.0;
+    }
+    s.deformation_outside = [
+        DeformationOutside::Signed,
+        DeformationOutside::Zero,
+        DeformationOutside::Hold,
+    ][rng.random_range(0..3usize)];
+    s.has_force = rng.random_bool(0.75);
+    s
 }

@@ -3,7 +3,7 @@
 //! integrator (semi-implicit Euler at a 10 µs step). Nothing here is shared with
 //! `crate::diagnose` or `crate::law`, so a diagnosis cannot succeed by recognising its own code.
 
-use super::scenario::{Scenario, TrueEffect, Who};
+use super::scenario::{OutOfVocabulary, Scenario, TrueEffect, Who};
 
 /// Integration step, s.
 const STEP_S: f64 = 1e-5;
@@ -41,6 +41,7 @@ fn interpolate(table: &[(f64, f64)], x: f64) -> f64 {
 /// The truth bumper: loading curve with memory of its largest deformation and its absorbed work.
 struct Bumper<'a> {
     curve: &'a [(f64, f64)],
+    two_stage: Option<(f64, f64, f64)>,
     restitution: f64,
     largest_m: f64,
     absorbed_j: f64,
@@ -49,9 +50,20 @@ struct Bumper<'a> {
 }
 
 impl Bumper<'_> {
-    fn loading_force(&self, chi: f64, effect: &TrueEffect) -> f64 {
-        let f = interpolate(self.curve, chi).max(0.0);
-        match *effect {
+    fn loading_force(&self, chi: f64, effects: &[TrueEffect]) -> f64 {
+        let mut f = interpolate(self.curve, chi).max(0.0);
+        if let Some((end, gap, stiffening)) = self.two_stage {
+            // The first stage slips at `end`; a stiffer structure engages `gap` later.
+            if chi > end + gap {
+                f = interpolate(self.curve, end) * 0.3
+                    + stiffening
+                        * (interpolate(self.curve, chi) - interpolate(self.curve, end + gap))
+                            .max(0.0);
+            } else if chi > end {
+                f = interpolate(self.curve, end) * 0.3;
+            }
+        }
+        effects.iter().fold(f, |f, effect| match *effect {
             TrueEffect::Fracture {
                 deformation_m,
                 retained_fraction,
@@ -63,13 +75,13 @@ impl Bumper<'_> {
                 f * (1.0 - (1.0 - retained_fraction) * s)
             }
             _ => f,
-        }
+        })
     }
 
     /// Static (rate-free) force at `chi`.
-    fn static_force(&self, chi: f64, effect: &TrueEffect) -> f64 {
+    fn static_force(&self, chi: f64, effects: &[TrueEffect]) -> f64 {
         if chi >= self.largest_m {
-            return self.loading_force(chi, effect);
+            return self.loading_force(chi, effects);
         }
         if self.absorbed_j <= 0.0 || self.force_at_largest_n <= 0.0 {
             return 0.0;
@@ -80,33 +92,38 @@ impl Bumper<'_> {
         (self.force_at_largest_n - slope * (self.largest_m - chi)).max(0.0)
     }
 
-    fn force(&self, chi: f64, rate: f64, effect: &TrueEffect) -> f64 {
-        let f = self.static_force(chi, effect);
+    fn force(&self, chi: f64, rate: f64, effects: &[TrueEffect]) -> f64 {
+        let f = self.static_force(chi, effects);
         if f <= 0.0 {
             return 0.0;
         }
-        match *effect {
+        effects.iter().fold(f, |f, effect| match *effect {
             TrueEffect::RateDependence {
                 coefficient,
                 exponent,
-            } => (f * (1.0 + coefficient * rate.signum() * rate.abs().powf(exponent))).max(0.0),
+                damping_n_s_per_m,
+            } => (f * (1.0 + coefficient * rate.signum() * rate.abs().powf(exponent))
+                + damping_n_s_per_m * rate)
+                .max(0.0),
             _ => f,
-        }
+        })
     }
 
-    fn advance(&mut self, chi: f64, effect: &TrueEffect) {
+    fn advance(&mut self, chi: f64, effects: &[TrueEffect]) {
         if chi > self.largest_m {
-            let f_new = self.loading_force(chi, effect);
+            let f_new = self.loading_force(chi, effects);
             self.absorbed_j += 0.5 * (f_new + self.force_at_largest_n) * (chi - self.largest_m);
             self.largest_m = chi;
             self.force_at_largest_n = f_new;
-            if let TrueEffect::Fracture {
-                deformation_m,
-                ramp_m,
-                ..
-            } = *effect
-            {
-                self.failed_progress = ((chi - deformation_m) / ramp_m).clamp(0.0, 1.0);
+            for effect in effects {
+                if let TrueEffect::Fracture {
+                    deformation_m,
+                    ramp_m,
+                    ..
+                } = *effect
+                {
+                    self.failed_progress = ((chi - deformation_m) / ramp_m).clamp(0.0, 1.0);
+                }
             }
         }
     }
@@ -119,6 +136,8 @@ struct Car {
     hung_kg: f64,
     k: f64,
     c: f64,
+    /// Free play of the mount before it carries force, m.
+    gap_m: f64,
     kinetic_n: f64,
     static_n: f64,
     x: f64,
@@ -128,12 +147,13 @@ struct Car {
 }
 
 impl Car {
-    fn new(mass_kg: f64, speed: f64, who: Who, effect: &TrueEffect) -> Car {
+    fn new(mass_kg: f64, speed: f64, who: Who, effects: &[TrueEffect]) -> Car {
         let mut car = Car {
             body_kg: mass_kg,
             hung_kg: 0.0,
             k: 0.0,
             c: 0.0,
+            gap_m: 0.0,
             kinetic_n: 0.0,
             static_n: 0.0,
             x: 0.0,
@@ -141,29 +161,33 @@ impl Car {
             y: 0.0,
             w: speed,
         };
-        match *effect {
-            TrueEffect::SprungMass {
-                vehicle,
-                body_fraction,
-                frequency_hz,
-                damping_ratio,
-            } if vehicle == who => {
-                car.body_kg = body_fraction * mass_kg;
-                car.hung_kg = mass_kg - car.body_kg;
-                let m_pair = car.body_kg * car.hung_kg / mass_kg;
-                let omega = std::f64::consts::TAU * frequency_hz;
-                car.k = m_pair * omega * omega;
-                car.c = 2.0 * damping_ratio * m_pair * omega;
+        for effect in effects {
+            match *effect {
+                TrueEffect::SprungMass {
+                    vehicle,
+                    body_fraction,
+                    frequency_hz,
+                    damping_ratio,
+                    gap_m,
+                } if vehicle == who => {
+                    car.gap_m = gap_m;
+                    car.body_kg = body_fraction * mass_kg;
+                    car.hung_kg = mass_kg - car.body_kg;
+                    let m_pair = car.body_kg * car.hung_kg / mass_kg;
+                    let omega = std::f64::consts::TAU * frequency_hz;
+                    car.k = m_pair * omega * omega;
+                    car.c = 2.0 * damping_ratio * m_pair * omega;
+                }
+                TrueEffect::TireForces {
+                    vehicle,
+                    kinetic_n,
+                    static_n,
+                } if vehicle == who => {
+                    car.kinetic_n = kinetic_n;
+                    car.static_n = static_n;
+                }
+                _ => {}
             }
-            TrueEffect::TireForces {
-                vehicle,
-                kinetic_n,
-                static_n,
-            } if vehicle == who => {
-                car.kinetic_n = kinetic_n;
-                car.static_n = static_n;
-            }
-            _ => {}
         }
         car
     }
@@ -172,7 +196,15 @@ impl Car {
     /// stick-slip friction to the whole car through the body.
     fn accelerations(&self, push: f64) -> (f64, f64) {
         let mount = if self.hung_kg > 0.0 {
-            self.k * (self.y - self.x) + self.c * (self.w - self.v)
+            // A mount with free play carries nothing until the play is taken up.
+            let d = self.y - self.x;
+            let engaged = d.signum() * (d.abs() - self.gap_m).max(0.0);
+            let damping = if engaged != 0.0 {
+                self.c * (self.w - self.v)
+            } else {
+                0.0
+            };
+            self.k * engaged + damping
         } else {
             0.0
         };
@@ -222,13 +254,16 @@ impl Car {
 /// Runs the truth model of `s` and samples it every `s.sample_dt_s` from first contact for
 /// `samples` samples.
 pub fn run(s: &Scenario, samples: usize) -> TruthSamples {
-    let effect = &s.effect;
-    let true_mass = |who: Who, stated: f64| match *effect {
-        TrueEffect::MassError {
-            vehicle,
-            true_mass_kg,
-        } if vehicle == who => true_mass_kg,
-        _ => stated,
+    let effects = s.effects();
+    let effect = effects.as_slice();
+    let true_mass = |who: Who, stated: f64| {
+        effect.iter().fold(stated, |m, e| match *e {
+            TrueEffect::MassError {
+                vehicle,
+                true_mass_kg,
+            } if vehicle == who => true_mass_kg,
+            _ => m,
+        })
     };
     let mut bullet = Car::new(
         true_mass(Who::Bullet, s.bullet_mass_kg),
@@ -244,6 +279,14 @@ pub fn run(s: &Scenario, samples: usize) -> TruthSamples {
     );
     let mut bumper = Bumper {
         curve: &s.curve,
+        two_stage: match s.out_of_vocabulary {
+            Some(OutOfVocabulary::TwoStage {
+                deformation_m,
+                gap_m,
+                stiffening,
+            }) => Some((deformation_m, gap_m, stiffening)),
+            _ => None,
+        },
         restitution: s.restitution,
         largest_m: 0.0,
         absorbed_j: 0.0,
@@ -253,18 +296,34 @@ pub fn run(s: &Scenario, samples: usize) -> TruthSamples {
     let per_sample = (s.sample_dt_s / STEP_S).round() as usize;
     let h = s.sample_dt_s / per_sample as f64;
     let mut out = TruthSamples::default();
+    // Yaw: the force turns away from x as the impulse builds up.
+    let (yaw_final, expected_impulse) = match s.out_of_vocabulary {
+        Some(OutOfVocabulary::Yaw { final_angle_rad }) => {
+            let mu = s.bullet_mass_kg * s.target_mass_kg / (s.bullet_mass_kg + s.target_mass_kg);
+            (
+                final_angle_rad,
+                mu * s.impact_speed_mps * (1.0 + s.restitution),
+            )
+        }
+        _ => (0.0, 1.0),
+    };
+    let mut impulse = 0.0;
+    let along_x = |impulse: f64| (yaw_final * (impulse / expected_impulse).min(1.0)).cos();
     for _ in 0..samples {
         let chi = bullet.x - target.x;
         let f = bumper.force(chi, bullet.v - target.v, effect);
+        let fx = f * along_x(impulse);
         out.force_n.push(f);
-        out.bullet_accel_mps2.push(bullet.accelerations(-f).0);
-        out.target_accel_mps2.push(target.accelerations(f).0);
+        out.bullet_accel_mps2.push(bullet.accelerations(-fx).0);
+        out.target_accel_mps2.push(target.accelerations(fx).0);
         out.deformation_m.push(chi);
         for _ in 0..per_sample {
             let chi = bullet.x - target.x;
             let f = bumper.force(chi, bullet.v - target.v, effect);
-            bullet.step(-f, h);
-            target.step(f, h);
+            let fx = f * along_x(impulse);
+            impulse += f * h;
+            bullet.step(-fx, h);
+            target.step(fx, h);
             bumper.advance(bullet.x - target.x, effect);
         }
     }
@@ -273,14 +332,17 @@ pub fn run(s: &Scenario, samples: usize) -> TruthSamples {
 
 /// The bullet's accelerometer before impact: a braked bullet is already decelerating.
 pub fn pre_impact_bullet_accel(s: &Scenario) -> f64 {
-    match s.effect {
-        TrueEffect::TireForces {
-            vehicle: Who::Bullet,
-            kinetic_n,
-            ..
-        } => -kinetic_n / s.bullet_mass_kg,
-        _ => 0.0,
-    }
+    s.effects()
+        .iter()
+        .map(|e| match *e {
+            TrueEffect::TireForces {
+                vehicle: Who::Bullet,
+                kinetic_n,
+                ..
+            } => -kinetic_n / s.bullet_mass_kg,
+            _ => 0.0,
+        })
+        .sum()
 }
 
 /// Weight of `mass_kg`, N.

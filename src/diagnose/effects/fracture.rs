@@ -2,7 +2,7 @@
 //! never showed; the force drops to a fraction of the curve. A changed law.
 
 use crate::diagnose::augmented_model::{AugmentedModel, Failure, Vehicle};
-use crate::diagnose::effect::{Context, Effect, Parameter};
+use crate::diagnose::effect::{deformation_integrated, Context, Effect, Parameter};
 
 /// A component failure in the bumper system.
 #[derive(Debug, Clone, Copy)]
@@ -56,6 +56,27 @@ impl Effect for Fracture {
             deformation_m: v[0],
             retained_fraction: v[1],
         });
+    }
+
+    fn observed(&self, ctx: &Context) -> String {
+        let ev = ctx.evidence;
+        match ev.force_drop {
+            Some(d) => format!(
+                "At {:.1} mm of deformation ({:.0} ms) IF falls suddenly relative to the QS curve and keeps about {:.0} % of it.",
+                d.deformation_m * 1e3,
+                d.time_s * 1e3,
+                100.0 * d.retained_fraction
+            ),
+            None => format!(
+                "IF runs at {:.0} % of the QS curve late in compression, below its early level of {:.0} %.",
+                100.0 * ev.late_force_over_qs,
+                100.0 * ev.early_force_over_qs
+            ),
+        }
+    }
+
+    fn caveats(&self, ctx: &Context) -> Vec<String> {
+        deformation_integrated(ctx)
     }
 
     fn meaning(&self, _ctx: &Context, v: &[f64]) -> String {

@@ -52,6 +52,20 @@ impl Effect for MassError {
         ]
     }
 
+    fn observed(&self, ctx: &Context) -> String {
+        let Some(e) = ctx.evidence.vehicle(self.vehicle) else {
+            return String::new();
+        };
+        format!(
+            "M·|A|/IF of the {} is {:.2} while the force rises and {:.2} while it falls — a constant ratio, not a pattern in time — and its M·ΔV is {:.2} of the IF impulse.",
+            e.vehicle, e.accel_force_ratio_early, e.accel_force_ratio_late, e.impulse_ratio
+        )
+    }
+
+    fn confounded_without_force(&self) -> Option<&'static str> {
+        Some("a bumper curve scaled in force (a stiffer or softer system): without a force channel M·A is the only force, so a mass error and a scaled curve both change the accelerations by a constant factor")
+    }
+
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
         let m = ctx.mass_of(self.vehicle);
         format!(

@@ -3,7 +3,7 @@
 //! law: F = F_QS·(1 + k·χ̇) + c·χ̇.
 
 use crate::diagnose::augmented_model::{AugmentedModel, Vehicle};
-use crate::diagnose::effect::{Context, Effect, Parameter};
+use crate::diagnose::effect::{deformation_integrated, Context, Effect, Parameter};
 
 /// A rate term in the bumper law.
 #[derive(Debug, Clone, Copy)]
@@ -11,9 +11,7 @@ pub struct RateDependence;
 
 impl RateDependence {
     fn peak_force(ctx: &Context) -> f64 {
-        ctx.observation
-            .channel(crate::diagnose::observation::ChannelKind::ImpactForce)
-            .map_or(1.0, |c| c.scale)
+        ctx.observation.peak_force_n()
     }
 }
 
@@ -55,6 +53,24 @@ impl Effect for RateDependence {
     fn augment(&self, model: &mut AugmentedModel, v: &[f64]) {
         model.contact.rate_coefficient_s_per_m = v[0];
         model.contact.damping_n_s_per_m = v[1];
+    }
+
+    fn observed(&self, ctx: &Context) -> String {
+        let ev = ctx.evidence;
+        format!(
+            "IF runs at {:.0} % of the QS curve in fast early compression (χ below 40 % of its maximum) and {:.0} % late in compression; E_afcm/E_afc = {:.2}.",
+            100.0 * ev.early_force_over_qs,
+            100.0 * ev.late_force_over_qs,
+            ev.energy_ratio
+        )
+    }
+
+    fn caveats(&self, ctx: &Context) -> Vec<String> {
+        deformation_integrated(ctx)
+    }
+
+    fn confounded_without_force(&self) -> Option<&'static str> {
+        Some("a mass error of both vehicles together: without a force the rate term's extra force shows only as M·A")
     }
 
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {

@@ -2,7 +2,7 @@
 //! separation alike, which drifts the integrated velocity. A changed sensor reading.
 
 use crate::diagnose::augmented_model::{AugmentedModel, Vehicle};
-use crate::diagnose::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::diagnose::effect::{blocks_mut, without_pre_impact, Context, Effect, Parameter};
 
 /// A zero offset of `vehicle`'s accelerometer.
 #[derive(Debug, Clone, Copy)]
@@ -39,6 +39,26 @@ impl Effect for SensorBias {
 
     fn augment(&self, model: &mut AugmentedModel, v: &[f64]) {
         blocks_mut(model, self.vehicle).accel_offset_mps2 = v[0];
+    }
+
+    fn observed(&self, ctx: &Context) -> String {
+        let Some(e) = ctx.evidence.vehicle(self.vehicle) else {
+            return String::new();
+        };
+        format!(
+            "The {} accelerometer reads {} before impact and {} after separation.",
+            e.vehicle,
+            e.pre_impact_accel_mps2
+                .map_or("nothing (no pre-impact samples)".into(), |a| format!(
+                    "{a:+.2} m/s²"
+                )),
+            e.post_separation_accel_mps2
+                .map_or("nothing".into(), |a| format!("{a:+.2} m/s²"))
+        )
+    }
+
+    fn caveats(&self, ctx: &Context) -> Vec<String> {
+        without_pre_impact(ctx)
     }
 
     fn meaning(&self, _ctx: &Context, v: &[f64]) -> String {

@@ -99,6 +99,28 @@ impl Effect for SprungMass {
         ]
     }
 
+    fn observed(&self, ctx: &Context) -> String {
+        let Some(e) = ctx.evidence.vehicle(self.vehicle) else {
+            return String::new();
+        };
+        let m = if self.vehicle == Vehicle::Bullet {
+            "M_B·|A_B|"
+        } else {
+            "M_T·A_T"
+        };
+        format!(
+            "{m} is {:.0} % of IF while the force rises and {:.0} % while it falls; the largest departure, {:+.0} % of the peak force, is at {:.0} ms.",
+            100.0 * e.accel_force_ratio_early,
+            100.0 * e.accel_force_ratio_late,
+            100.0 * e.accel_force_largest_departure,
+            1e3 * e.accel_force_largest_departure_s
+        )
+    }
+
+    fn confounded_without_force(&self) -> Option<&'static str> {
+        Some("which part of the vehicle the bumper force loads (body or a part ahead of the accelerometer), and a changed bumper curve: without a force only the accelerometer's pattern in time shows the second mass")
+    }
+
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
         let m = ctx.mass_of(self.vehicle);
         let who = self.vehicle.name();

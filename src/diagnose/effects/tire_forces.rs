@@ -3,7 +3,7 @@
 //! velocity keeps changing after separation.
 
 use crate::diagnose::augmented_model::{weight_n, AugmentedModel, TireForce, Vehicle};
-use crate::diagnose::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::diagnose::effect::{blocks_mut, without_pre_impact, Context, Effect, Parameter};
 
 /// A tire or brake force on `vehicle`.
 #[derive(Debug, Clone, Copy)]
@@ -62,9 +62,33 @@ impl Effect for TireForces {
         let w = weight_n(ctx.mass_of(self.vehicle));
         vec![
             ("kinetic_force_n", v[0]),
+            ("static_to_kinetic_ratio", v[1]),
             ("static_force_n", v[0] * v[1]),
             ("kinetic_friction_coefficient", v[0] / w),
         ]
+    }
+
+    fn observed(&self, ctx: &Context) -> String {
+        let ev = ctx.evidence;
+        let Some(e) = ev.vehicle(self.vehicle) else {
+            return String::new();
+        };
+        format!(
+            "After separation the {} still accelerates at {} (its velocity keeps changing), against {} before impact; momentum imbalance over the contact {}.",
+            e.vehicle,
+            e.post_separation_accel_mps2
+                .map_or("an unknown rate".into(), |a| format!("{a:+.2} m/s²")),
+            e.pre_impact_accel_mps2
+                .map_or("no pre-impact samples".into(), |a| format!("{a:+.2} m/s²")),
+            ev.momentum_imbalance.map_or("not measurable".into(), |p| format!(
+                "{:+.1} % of the bullet's momentum",
+                100.0 * p
+            ))
+        )
+    }
+
+    fn caveats(&self, ctx: &Context) -> Vec<String> {
+        without_pre_impact(ctx)
     }
 
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
