@@ -8,8 +8,8 @@ use super::measurement::MeasurementModel;
 use super::misfit::{describe, Misfit};
 use super::residual::{channel_rms, locate, phases, rms, Phase};
 use super::select::{
-    bic, effect_of, HeldOut, Scored, Selection, Verdict, ADEQUATE_FRACTION, ADEQUATE_NOISE,
-    INDISTINGUISHABLE,
+    bic, channels_left, effect_of, HeldOut, Scored, Selection, Verdict, ADEQUATE_FRACTION,
+    ADEQUATE_NOISE, INDISTINGUISHABLE,
 };
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -58,8 +58,8 @@ pub struct Adequacy {
     pub test: String,
     /// The model's residual.
     pub rms_after: f64,
-    /// The limit it had to meet.
-    pub limit: f64,
+    /// The channels it leaves unexplained (empty for an adequate model).
+    pub channels_left: Vec<String>,
     /// Whether the held-out check passed.
     pub held_out_passed: bool,
 }
@@ -239,8 +239,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         }
         seen
     };
-    let adequacy_limit =
-        |reference: f64| (ADEQUATE_NOISE * sel.floor).max(ADEQUATE_FRACTION * reference);
+
     let (
         effect,
         vehicle,
@@ -366,12 +365,16 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             rms_after: a.1,
         })
         .collect();
+    let adequacy_of = sel
+        .chosen
+        .as_ref()
+        .map_or(&none.prediction, |s| &s.fit.prediction);
     let adequacy = Adequacy {
         test: format!(
-            "named only if the residual is within {ADEQUATE_NOISE} noise floors or below {ADEQUATE_FRACTION} of the paper's model's (refined ε), and held out it predicts better than the paper's model with no channel clearly worse"
+            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, and held out it predicts better than the paper's model with no channel clearly worse"
         ),
         rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
-        limit: adequacy_limit(none.rms),
+        channels_left: channels_left(obs, adequacy_of, &none.prediction),
         held_out_passed: sel.held_out.passes(),
     };
     Diagnosis {

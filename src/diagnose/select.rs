@@ -4,18 +4,22 @@
 //! - A named effect (or a pair): it passes the gates — the baseline misfits by more than
 //!   [`NOISE_GATE`] noise floors, the effect lowers the residual below [`MIN_IMPROVEMENT`] of the
 //!   baseline's and beats it on BIC by [`BIC_MARGIN`] plus the price of the structures tried —
-//!   and it is **adequate**: its residual is within [`ADEQUATE_NOISE`] noise floors or below
-//!   [`ADEQUATE_FRACTION`] of the baseline's, and on the held-out blocks it predicts better than
-//!   the paper's model with no channel clearly worse ([`WORSE_CHANNEL`]).
-//! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors and no
-//!   candidate, alone or in a pair, is adequate.
+//!   and it is **adequate**: in every channel its residual is within [`ADEQUATE_NOISE`] of that
+//!   channel's noise floors or below [`ADEQUATE_FRACTION`] of the baseline's residual there, and
+//!   on the held-out blocks it predicts better than the paper's model with no channel clearly
+//!   worse ([`WORSE_CHANNEL`]).
+//! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors (or one
+//!   channel by more than [`GROSS_MISFIT`] of its scale) and no candidate, alone or in a pair, is
+//!   adequate.
 //!
 //! Every threshold here was frozen on the blind seed 1 (and on development runs before it);
 //! figures are reported from other seeds.
 
+use super::augmented_model::Prediction;
 use super::effect::{Context, Effect, Pair};
 use super::fit::{self, Fit};
-use super::residual::{channel_rms_on, rms_on, Fold};
+use super::observation::Observation;
+use super::residual::{channel_rms, channel_rms_on, rms_on, Fold};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -26,20 +30,23 @@ pub const MIN_IMPROVEMENT: f64 = 0.9;
 /// An effect must beat `none` by at least this much BIC ("very strong" evidence), plus
 /// 2·ln(structures tried).
 pub const BIC_MARGIN: f64 = 10.0;
-/// Adequate when the residual is within this many noise floors, ...
+/// A channel is explained when its residual is within this many of its noise floors, ...
 pub const ADEQUATE_NOISE: f64 = 3.0;
-/// ... or below this fraction of the baseline's residual.
+/// ... or below this fraction of the baseline's residual in that channel.
 pub const ADEQUATE_FRACTION: f64 = 0.35;
 /// A held-out channel is clearly worse when its residual exceeds this factor of the paper's
 /// model's, plus two of its noise floors.
 pub const WORSE_CHANNEL: f64 = 1.25;
 /// `unexplained` needs the baseline to misfit by more than this many noise floors.
 pub const UNEXPLAINED_GATE: f64 = 4.0;
+/// ... or when one channel misfits by more than this fraction of its scale (and
+/// [`UNEXPLAINED_GATE`] of its noise floors).
+pub const GROSS_MISFIT: f64 = 0.05;
 /// Candidates of another effect whose residual is within this relative distance of the best
 /// cannot be told apart from it with the channels present.
 pub const INDISTINGUISHABLE: f64 = 0.1;
-/// How many of the best single effects are combined in pairs.
-const PAIR_POOL: usize = 4;
+/// How many of the best single effects are each tried with every other effect in a pair.
+const PAIR_SEEDS: usize = 2;
 /// Length of a cross-validation block, s.
 pub const HELD_OUT_BLOCK_S: f64 = 0.02;
 
@@ -268,9 +275,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             None
         }
     };
-    let adequate = |s: &Scored| {
-        s.fit.rms <= ADEQUATE_NOISE * floor || s.fit.rms <= ADEQUATE_FRACTION * none.rms
-    };
+    let adequate = |s: &Scored| channels_left(obs, &s.fit.prediction, &none.prediction).is_empty();
     let best = singles.first().cloned();
     let mut first_failure = Verdict::TooLittleImprovement;
     if let Some(b) = &best {
@@ -296,13 +301,16 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             None => {}
         }
     }
-    // Pairs of the best singles.
-    let pool: Vec<&Scored> = singles.iter().take(PAIR_POOL).collect();
-    let mut jobs = Vec::new();
-    for (x, a) in pool.iter().enumerate() {
-        for b in pool.iter().skip(x + 1) {
-            if library[a.first].name() != library[b.first].name() {
-                jobs.push((*a, *b));
+    // Pairs: each of the best singles together with every other effect of another name.
+    let mut jobs: Vec<(&Scored, &Scored)> = Vec::new();
+    for a in singles.iter().take(PAIR_SEEDS) {
+        for b in &singles {
+            let new = library[a.first].name() != library[b.first].name()
+                && !jobs
+                    .iter()
+                    .any(|(x, y)| x.first == b.first && y.first == a.first);
+            if new {
+                jobs.push((a, b));
             }
         }
     }
@@ -348,7 +356,13 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             }
         }
     }
-    if none.rms > UNEXPLAINED_GATE * floor {
+    // Above the noise: the combined residual, or one channel misfitting by a margin that no
+    // imperfection of the QS curve explains.
+    let gross = channel_rms(obs, &none.prediction)
+        .iter()
+        .zip(&obs.channels)
+        .any(|((_, r), c)| *r > GROSS_MISFIT && *r > UNEXPLAINED_GATE * c.noise / c.scale);
+    if none.rms > UNEXPLAINED_GATE * floor || gross {
         // Report the best partial explanation, single or pair.
         let partial = match (pairs.first(), &best) {
             (Some(p), Some(b)) if p.bic < b.bic => Some(p.clone()),
@@ -357,6 +371,24 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         return finish(partial, Verdict::Unexplained, pairs, margin_now, None);
     }
     finish(None, first_failure, pairs, margin_now, None)
+}
+
+/// The channels a model leaves unexplained: its residual there is above [`ADEQUATE_NOISE`] of
+/// the channel's noise floors and above [`ADEQUATE_FRACTION`] of the refined paper's model's
+/// (`none`). Adequate models leave none.
+pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -> Vec<String> {
+    let after = channel_rms(obs, model);
+    let before = channel_rms(obs, none);
+    obs.channels
+        .iter()
+        .zip(after.iter().zip(&before))
+        .filter(|(c, (a, b))| {
+            a.1.is_finite()
+                && a.1 > ADEQUATE_NOISE * c.noise / c.scale
+                && a.1 > ADEQUATE_FRACTION * b.1
+        })
+        .map(|(c, _)| c.kind.name().to_string())
+        .collect()
 }
 
 fn single(i: usize, fit: Fit, bic: f64) -> Scored {
