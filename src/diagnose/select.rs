@@ -275,30 +275,30 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             None
         }
     };
-    let adequate = |s: &Scored| channels_left(obs, &s.fit.prediction, &none.prediction).is_empty();
+    // Adequate in every channel, and holding on the held-out blocks: the held-out figures.
+    let accepted = |s: &Scored| -> Option<HeldOut> {
+        if !channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
+            return None;
+        }
+        let h = held_out(
+            ctx,
+            effect_of(ctx, library, s).effect(),
+            &s.fit,
+            &baseline_fit,
+        );
+        h.passes().then_some(h)
+    };
     let best = singles.first().cloned();
     let mut first_failure = Verdict::TooLittleImprovement;
     if let Some(b) = &best {
         match gates(b, none.rms, none_bic, margin_now) {
             Some(v) => first_failure = v,
-            None if adequate(b) => {
-                let h = held_out(
-                    ctx,
-                    effect_of(ctx, library, b).effect(),
-                    &b.fit,
-                    &baseline_fit,
-                );
-                if h.passes() {
-                    return finish(
-                        Some(b.clone()),
-                        Verdict::Effect,
-                        Vec::new(),
-                        margin_now,
-                        Some(h),
-                    );
+            None => {
+                if let Some(h) = accepted(b) {
+                    let chosen = Some(b.clone());
+                    return finish(chosen, Verdict::Effect, Vec::new(), margin_now, Some(h));
                 }
             }
-            None => {}
         }
     }
     // Pairs: each of the best singles together with every other effect of another name.
@@ -338,21 +338,10 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     pairs.sort_by(|a, b| a.bic.total_cmp(&b.bic));
     if let (Some(p), Some(b)) = (pairs.first(), &best) {
         let beats_single = b.bic - p.bic >= margin_now;
-        if gates(p, none.rms, none_bic, margin_now).is_none() && beats_single && adequate(p) {
-            let h = held_out(
-                ctx,
-                effect_of(ctx, library, p).effect(),
-                &p.fit,
-                &baseline_fit,
-            );
-            if h.passes() {
-                return finish(
-                    Some(p.clone()),
-                    Verdict::Effect,
-                    pairs.clone(),
-                    margin_now,
-                    Some(h),
-                );
+        if gates(p, none.rms, none_bic, margin_now).is_none() && beats_single {
+            if let Some(h) = accepted(p) {
+                let chosen = Some(p.clone());
+                return finish(chosen, Verdict::Effect, pairs.clone(), margin_now, Some(h));
             }
         }
     }

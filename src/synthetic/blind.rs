@@ -2,7 +2,7 @@
 //! alone, and score the answers against the truth the diagnosis never saw.
 
 use super::scenario::{
-    harder_scenario, random_scenario, Scenario, TrueEffect, EFFECTS, HARDER_KINDS,
+    harder_scenario, random_scenario, Scenario, TrueEffect, EFFECTS, HARDER_EXTRA_KINDS,
 };
 use super::write_case;
 use crate::case::Case;
@@ -96,11 +96,12 @@ pub enum Generator {
 
 impl Generator {
     /// The case kinds drawn.
-    pub fn kinds(self) -> &'static [&'static str] {
-        match self {
-            Generator::Standard => &EFFECTS,
-            Generator::Harder => &HARDER_KINDS,
+    pub fn kinds(self) -> Vec<&'static str> {
+        let mut kinds = EFFECTS.to_vec();
+        if self == Generator::Harder {
+            kinds.extend(HARDER_EXTRA_KINDS);
         }
+        kinds
     }
 
     fn scenario(self, seed: u64, kind: &str) -> Scenario {
@@ -339,7 +340,7 @@ impl BlindReport {
         let _ = write!(s, "{:>16}", "");
         let kinds: Vec<&str> = {
             let mut k: Vec<&str> = EFFECTS.to_vec();
-            k.extend(["pair", "unexplained"]);
+            k.extend(HARDER_EXTRA_KINDS);
             k.retain(|k| {
                 self.cases
                     .iter()

@@ -349,19 +349,9 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
     }
 }
 
-/// Every case kind of the harder generator: the effects, two at once, and out-of-vocabulary
-/// physics (`unexplained`).
-pub const HARDER_KINDS: [&str; 9] = [
-    "none",
-    "sprung_mass",
-    "rate_dependence",
-    "tire_forces",
-    "fracture",
-    "mass_error",
-    "sensor_bias",
-    "pair",
-    "unexplained",
-];
+/// The case kinds the harder generator adds to [`EFFECTS`]: two effects at once, and
+/// out-of-vocabulary physics (`unexplained`).
+pub const HARDER_EXTRA_KINDS: [&str; 2] = ["pair", "unexplained"];
 
 /// A scenario of the harder generator: other measurement conventions (deformation zero or held
 /// after separation, missing channels, accelerometers only, 1–20 kHz, pre-impact records from

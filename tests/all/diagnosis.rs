@@ -92,22 +92,18 @@ fn diagnose_generated(
     (diagnose_case(&Case::load(&files.case).unwrap()).unwrap(), s)
 }
 
-const EFFECT_NAMES: [&str; 8] = [
-    "none",
-    "sprung_mass",
-    "rate_dependence",
-    "tire_forces",
-    "fracture",
-    "mass_error",
-    "sensor_bias",
-    "unexplained",
-];
+/// Every `effect` value of the interchange (the generator's effects and `unexplained`).
+fn effect_names() -> Vec<&'static str> {
+    let mut names = fender::synthetic::scenario::EFFECTS.to_vec();
+    names.push("unexplained");
+    names
+}
 
 /// The v2 JSON fields: `effect`, `vehicle`, `window_s`, `explanation`, `parameters`, `fit` with
 /// `held_out`, `candidates`, `effects` and `parameter_sd` under the keys of `parameters`.
 fn assert_contract(d: &Diagnosis) {
     let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
-    assert!(EFFECT_NAMES.contains(&v["effect"].as_str().unwrap()));
+    assert!(effect_names().contains(&v["effect"].as_str().unwrap()));
     assert!(
         v["vehicle"].is_null() || ["bullet", "target"].contains(&v["vehicle"].as_str().unwrap())
     );
