@@ -569,7 +569,7 @@ fn correlation_samples(x: &[f64]) -> Option<f64> {
     let mean = x.iter().sum::<f64>() / n;
     let d: Vec<f64> = x.iter().map(|v| v - mean).collect();
     let c0: f64 = d.iter().map(|v| v * v).sum();
-    if !(c0 > 0.0) {
+    if c0.is_nan() || c0 <= 0.0 {
         return None;
     }
     let mut tau = 1.0;

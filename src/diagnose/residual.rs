@@ -57,13 +57,13 @@ fn channel_ms(
 ) -> Option<f64> {
     let p = c.kind.of(pred);
     let (mut sum, mut count) = (0.0, 0usize);
-    for i in 0..obs.len {
+    for (i, (m, o)) in p.iter().zip(&c.values).enumerate() {
         if !c.valid[i] || !in_subset(subset, i) {
             continue;
         }
         count += 1;
         if obs.compared(c, pred, i) {
-            sum += ((p[i] - c.values[i]) / c.scale).powi(2);
+            sum += ((m - o) / c.scale).powi(2);
         }
     }
     (count > 0).then(|| sum / count as f64)
