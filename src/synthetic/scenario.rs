@@ -384,14 +384,7 @@ pub fn harder_scenario(seed: u64, kind: &str) -> Scenario {
         _ => {}
     }
     if kind == "pair" {
-        let options = [
-            "sprung_mass",
-            "rate_dependence",
-            "tire_forces",
-            "fracture",
-            "mass_error",
-            "sensor_bias",
-        ];
+        let options = &EFFECTS[1..];
         let a = rng.random_range(0..options.len());
         let mut b = rng.random_range(0..options.len() - 1);
         if b >= a {
