@@ -138,6 +138,12 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let recording = case.recording.as_ref().map(recording::load).transpose()?;
     let law = case.law_with(restitution_from(&case, recording.as_ref()))?;
+    // Warnings and the finiteness vetting go into the summary before any JSON is made of it.
+    let rule_note = rebound_rule_note(&case, recording.as_ref());
+    let finish = |summary: &mut crate::model::Summary| {
+        summary.warnings.extend(rule_note.clone());
+        super::vet_summary(&args.case, summary)
+    };
     let (summary, trace, replay, json) = match args.model {
         Model::OneD => {
             let options = SimOptions {
@@ -146,7 +152,8 @@ pub fn run(args: Args) -> Result<()> {
             };
             let collision = Collision::from_case(&case);
             let resistance = Resistance::from_case(&case);
-            let sim = simulate_with_resistance(&collision, &resistance, &law, &options)?;
+            let mut sim = simulate_with_resistance(&collision, &resistance, &law, &options)?;
+            finish(&mut sim.summary)?;
             let replay = replay_1d(&sim, &collision);
             let json = sim.summary.to_json();
             (sim.summary, sim.trace, replay, json)
@@ -154,16 +161,12 @@ pub fn run(args: Args) -> Result<()> {
         Model::ThreeD => {
             let crash = Crash3d::from_case(&case)?;
             let rule = OrientationRule::for_case(&case)?;
-            let sim = simulate_3d(&crash, &law, &rule, &args.suspension.options(args.dt))?;
+            let mut sim = simulate_3d(&crash, &law, &rule, &args.suspension.options(args.dt))?;
+            finish(&mut sim.summary)?;
             let json = sim.to_json();
             (sim.summary, sim.trace, sim.replay, json)
         }
     };
-    let mut summary = summary;
-    summary
-        .warnings
-        .extend(rebound_rule_note(&case, recording.as_ref()));
-    super::vet_summary(&args.case, &mut summary)?;
     print!("{}", summary_table(&case.name, &summary));
     if let Some(path) = &args.json {
         super::write_json(path, &json)?;

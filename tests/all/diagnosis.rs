@@ -380,9 +380,11 @@ fn an_accelerometer_only_recording_is_diagnosed_checked_and_derived() {
     assert!(curve.rows.len() > 10);
 }
 
-/// A force channel that reads zero throughout is refused with one line naming it.
+/// A force channel that reads zero throughout carries no measurement: the reader drops it (with a
+/// warning naming it), and the diagnosis infers the impact force from the accelerometers instead
+/// of "explaining" a zero force.
 #[test]
-fn an_all_zero_force_channel_is_refused() {
+fn an_all_zero_force_channel_is_dropped_and_the_force_inferred() {
     let dir = tempfile::tempdir().unwrap();
     let mut s = random_scenario(8, "none");
     s.plate_mass_kg = None;
@@ -400,10 +402,18 @@ fn an_all_zero_force_channel_is_refused() {
         out.push('\n');
     }
     std::fs::write(&rec, out).unwrap();
-    let e = diagnose_case(&Case::load(&files.case).unwrap())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("contact_force_n") && !e.contains('\n'), "{e}");
+    let d = diagnose_case(&Case::load(&files.case).unwrap()).unwrap();
+    let json = d.to_json();
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let source = v["measurement"]["force_source"]
+        .as_str()
+        .unwrap_or_default();
+    assert!(source.contains("inferred"), "force source: {source}");
+    assert!(
+        v["effect"] == "none" || v["effect"] == "unexplained",
+        "a dead load cell must not be explained by an effect: {}",
+        v["effect"]
+    );
 }
 
 /// Physics outside the vocabulary (a yawing, offset impact) is `unexplained`, with the misfit

@@ -529,14 +529,44 @@ fn a_huge_sweep_grid_is_refused_before_allocating() {
     assert_refused(&out, "more than 10 000 values");
 }
 
+/// Writes 0.3 m wide copies of the default vehicles into `dir` and a case `narrow.toml` that
+/// uses them, so that a lateral offset of 0.9 m makes the bumpers miss each other.
+fn narrow_vehicles_case(dir: &Path) -> PathBuf {
+    let narrow = |file: &str, widths: &[&str]| {
+        let mut text = std::fs::read_to_string(repo().join("models/vehicles").join(file)).unwrap();
+        for w in widths {
+            text = text
+                .replace(&format!("width_m=\"{w}\""), "width_m=\"0.3\"")
+                .replace(&format!(" {w} 0."), " 0.3 0.");
+        }
+        text.replace("xyz=\"-2.035 0.3 0.52\"", "xyz=\"-2.035 0.1 0.52\"")
+            .replace("xyz=\"-2.035 -0.3 0.52\"", "xyz=\"-2.035 -0.1 0.52\"")
+    };
+    std::fs::write(
+        dir.join("bullet.urdf"),
+        narrow("buck_express_2003.urdf", &["1.6", "1.4"]),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("target.urdf"),
+        narrow("tercel_1994.urdf", &["1.3"]),
+    )
+    .unwrap();
+    edited_a2(dir, "narrow.toml", |t| {
+        t.replace("[bullet]\n", "[bullet]\nurdf = \"bullet.urdf\"\n")
+            .replace("[target]\n", "[target]\nurdf = \"target.urdf\"\n")
+    })
+}
+
 #[test]
 fn a_sweep_in_which_every_point_fails_exits_non_zero_and_writes_nothing() {
     let dir = a2_dir();
+    let case = narrow_vehicles_case(dir.path());
     let before = snapshot(dir.path());
     let out = run(&[
         "sweep".as_ref(),
-        dir.path().join("a2.toml").as_os_str(),
-        "--vertical-offset=0.9..0.95:0.05".as_ref(),
+        case.as_os_str(),
+        "--lateral-offset=0.9..0.95:0.05".as_ref(),
         "--suspension".as_ref(),
         "locked".as_ref(),
         "--out".as_ref(),
