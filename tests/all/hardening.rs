@@ -308,10 +308,11 @@ fn diagnose_writes_nothing_when_one_output_fails() {
     assert_eq!(snapshot(dir.path()), before);
 }
 
-/// Interrupts `simulate --json --rrd --report` after `delay` with `signal` and checks the
-/// invariant: no temporary is left, and the outputs are either all the old ones or all new.
+/// Interrupts `simulate --json --rrd --report` after `delay` with `signal` (or lets it finish
+/// when `delay` is `None`) and checks the invariant: no temporary is left, and the outputs are
+/// either all the old ones or all new.
 #[cfg(unix)]
-fn interrupt_once(signal: &str, delay: std::time::Duration) -> Option<i32> {
+fn interrupt_once(signal: &str, delay: Option<std::time::Duration>) -> Option<i32> {
     let dir = a2_dir();
     let json = dir.path().join("out.json");
     std::fs::write(&json, "the user's file\n").unwrap();
@@ -324,10 +325,15 @@ fn interrupt_once(signal: &str, delay: std::time::Duration) -> Option<i32> {
         .arg(dir.path().join("out.rrd"))
         .arg("--report")
         .arg(dir.path().join("out.png"))
+        .args(["--model", "3d", "--dt", "1e-5"])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
+    let Some(delay) = delay else {
+        child.wait().unwrap();
+        return None;
+    };
     std::thread::sleep(delay);
     std::process::Command::new("kill")
         .arg(format!("-{signal}"))
@@ -368,19 +374,24 @@ fn interrupt_once(signal: &str, delay: std::time::Duration) -> Option<i32> {
 #[cfg(unix)]
 #[test]
 fn sigint_sigterm_and_sigkill_leave_no_temporary_and_no_mixed_outputs() {
+    // The signals come at fractions of an uninterrupted run's duration on this machine, so
+    // that some land while the command computes and some while it writes, however fast it is.
+    let start = std::time::Instant::now();
+    interrupt_once("INT", None);
+    let full = start.elapsed();
     let mut interrupted = 0;
-    for (k, ms) in [50u64, 150, 300, 450, 600, 800, 1100, 1500]
+    for (k, fraction) in [0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9, 0.97]
         .into_iter()
         .enumerate()
     {
         let signal = ["INT", "TERM", "KILL"][k % 3];
-        if interrupt_once(signal, std::time::Duration::from_millis(ms)) == Some(130) {
+        if interrupt_once(signal, Some(full.mul_f64(fraction))) == Some(130) {
             interrupted += 1;
         }
     }
     assert!(
         interrupted > 0,
-        "no run was interrupted: the delays are too long"
+        "no run was interrupted by SIGINT or SIGTERM (an uninterrupted run took {full:?})"
     );
 }
 
