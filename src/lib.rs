@@ -17,6 +17,7 @@ pub mod synthetic;
 pub mod text_report;
 pub mod trace;
 pub mod uncertainty;
+pub mod units;
 pub mod viz;
 pub mod world;
 

@@ -6,11 +6,11 @@ use crate::case::Case;
 use crate::error::Result;
 use crate::output::write_atomically;
 use crate::viz::rrd::write_rrd_runs;
+use crate::viz::sweep_plot::{write_sweep_png, SweepAxis};
 use crate::viz::RunView;
 use crate::world::sweep::{
     describe_rule, require_axis, run_sweep, sweep_csv, OffsetRange, SweepReport,
 };
-use crate::world::sweep_plot::{write_sweep_png, SweepAxis};
 use crate::world::{Crash3d, OrientationRule};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;

@@ -164,7 +164,7 @@ impl Prediction {
 }
 
 /// Standard gravity, m/s².
-const G: f64 = 9.80665;
+use crate::units::STANDARD_GRAVITY_MPS2 as G;
 /// Velocity scale of the friction regularisation, m/s.
 const FRICTION_SLIP_MPS: f64 = 0.01;
 /// Largest integration step, s.

@@ -524,7 +524,8 @@ impl Observation {
 }
 
 /// IF: `contact_force_n` when present; otherwise Eq. 1 from the load cells, F_LC + M_BP·|A_B|
-/// (M_BP from `[instrumentation]`, zero when absent); `None` without a force channel.
+/// (`recording::quantities::impact_force_from_load_cells`; M_BP from `[instrumentation]`, zero
+/// when absent); `None` without a force channel.
 pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static str) {
     if let Some(f) = trace.values(names::CONTACT_FORCE) {
         return (Some(f.to_vec()), "contact_force_n");
@@ -538,12 +539,9 @@ pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static s
         .map_or(0.0, |i| i.plate_mass_kg);
     let a_b = trace.values(names::BULLET_ACCEL);
     (
-        Some(
-            lc.iter()
-                .enumerate()
-                .map(|(i, &f)| f + m_bp * a_b.map_or(0.0, |a| a[i].abs()))
-                .collect(),
-        ),
+        Some(crate::recording::quantities::impact_force_from_load_cells(
+            lc, a_b, m_bp,
+        )),
         "loadcell_force_n with Eq. 1",
     )
 }

@@ -9,10 +9,11 @@ use super::collision::Collision;
 use super::energy::EnergyLedger;
 use super::piecewise::{solve, Bodies, Piece, Solution};
 use super::resistance::Resistance;
-use super::summary::{mean_accel_g, Summary, STANDARD_GRAVITY};
+use super::summary::{mean_accel_g, Summary};
 use crate::error::Result;
 use crate::law::{BumperLaw, ReboundRule};
 use crate::trace::{names, Trace};
+use crate::units::STANDARD_GRAVITY_MPS2;
 
 /// Output sampling and length of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,8 +162,8 @@ fn summarise(collision: &Collision, law: &BumperLaw, solution: &Solution) -> Sum
         energy_available_eq6_j: collision.energy_available(),
         force_at_max_deformation_n: law.compression().force(d_max),
         permanent_deformation_m: branch.first_deformation(),
-        peak_accel_bullet_g: peak_a_b / STANDARD_GRAVITY,
-        peak_accel_target_g: peak_a_t / STANDARD_GRAVITY,
+        peak_accel_bullet_g: peak_a_b / STANDARD_GRAVITY_MPS2,
+        peak_accel_target_g: peak_a_t / STANDARD_GRAVITY_MPS2,
         rebound_rule: match law.rule() {
             ReboundRule::RestitutionLine { .. } => "line".into(),
             ReboundRule::QsBranch => "qs".into(),

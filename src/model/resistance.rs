@@ -1,8 +1,8 @@
 //! `Resistance`: the longitudinal braking and rolling-resistance coefficients of both vehicles,
 //! applied by the 1-D model as Coulomb forces k·m·g (interchange v2).
 
-use super::summary::STANDARD_GRAVITY;
 use crate::case::Case;
+use crate::units::STANDARD_GRAVITY_MPS2;
 
 /// Braking and rolling resistance of the two vehicles. All coefficients are dimensionless
 /// (force over weight); zero everywhere is the paper's free-rolling model.
@@ -65,5 +65,5 @@ impl Resistance {
 
 /// The deceleration limit k·g of a coefficient, m/s².
 pub fn decel_limit(coefficient: f64) -> f64 {
-    coefficient * STANDARD_GRAVITY
+    coefficient * STANDARD_GRAVITY_MPS2
 }

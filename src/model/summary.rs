@@ -1,10 +1,8 @@
 //! `Summary`: the headline results of a simulation, serialised as the interchange JSON.
 
 use super::energy::EnergyLedger;
+use crate::units::STANDARD_GRAVITY_MPS2;
 use serde::{Deserialize, Serialize};
-
-/// Standard gravity, m/s², for accelerations in g.
-pub const STANDARD_GRAVITY: f64 = 9.80665;
 
 /// Results of one simulated collision. Field names follow ../shared/interchange.md; the fields
 /// after `energy_absorbed_j` are extensions.
@@ -80,10 +78,10 @@ pub struct Summary {
 }
 
 /// The mean acceleration magnitude of a pulse, g: |ΔV| over the pulse duration (first contact to
-/// separation), with g = [`STANDARD_GRAVITY`]; 0 for a pulse of no duration.
+/// separation), with g = [`STANDARD_GRAVITY_MPS2`]; 0 for a pulse of no duration.
 pub fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
     if pulse_duration_s > 0.0 {
-        delta_v_mps.abs() / pulse_duration_s / STANDARD_GRAVITY
+        delta_v_mps.abs() / pulse_duration_s / STANDARD_GRAVITY_MPS2
     } else {
         0.0
     }

@@ -149,12 +149,9 @@ impl PaperQuantities {
             (Some(a), Some(m)) => Some(a.iter().map(|v| v * m).collect::<Vec<_>>()),
             _ => None,
         };
-        let if_lc_n = trace.values(names::LOADCELL_FORCE).map(|f| {
-            f.iter()
-                .enumerate()
-                .map(|(i, f)| f + inputs.plate_mass_kg * a_b.map_or(0.0, |a| -a[i]))
-                .collect::<Vec<_>>()
-        });
+        let if_lc_n = trace
+            .values(names::LOADCELL_FORCE)
+            .map(|f| impact_force_from_load_cells(f, a_b, inputs.plate_mass_kg));
         let (impact_force_n, impact_force_source) = match trace.values(names::CONTACT_FORCE) {
             Some(f) => (Some(f.to_vec()), names::CONTACT_FORCE),
             None if if_lc_n.is_some() => (if_lc_n.clone(), IF_LC_SOURCE),
@@ -300,6 +297,25 @@ fn contact_end(force: &[f64], start: usize) -> usize {
         end = i;
     }
     end
+}
+
+/// Eq. 1, the impact force from the bullet's load cells: IF_LC = F_LC + M_BP·|A_B|, N.
+///
+/// The plate of mass M_BP between the load cells and the bumper decelerates with the bullet, so
+/// Newton gives IF = F_LC − M_BP·A_B. The paper writes −A_B as |A_B| because A_B < 0 through the
+/// crash; the signed form is used here, so that where A_B changes sign (noise before contact,
+/// the end of rebound) the plate's inertia keeps its true sign. Without a bullet accelerometer
+/// the correction is zero.
+pub fn impact_force_from_load_cells(
+    load_cells_n: &[f64],
+    bullet_accel_mps2: Option<&[f64]>,
+    plate_mass_kg: f64,
+) -> Vec<f64> {
+    load_cells_n
+        .iter()
+        .enumerate()
+        .map(|(i, f)| f - plate_mass_kg * bullet_accel_mps2.map_or(0.0, |a| a[i]))
+        .collect()
 }
 
 #[cfg(test)]

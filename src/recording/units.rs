@@ -1,7 +1,6 @@
 //! Units found in crash-test files and their conversion to SI.
 
-/// Standard gravity, m/s² (the g of accelerometer channels).
-pub const STANDARD_GRAVITY_MPS2: f64 = 9.80665;
+use crate::units::STANDARD_GRAVITY_MPS2;
 
 /// An SI unit a recording channel can be converted to, with the factor from the file's unit.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -291,7 +291,7 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
         "tire_forces" => {
             let vehicle = who(&mut rng);
             let m = if vehicle == Who::Bullet { m_b } else { m_t };
-            let kinetic = rng.random_range(0.2..0.8) * m * 9.80665;
+            let kinetic = rng.random_range(0.2..0.8) * m * crate::units::STANDARD_GRAVITY_MPS2;
             TrueEffect::TireForces {
                 vehicle,
                 kinetic_n: kinetic,

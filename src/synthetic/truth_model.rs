@@ -8,7 +8,7 @@ use super::scenario::{OutOfVocabulary, Scenario, TrueEffect, Who};
 /// Integration step, s.
 const STEP_S: f64 = 1e-5;
 /// Standard gravity, m/s².
-const G: f64 = 9.80665;
+use crate::units::STANDARD_GRAVITY_MPS2 as G;
 
 /// True motion sampled at the recording rate.
 #[derive(Debug, Clone, Default)]

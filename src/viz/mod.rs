@@ -10,6 +10,7 @@ pub mod rrd_read;
 pub mod rrd_stream;
 pub mod run_view;
 pub mod series;
+pub mod sweep_plot;
 pub mod uncertainty_plot;
 
 pub use run_view::{DiagnosisNote, MismatchWindow, RunView};

@@ -1,8 +1,8 @@
 //! The plotted quantities and series: entity names, display units and colours shared by the
 //! rerun logging and the PNG reports.
 
-use crate::model::summary::STANDARD_GRAVITY;
 use crate::trace::names;
+use crate::units::STANDARD_GRAVITY_MPS2;
 
 /// An RGB colour.
 pub type Rgb = [u8; 3];
@@ -122,14 +122,14 @@ pub const SERIES: [Series; 7] = [
         channel: names::BULLET_ACCEL,
         quantity: Quantity::Acceleration,
         name: "bullet",
-        scale: 1.0 / STANDARD_GRAVITY,
+        scale: 1.0 / STANDARD_GRAVITY_MPS2,
         color: BULLET_COLOR,
     },
     Series {
         channel: names::TARGET_ACCEL,
         quantity: Quantity::Acceleration,
         name: "target",
-        scale: 1.0 / STANDARD_GRAVITY,
+        scale: 1.0 / STANDARD_GRAVITY_MPS2,
         color: TARGET_COLOR,
     },
     Series {

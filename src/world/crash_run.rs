@@ -15,10 +15,11 @@ use super::vehicle_catalog::{vehicle_for, BUCKS, TARGETS};
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::law::{BumperLaw, ReboundRule};
-use crate::model::summary::{mean_accel_g, Summary, STANDARD_GRAVITY};
+use crate::model::summary::{mean_accel_g, Summary};
 use crate::model::Collision;
 use crate::replay::Replay;
 use crate::trace::Trace;
+use crate::units::STANDARD_GRAVITY_MPS2;
 use serde::Serialize;
 
 pub use super::crash_recorder::channels;
@@ -387,11 +388,11 @@ fn summarise(
         energy_available_eq6_j: collision.energy_available(),
         force_at_max_deformation_n: force_at_dmax,
         permanent_deformation_m: branch.first_deformation(),
-        peak_accel_bullet_g: record.peak_accel[0] / STANDARD_GRAVITY,
+        peak_accel_bullet_g: record.peak_accel[0] / STANDARD_GRAVITY_MPS2,
         peak_accel_target_g: if world.barrier {
             0.0
         } else {
-            record.peak_accel[1] / STANDARD_GRAVITY
+            record.peak_accel[1] / STANDARD_GRAVITY_MPS2
         },
         rebound_rule: match law.rule() {
             ReboundRule::RestitutionLine { .. } => "line".into(),

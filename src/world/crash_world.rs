@@ -6,7 +6,7 @@
 use super::bumper_contact::{BumperContact, PlacedPart};
 use super::urdf_geometry::{local_points, part_rotation};
 use super::vehicle::{BumperFace, PartShape, Vehicle, VehicleBox};
-use crate::model::summary::STANDARD_GRAVITY;
+use crate::units::STANDARD_GRAVITY_MPS2;
 use rapier3d_f64::glamx::EulerRot;
 use rapier3d_f64::parry::shape::{ConvexPolyhedron, Cuboid, SharedShape};
 use rapier3d_f64::prelude::*;
@@ -178,7 +178,7 @@ impl CrashWorld {
         drivetrains: [Drivetrain; 2],
     ) -> CrashWorld {
         let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, 0.0, -STANDARD_GRAVITY);
+        world.gravity = Vector::new(0.0, 0.0, -STANDARD_GRAVITY_MPS2);
         let ground_friction = match options.suspension {
             Suspension::Sprung => options.tyre_friction,
             Suspension::Locked => 0.0,
@@ -281,7 +281,8 @@ impl CrashWorld {
         if onset >= 0.0 || self.bullet.drivetrain.brake_mu <= 0.0 {
             return false;
         }
-        let speed = impact_speed_mps + self.bullet.drivetrain.brake_mu * STANDARD_GRAVITY * -onset;
+        let speed =
+            impact_speed_mps + self.bullet.drivetrain.brake_mu * STANDARD_GRAVITY_MPS2 * -onset;
         self.stop_all();
         self.shift_bullet(-(RUN_UP_GAP_M + speed * -onset), speed);
         self.time_s = onset;
@@ -589,7 +590,7 @@ impl CrashWorld {
     /// The energy one vehicle holds now (potential from the world's zero), J.
     fn vehicle_energy(&self, v: &VehicleBodies) -> WorldEnergy {
         let mut e = WorldEnergy::default();
-        let g = STANDARD_GRAVITY;
+        let g = STANDARD_GRAVITY_MPS2;
         let chassis = &self.world.bodies[v.chassis];
         if !chassis.is_dynamic() {
             return e;
@@ -713,7 +714,7 @@ fn add_vehicle(
             wheel.mass_kg,
             Vector::from(wheel.inertia_kgm2),
         );
-        let tyre_load = load_n + wheel.mass_kg * STANDARD_GRAVITY;
+        let tyre_load = load_n + wheel.mass_kg * STANDARD_GRAVITY_MPS2;
         match options.suspension {
             Suspension::Locked => {
                 world.insert_collider(
@@ -790,7 +791,7 @@ fn add_vehicle(
 /// The static spring force at each wheel: the chassis weight shared between the axles by the
 /// lever rule on the centre of mass, and equally between the wheels of an axle, N.
 fn static_wheel_loads(vehicle: &Vehicle) -> Vec<f64> {
-    let weight = vehicle.chassis_mass_kg * STANDARD_GRAVITY;
+    let weight = vehicle.chassis_mass_kg * STANDARD_GRAVITY_MPS2;
     let com_x = vehicle.chassis_com_m[0];
     let front: Vec<f64> = vehicle
         .wheels

@@ -16,7 +16,6 @@ pub mod energy_ledger;
 pub mod face_friction;
 pub mod orientation;
 pub mod sweep;
-pub mod sweep_plot;
 pub mod urdf_extension;
 pub mod urdf_geometry;
 pub mod urdf_loader;

@@ -756,7 +756,7 @@ fn pulse_metrics_follow_their_documented_conventions() {
     each_variant(&PAPER_CASES, |name, label, c, law, r| {
         let sim = simulate_with_resistance(c, r, law, &SimOptions::default()).unwrap();
         let s = &sim.summary;
-        let g = fender::model::summary::STANDARD_GRAVITY;
+        let g = fender::units::STANDARD_GRAVITY_MPS2;
         assert_eq!(g, 9.80665);
         let mean_b = s.delta_v_bullet_mps.abs() / s.pulse_duration_s / g;
         let mean_t = s.delta_v_target_mps.abs() / s.pulse_duration_s / g;

@@ -387,7 +387,7 @@ fn recording_and_diagnosis_are_overlaid() {
         (target[0].0 - recording.start_s).abs() < 1e-9,
         "recordings keep their own time base"
     );
-    let g = fender::model::summary::STANDARD_GRAVITY;
+    let g = fender::units::STANDARD_GRAVITY_MPS2;
     let raw = recording.values(names::TARGET_ACCEL).unwrap();
     assert!(
         (target[300].1 - raw[300] / g).abs() < 1e-12,
@@ -567,7 +567,7 @@ fn cli_overlays_the_case_recording() {
     assert_eq!(recordings[0].recording_id, "A2 with recording");
     let overlay = recordings[0].scalars("recording/acceleration/target");
     assert_eq!(overlay.len(), recording.len());
-    let g = fender::model::summary::STANDARD_GRAVITY;
+    let g = fender::units::STANDARD_GRAVITY_MPS2;
     let raw = recording.values(names::TARGET_ACCEL).unwrap();
     let worst = overlay
         .iter()

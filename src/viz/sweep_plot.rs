@@ -1,12 +1,12 @@
 //! The PNG of a sweep: ΔV, peak normal and vertical force, D_max, signed pitch, overlap and
 //! override onset against the swept offset.
 
-use super::crash_run::Results3d;
-use super::sweep::SweepRow;
 use crate::error::Result;
 use crate::model::Summary;
 use crate::viz::report;
 use crate::viz::series::Rgb;
+use crate::world::sweep::SweepRow;
+use crate::world::Results3d;
 use std::path::Path;
 
 /// Which offset is on the x axis.
