@@ -9,7 +9,9 @@ use crate::law::{
 };
 use crate::model::reconstruct::reconstruct_with_resistance;
 use crate::model::replay_1d::replay_1d;
-use crate::model::{simulate_with_resistance, Collision, Resistance, SimOptions, Summary};
+use crate::model::{
+    simulate_with_resistance, Collision, Resistance, SimOptions, Simulation, Summary,
+};
 use crate::replay::Replay;
 use crate::trace::Trace;
 use crate::world::{simulate_3d, Crash3d, Options3d, OrientationRule, OrientationSet};
@@ -105,6 +107,21 @@ struct Sampled {
     case: Case,
     law: BumperLaw,
     max_deformation_m: Option<f64>,
+}
+
+impl Sampled {
+    /// The 1-D run of the sample: reconstructed from its maximum deformation in reconstruct
+    /// mode, else simulated at its impact speed; braking and rolling resistance as the case says.
+    fn run_1d(&self, collision: &Collision, options: &SimOptions) -> Result<Simulation> {
+        let resistance = Resistance::from_case(&self.case);
+        Ok(match self.max_deformation_m {
+            Some(d) => {
+                reconstruct_with_resistance(collision, &resistance, &self.law, d, options)?
+                    .simulation
+            }
+            None => simulate_with_resistance(collision, &resistance, &self.law, options)?,
+        })
+    }
 }
 
 /// The reported outputs of a run, from its summary (pulse metrics as the models define them).
@@ -359,14 +376,7 @@ impl Runner {
                     sample_dt_s: 0.05,
                     duration_s: None,
                 };
-                let resistance = Resistance::from_case(&s.case);
-                let sim = match s.max_deformation_m {
-                    Some(d) => {
-                        reconstruct_with_resistance(&collision, &resistance, &s.law, d, &options)?
-                            .simulation
-                    }
-                    None => simulate_with_resistance(&collision, &resistance, &s.law, &options)?,
-                };
+                let sim = s.run_1d(&collision, &options)?;
                 Ok(outputs(&sim.summary))
             }
             ModelRun::ThreeD {
@@ -387,14 +397,7 @@ impl Runner {
         match &self.model {
             ModelRun::OneD => {
                 let options = SimOptions::default();
-                let resistance = Resistance::from_case(&s.case);
-                let sim = match s.max_deformation_m {
-                    Some(d) => {
-                        reconstruct_with_resistance(&collision, &resistance, &s.law, d, &options)?
-                            .simulation
-                    }
-                    None => simulate_with_resistance(&collision, &resistance, &s.law, &options)?,
-                };
+                let sim = s.run_1d(&collision, &options)?;
                 let speed = sim.summary.impact_speed_mps;
                 let replay = replay_1d(&sim, &collision.at_speed(speed));
                 Ok((sim.trace, replay, s.law))
