@@ -885,17 +885,39 @@ fn a_braked_target_in_3d_gains_the_delta_v_of_the_1d_reference() {
     crash.drivetrains[1].brake_onset_s = f64::NEG_INFINITY;
     let reference = one_d_braked_target_delta_v(&c, 0.6);
     let free = one_d_braked_target_delta_v(&c, 0.0);
+    // The project's 1-D model with the same braking force (the acceptance comparison), which the
+    // independent two-mass integration above must confirm.
+    let braked_1d = fender::model::Resistance {
+        target_brake_mu: 0.6,
+        ..fender::model::Resistance::from_case(&c)
+    };
+    let model_1d = fender::model::simulate_with_resistance(
+        &fender::model::Collision::from_case(&c),
+        &braked_1d,
+        &law,
+        &fender::model::SimOptions::default(),
+    )
+    .unwrap()
+    .summary
+    .delta_v_target_mps;
+    assert!(
+        rel(model_1d, reference) < 0.002,
+        "1-D model {model_1d} vs the two-mass integration {reference}"
+    );
     for options in [Options3d::one_d_equivalent(), Options3d::default()] {
         let s = simulate_3d(&crash, &law, &OrientationRule::AreaScaling, &options).unwrap();
         let dv = s.summary.delta_v_target_mps;
         println!(
-            "{:?}: braked target ΔV 3-D {dv:.4} m/s, 1-D reference {reference:.4} (free {free:.4}), difference {:+.2} %, ledger {:.4}",
+            "{:?}: braked target ΔV 3-D {dv:.4} m/s, 1-D model {model_1d:.4}, two-mass reference {reference:.4} (free {free:.4}), difference to the 1-D model {:+.2} %, ledger {:.4}",
             options.world.suspension,
-            100.0 * (dv - reference) / reference,
+            100.0 * (dv - model_1d) / model_1d,
             s.summary.energy_balance_error.unwrap()
         );
         if options.world.suspension == fender::world::Suspension::Locked {
-            assert!(rel(dv, reference) < 0.02, "3-D {dv} vs 1-D {reference}");
+            assert!(
+                rel(dv, model_1d) < 0.02,
+                "3-D {dv} vs the 1-D model {model_1d}"
+            );
             assert!(s.summary.energy_balance_error.unwrap().abs() <= 0.005);
         }
     }
