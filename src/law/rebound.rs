@@ -80,14 +80,20 @@ fn shifted_branch(
         if f < force_at_max_n {
             points.push((d, f));
         } else {
-            // Crossing point on the segment that reaches the force.
-            let (d0, f0) = *points.last().expect("branch starts at zero force");
-            let w = (force_at_max_n - f0) / (f - f0);
-            points.push((d0 + w * (d - d0), force_at_max_n));
+            // Crossing point on the segment that reaches the force; a branch whose first point
+            // already reaches it (IF_maxd at or below the branch's start) keeps only that point.
+            let crossing = match points.last() {
+                Some(&(d0, f0)) => {
+                    let w = (force_at_max_n - f0) / (f - f0);
+                    (d0 + w * (d - d0), force_at_max_n)
+                }
+                None => (d, force_at_max_n),
+            };
+            points.push(crossing);
             break;
         }
     }
-    let end = *points.last().expect("non-empty");
+    let end = *points.last().expect("a curve has at least two points");
     let shift = max_deformation_m - end.0;
     let mut shifted: Vec<(f64, f64)> = points.iter().map(|&(d, f)| (d + shift, f)).collect();
     if end.1 < force_at_max_n {
@@ -97,12 +103,29 @@ fn shifted_branch(
         shifted.push((max_deformation_m, force_at_max_n));
     }
     shifted.dedup_by(|b, a| b.0 <= a.0);
+    if shifted.len() < 2 {
+        // Nothing of the branch lies below IF_maxd: the force drops vertically at D_max.
+        shifted.insert(0, (just_below(max_deformation_m), 0.0));
+    }
     PiecewiseLinear::new(&shifted).expect("shifted branch stays increasing")
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Found by the `simulate_1d` fuzz target: a measured rebound branch whose first point
+    /// already carries more than IF_maxd has nothing below IF_maxd to follow, so the force drops
+    /// at D_max and returns (almost) nothing, instead of panicking.
+    #[test]
+    fn a_branch_that_starts_above_the_force_at_max_deformation_drops_vertically() {
+        let branch = PiecewiseLinear::new(&[(0.01, 5e3), (0.03, 20e3)]).unwrap();
+        let c = rebound_curve(ReboundRule::QsBranch, 0.05, 4e3, 100.0, Some(&branch));
+        let points = c.points().collect::<Vec<_>>();
+        assert_eq!(points.last().copied(), Some((0.05, 4e3)));
+        assert_eq!(points[0].1, 0.0);
+        assert!(0.05 - points[0].0 < 1e-6, "{points:?}");
+    }
 
     #[test]
     fn restitution_line_returns_epsilon_squared_of_the_energy() {
