@@ -122,6 +122,20 @@ impl Sampled {
             None => simulate_with_resistance(collision, &resistance, &self.law, options)?,
         })
     }
+
+    /// The 3-D run of the sample.
+    fn run_3d(
+        &self,
+        options: &Options3d,
+        orientation: &OrientationRule,
+    ) -> Result<crate::world::Simulation3d> {
+        simulate_3d(
+            &Crash3d::from_case(&self.case)?,
+            &self.law,
+            orientation,
+            options,
+        )
+    }
 }
 
 /// The reported outputs of a run, from its summary (pulse metrics as the models define them).
@@ -383,8 +397,7 @@ impl Runner {
                 options,
                 orientation,
             } => {
-                let crash = Crash3d::from_case(&s.case)?;
-                let sim = simulate_3d(&crash, &s.law, orientation, options)?;
+                let sim = s.run_3d(options, orientation)?;
                 Ok(outputs(&sim.summary))
             }
         }
@@ -406,8 +419,7 @@ impl Runner {
                 options,
                 orientation,
             } => {
-                let crash = Crash3d::from_case(&s.case)?;
-                let sim = simulate_3d(&crash, &s.law, orientation, options)?;
+                let sim = s.run_3d(options, orientation)?;
                 Ok((sim.trace, sim.replay, s.law))
             }
         }
