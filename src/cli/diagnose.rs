@@ -2,7 +2,7 @@
 //! it left out, fit it and report the improvement.
 
 use crate::case::Case;
-use crate::diagnose::{diagnose, Diagnosis};
+use crate::diagnose::{diagnose_recorded, Diagnosis};
 use crate::error::Result;
 use crate::trace::Trace;
 use crate::viz::{report, rrd, DiagnosisNote, MismatchWindow, RunView};
@@ -60,6 +60,19 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
             None => s.push_str(&format!("  {k:<28} {v:.4}\n")),
         }
     }
+    for p in &d.prediction_test {
+        s.push_str(&format!(
+            "  predicts {:<34} paper {:.4}  diagnosed {:.4}{}\n",
+            p.channel,
+            p.rms_paper_model,
+            p.rms_diagnosed_model,
+            match p.diagnosed_predicts_better {
+                Some(true) => "  (better)",
+                Some(false) => "  (not better)",
+                None => "  (off-axis: neither model predicts it)",
+            }
+        ));
+    }
     s.push_str(&format!(
         "\n{}\n\nCandidates (best first):\n",
         d.explanation
@@ -80,7 +93,7 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
 pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let recording = crate::recording::load(case.require_recording("to diagnose against")?)?;
-    let d = diagnose(&case, &recording)?;
+    let d = diagnose_recorded(&case, &recording)?;
     print!("{}", text(&case, &d));
     if let Some(path) = &args.json {
         super::write_json(path, &d.to_json())?;

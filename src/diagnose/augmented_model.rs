@@ -50,6 +50,51 @@ pub struct SecondMass {
     /// body) that carries compression only, unloads returning ε² of its stored energy and keeps
     /// its permanent set.
     pub coupling_restitution: Option<f64>,
+    /// Free play of an elastic mount: it carries nothing until the two parts have moved this far
+    /// apart (either way), m; 0 for a mount without play.
+    pub free_play_m: f64,
+    /// Largest force an elastic mount carries before it yields (slides at that force), N;
+    /// `None` for a mount that does not yield.
+    pub yield_force_n: Option<f64>,
+    /// The other part meets the other vehicle (or the barrier) itself after a free travel: a
+    /// second crush path that engages late. `None`: it only acts through the coupling.
+    pub stack: Option<Stack>,
+}
+
+/// A second crush path: the non-instrumented part (an engine and the radiator stack ahead of it)
+/// meets the other vehicle or the barrier after a free travel and crushes against it. The
+/// bumper law then stands for the total force, the stack's share included: the structure that
+/// loads the instrumented body carries the law's force less the stack's (never below zero).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stack {
+    /// Travel of the part towards the other vehicle before the stack engages, m.
+    pub gap_m: f64,
+    /// Frequency of the part on the stack's stiffness, √(k/m)/2π, Hz.
+    pub frequency_hz: f64,
+    /// Restitution of the stack's crush (unloading returns ε² of the stored energy).
+    pub restitution: f64,
+}
+
+impl SecondMass {
+    /// An elastic or crushing coupling without play, yield or stack.
+    pub fn coupling(
+        instrumented_fraction: f64,
+        frequency_hz: f64,
+        damping_ratio: f64,
+        force_on_instrumented: bool,
+        coupling_restitution: Option<f64>,
+    ) -> Self {
+        SecondMass {
+            instrumented_fraction,
+            frequency_hz,
+            damping_ratio,
+            force_on_instrumented,
+            coupling_restitution,
+            free_play_m: 0.0,
+            yield_force_n: None,
+            stack: None,
+        }
+    }
 }
 
 /// A longitudinal tire or brake force on a vehicle (Coulomb friction, regularised near rest).
@@ -139,6 +184,11 @@ pub struct Prediction {
     pub bullet_velocity_mps: Vec<f64>,
     /// Target velocity integrated from its accelerometer (Eq. 5), m/s.
     pub target_velocity_mps: Vec<f64>,
+    /// Acceleration of the bullet's other part (the one its accelerometer is not on; the whole
+    /// vehicle when rigid), m/s²: what an accelerometer on that part would read.
+    pub bullet_other_accel_mps2: Vec<f64>,
+    /// The same for the target, m/s².
+    pub target_other_accel_mps2: Vec<f64>,
 }
 
 impl Prediction {
@@ -182,6 +232,12 @@ struct Body {
     instrument_on_loaded: bool,
     /// Restitution of a crushing coupling; `None` for an elastic one.
     crush_restitution: Option<f64>,
+    /// Free play of an elastic coupling, m.
+    free_play_m: f64,
+    /// Yield force of an elastic coupling, N (infinite when it does not yield).
+    yield_force_n: f64,
+    /// The second crush path of the other part: (gap, stiffness, restitution).
+    stack: Option<(f64, f64, f64)>,
     /// +1 for the bullet, −1 for the target: the sign that makes coupling compression positive
     /// when the other part closes on the loaded part from behind.
     direction: f64,
@@ -216,6 +272,16 @@ impl Body {
             damping_nspm: c,
             instrument_on_loaded: on_loaded,
             crush_restitution: v.second_mass.and_then(|s| s.coupling_restitution),
+            free_play_m: v.second_mass.map_or(0.0, |s| s.free_play_m),
+            yield_force_n: v
+                .second_mass
+                .and_then(|s| s.yield_force_n)
+                .unwrap_or(f64::INFINITY),
+            stack: v.second_mass.and_then(|s| {
+                let st = s.stack?;
+                let omega = 2.0 * std::f64::consts::PI * st.frequency_hz;
+                Some((st.gap_m, other_kg * omega * omega, st.restitution))
+            }),
             direction,
             tire: v.tire,
             offset: v.accel_offset_mps2,
@@ -233,15 +299,20 @@ impl Body {
         let (x, v, y, w) = (s[0], s[1], s[2], s[3]);
         let (k, c) = (self.stiffness_npm, self.damping_nspm);
         match self.crush_restitution {
-            None => k * (y - x) + c * (w - v),
+            None => {
+                // Free play: nothing until the parts have moved `free_play_m` apart; a yielding
+                // mount slides at its yield force.
+                let d = y - x;
+                let engaged = d.signum() * (d.abs() - self.free_play_m).max(0.0);
+                if engaged == 0.0 {
+                    return 0.0;
+                }
+                (k * engaged + c * (w - v)).clamp(-self.yield_force_n, self.yield_force_n)
+            }
             Some(e) => {
                 let d = self.compression(s);
                 let rate = self.direction * (w - v);
-                let elastic = if d >= largest {
-                    k * d
-                } else {
-                    k * largest - k / (e * e) * (largest - d)
-                };
+                let elastic = crush(k, e, d, largest);
                 if elastic <= 0.0 {
                     return 0.0;
                 }
@@ -250,18 +321,36 @@ impl Body {
         }
     }
 
+    /// Penetration of the stack into the other vehicle whose loaded part is at `x_other`: the
+    /// other part's travel towards it beyond the gap (negative before it engages), m.
+    fn stack_penetration(&self, s: &[f64], x_other: f64) -> f64 {
+        match self.stack {
+            Some((gap, _, _)) => self.direction * (s[2] - x_other) - gap,
+            None => f64::NEG_INFINITY,
+        }
+    }
+
+    /// Magnitude of the stack's crush force at penetration `p`, `largest` the largest so far.
+    fn stack_force(&self, p: f64, largest: f64) -> f64 {
+        match self.stack {
+            Some((_, k, e)) if p > 0.0 => crush(k, e, p, largest),
+            _ => 0.0,
+        }
+    }
+
     /// Accelerations (loaded part, other part) for state (x, v, y, w) under contact force `f`
-    /// along +x on the loaded part; `largest` as in [`Body::coupling`].
-    fn accelerations(&self, s: &[f64], f: f64, largest: f64) -> (f64, f64) {
+    /// along +x on the loaded part and `f_other` on the other part; `largest` as in
+    /// [`Body::coupling`].
+    fn accelerations(&self, s: &[f64], f: f64, f_other: f64, largest: f64) -> (f64, f64) {
         let v = s[1];
-        let tire = self.tire.map_or(0.0, |t| friction(t, v, f));
+        let tire = self.tire.map_or(0.0, |t| friction(t, v, f + f_other));
         if self.other_kg <= 0.0 {
-            return ((f + tire) / self.loaded_kg, 0.0);
+            return ((f + f_other + tire) / self.loaded_kg, 0.0);
         }
         let coupling = self.coupling(s, largest);
         (
             (f + tire + coupling) / self.loaded_kg,
-            -coupling / self.other_kg,
+            (f_other - coupling) / self.other_kg,
         )
     }
 
@@ -276,6 +365,17 @@ impl Body {
         self.offset + brake
     }
 
+    /// What an accelerometer on the part without the vehicle's accelerometer reads (the same
+    /// as [`Body::reading`] for a rigid vehicle).
+    fn other_reading(&self, a_loaded: f64, a_other: f64) -> f64 {
+        let a = if self.other_kg <= 0.0 || !self.instrument_on_loaded {
+            a_loaded
+        } else {
+            a_other
+        };
+        a + self.offset
+    }
+
     /// The accelerometer's reading given the two accelerations.
     fn reading(&self, a_loaded: f64, a_other: f64) -> f64 {
         let a = if self.instrument_on_loaded || self.other_kg <= 0.0 {
@@ -284,6 +384,16 @@ impl Body {
             a_other
         };
         a + self.offset
+    }
+}
+
+/// A crushing element of stiffness `k` at compression `d` (≥ 0), `largest` the largest so far:
+/// it loads along k·d and unloads on a line that returns ε² of the stored energy; never pulls.
+fn crush(k: f64, e: f64, d: f64, largest: f64) -> f64 {
+    if d >= largest {
+        k * d
+    } else {
+        (k * largest - k / (e * e) * (largest - d)).max(0.0)
     }
 }
 
@@ -328,32 +438,41 @@ impl AugmentedModel {
         let mut s = [0.0, v0, 0.0, v0, 0.0, 0.0, 0.0, 0.0];
         let mut state = LawState::new();
         let mut failed = false;
-        // Largest coupling compression of (bullet, target) so far.
-        let mut crushed = (0.0f64, 0.0f64);
+        // Largest coupling compression of (bullet, target) so far, then the largest stack
+        // penetration of (bullet, target).
+        let mut crushed = [0.0f64; 4];
         let derivative = |s: &[f64; 8],
                           state: &LawState,
                           failed: bool,
-                          crushed: (f64, f64)|
-         -> ([f64; 8], f64, f64, f64) {
+                          crushed: &[f64; 4]|
+         -> ([f64; 8], f64, [f64; 4]) {
             let chi = s[0] - s[4];
             let rate = s[1] - s[5];
-            let f = self.contact_force(chi, rate, state, failed);
-            let (ab, ab2) = bullet.accelerations(&s[0..4], -f, crushed.0);
+            let law = self.contact_force(chi, rate, state, failed);
+            // A second crush path carries part of the law's total force.
+            let stack_b = bullet.stack_force(bullet.stack_penetration(&s[0..4], s[4]), crushed[2]);
+            let stack_t = target.as_ref().map_or(0.0, |t| {
+                t.stack_force(t.stack_penetration(&s[4..8], s[0]), crushed[3])
+            });
+            let f = (law - stack_b - stack_t).max(0.0);
+            let (ab, ab2) = bullet.accelerations(&s[0..4], -f - stack_t, -stack_b, crushed[0]);
             let (at, at2) = match &target {
-                Some(t) => t.accelerations(&s[4..8], f, crushed.1),
+                Some(t) => t.accelerations(&s[4..8], f + stack_b, stack_t, crushed[1]),
                 None => (0.0, 0.0),
             };
             let ds = [s[1], ab, s[3], ab2, s[5], at, s[7], at2];
             let rb = bullet.reading(ab, ab2);
             let rt = target.as_ref().map_or(0.0, |t| t.reading(at, at2));
-            (ds, f, rb, rt)
+            let other_b = bullet.other_reading(ab, ab2);
+            let other_t = target.as_ref().map_or(0.0, |t| t.other_reading(at, at2));
+            (ds, f + stack_b + stack_t, [rb, rt, other_b, other_t])
         };
         let mut force = Vec::with_capacity(n);
-        let mut acc_b = Vec::with_capacity(n);
-        let mut acc_t = Vec::with_capacity(n);
+        let mut readings: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
         let mut chi = Vec::with_capacity(n);
         let rest_b = bullet.pre_impact_reading(v0);
         let rest_t = target.as_ref().map_or(0.0, |t| t.pre_impact_reading(0.0));
+        let rest = [rest_b, rest_t, rest_b, rest_t];
         let mut stepped_to = 0.0;
         let mut peak_force = 0.0f64;
         let mut contact_end_s = start_s + (n.saturating_sub(1)) as f64 * dt_s;
@@ -362,20 +481,24 @@ impl AugmentedModel {
             let t = start_s + i as f64 * dt_s;
             if t < -0.5 * dt_s {
                 force.push(0.0);
-                acc_b.push(rest_b);
-                acc_t.push(rest_t);
+                for (r, v) in readings.iter_mut().zip(rest) {
+                    r.push(v);
+                }
                 chi.push(0.0);
                 continue;
             }
             while stepped_to < t - 0.5 * h {
                 let frozen = state.clone();
-                s = rk4_step(&s, h, |x| derivative(x, &frozen, failed, crushed).0);
+                let held = crushed;
+                s = rk4_step(&s, h, |x| derivative(x, &frozen, failed, &held).0);
                 if target.is_none() {
                     s[4..8].fill(0.0);
                 }
-                crushed.0 = crushed.0.max(bullet.compression(&s[0..4]));
+                crushed[0] = crushed[0].max(bullet.compression(&s[0..4]));
+                crushed[2] = crushed[2].max(bullet.stack_penetration(&s[0..4], s[4]));
                 if let Some(t) = &target {
-                    crushed.1 = crushed.1.max(t.compression(&s[4..8]));
+                    crushed[1] = crushed[1].max(t.compression(&s[4..8]));
+                    crushed[3] = crushed[3].max(t.stack_penetration(&s[4..8], s[0]));
                 }
                 let d = s[0] - s[4];
                 self.law.update(d, &mut state);
@@ -384,15 +507,16 @@ impl AugmentedModel {
                 }
                 stepped_to += h;
             }
-            let (_, f, rb, rt) = derivative(&s, &state, failed, crushed);
+            let (_, f, r) = derivative(&s, &state, failed, &crushed);
             peak_force = peak_force.max(f);
             if !separated && peak_force > 0.0 && f <= 0.0 {
                 separated = true;
                 contact_end_s = t;
             }
             force.push(f);
-            acc_b.push(rb);
-            acc_t.push(rt);
+            for (out, v) in readings.iter_mut().zip(r) {
+                out.push(v);
+            }
             chi.push(s[0] - s[4]);
         }
         let filter = |x: Vec<f64>| {
@@ -401,8 +525,11 @@ impl AugmentedModel {
                 .fold(x, |x, &class| cfc_filter(&x, dt_s, class))
         };
         let force_n = filter(force);
+        let [acc_b, acc_t, other_b, other_t] = readings;
         let bullet_accel_mps2 = filter(acc_b);
         let target_accel_mps2 = filter(acc_t);
+        let bullet_other_accel_mps2 = filter(other_b);
+        let target_other_accel_mps2 = filter(other_t);
         let deformation_m = filter(chi);
         let zero = contact_index(start_s, dt_s, n);
         let velocity = |a: &[f64], initial: f64| {
@@ -421,6 +548,8 @@ impl AugmentedModel {
             deformation_m,
             bullet_velocity_mps,
             target_velocity_mps,
+            bullet_other_accel_mps2,
+            target_other_accel_mps2,
         }
     }
 }

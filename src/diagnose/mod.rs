@@ -17,6 +17,7 @@ pub mod fit;
 pub mod measurement;
 pub mod misfit;
 pub mod observation;
+pub mod prediction;
 pub mod report;
 pub mod residual;
 pub mod select;
@@ -34,7 +35,23 @@ use rayon::prelude::*;
 /// Diagnoses a case against its recording (the case must have `[recording]`).
 pub fn diagnose_case(case: &Case) -> Result<Diagnosis> {
     let trace = crate::recording::load(case.require_recording("to diagnose against")?)?;
-    diagnose(case, &trace)
+    diagnose_recorded(case, &trace)
+}
+
+/// Diagnoses `case` against `trace`, read from the case's recording, and predicts the recording's
+/// channels that no fit uses ([`prediction`]).
+pub fn diagnose_recorded(case: &Case, trace: &Trace) -> Result<Diagnosis> {
+    let mut d = diagnose(case, trace)?;
+    let unfitted = prediction::unfitted_channels(case);
+    let recording_cfc = measurement::MeasurementModel::recording_class(case).0;
+    d.prediction_test = prediction::test(
+        &unfitted,
+        &d.baseline,
+        &d.validated,
+        d.time_base_s,
+        recording_cfc,
+    );
+    Ok(d)
 }
 
 /// Everything a diagnosis compares against: the prepared recording, the paper's model, its

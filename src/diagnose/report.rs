@@ -6,6 +6,7 @@ use super::evidence::Evidence;
 use super::fit::{parameter_sd, Fit};
 use super::measurement::MeasurementModel;
 use super::misfit::{describe, Misfit};
+use super::prediction::PredictionTest;
 use super::residual::{channel_rms, locate, phases, rms, Phase};
 use super::select::{
     bic, channels_left, effect_of, HeldOut, Scored, Selection, Verdict, ADEQUATE_FRACTION,
@@ -131,12 +132,20 @@ pub struct Diagnosis {
     /// Extension: when the recording has no force channel, what each candidate can no longer
     /// be told apart from.
     pub confounded_without_force: Vec<String>,
+    /// Extension: channels no fit used (an engine accelerometer, a redundant or vertical body
+    /// accelerometer), each predicted by the paper's model and by the diagnosed model (for
+    /// `unexplained`, the best partial candidate) inside its sensor's validity window.
+    pub prediction_test: Vec<PredictionTest>,
     /// The paper's model's prediction (for plots; not serialised).
     #[serde(skip)]
     pub baseline: Prediction,
     /// The chosen model's prediction (for plots; not serialised).
     #[serde(skip)]
     pub augmented: Prediction,
+    /// The prediction of the model the held-out figures are about: the chosen model, or for
+    /// `unexplained` the best partial candidate (not serialised).
+    #[serde(skip)]
+    pub validated: Prediction,
     /// Start and interval of the predictions' time base (the comparison time base), s.
     #[serde(skip)]
     pub time_base_s: (f64, f64),
@@ -412,8 +421,10 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             .map(|s| candidate(ctx, library, s)),
         measurement: obs.measurement.clone(),
         confounded_without_force: confounded,
+        prediction_test: Vec::new(),
         baseline,
         augmented,
+        validated: misfit_of.clone(),
         time_base_s: (obs.start_s, obs.dt_s),
     }
 }

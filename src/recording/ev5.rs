@@ -13,6 +13,8 @@ const F_VEHICLE: usize = 1;
 const F_CURVE: usize = 2;
 const F_UNIT: usize = 8;
 const F_DESCRIPTION: usize = 20;
+const F_FIRST_SAMPLE: usize = 15;
+const F_LAST_SAMPLE: usize = 16;
 /// 1-based field positions used from the TEST and VEHICLE lines.
 const F_TEST_CLOSING_SPEED: usize = 15;
 const F_VEHICLE_TEST_WEIGHT: usize = 11;
@@ -55,6 +57,11 @@ pub struct Ev5Channel {
     pub location: String,
     /// Axis (XG global x, XL local x, ...).
     pub axis: String,
+    /// Occupant number for a dummy channel (field 4); `NA` for the vehicle structure.
+    pub occupant: String,
+    /// The first and last valid sample numbers the header declares (fields 15 and 16; sample 0
+    /// is time zero), when both are integers: a channel may stop holding valid data early.
+    pub valid_samples: Option<(i64, i64)>,
     /// The generic description used for selection.
     pub source: SourceChannel,
 }
@@ -179,6 +186,12 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
                     sensor_type: fields[2].trim().to_string(),
                     location: fields[4].trim().to_string(),
                     axis: fields[5].trim().to_string(),
+                    occupant: fields[3].trim().to_string(),
+                    valid_samples: fields[F_FIRST_SAMPLE - 1]
+                        .trim()
+                        .parse()
+                        .ok()
+                        .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
                     source: SourceChannel {
                         number: curve,
                         description: fields[F_DESCRIPTION - 1].trim().to_string(),
@@ -321,4 +334,12 @@ pub fn uniform_time_base(
         }
     }
     Ok((times[0], dt))
+}
+
+impl Ev5Channel {
+    /// The time span the header declares valid, s, for a channel sampled every `dt_s`.
+    pub fn valid_window_s(&self, dt_s: f64) -> Option<[f64; 2]> {
+        self.valid_samples
+            .map(|(first, last)| [first as f64 * dt_s, last as f64 * dt_s])
+    }
 }

@@ -3,6 +3,7 @@
 
 use fender::case::Case;
 use fender::diagnose::augmented_model::{AugmentedModel, SecondMass, VehicleBlocks};
+use fender::diagnose::prediction::Measures;
 use fender::diagnose::{diagnose_case, Diagnosis};
 use fender::law::{BumperLaw, PiecewiseLinear, ReboundRule};
 use fender::model::{simulate, Collision, SimOptions};
@@ -64,13 +65,7 @@ fn augmented_model_without_blocks_is_the_papers_exact_model() {
 #[test]
 fn a_body_on_its_suspension_reads_more_than_if_over_m_early_and_conserves_momentum() {
     let mut m = model();
-    m.target.as_mut().unwrap().second_mass = Some(SecondMass {
-        instrumented_fraction: 0.7,
-        frequency_hz: 8.0,
-        damping_ratio: 0.2,
-        force_on_instrumented: true,
-        coupling_restitution: None,
-    });
+    m.target.as_mut().unwrap().second_mass = Some(SecondMass::coupling(0.7, 8.0, 0.2, true, None));
     let p = m.predict(0.0, 2e-4, 1500, &[Cfc::C60]);
     let peak_i = (0..1500)
         .max_by(|&a, &b| p.force_n[a].total_cmp(&p.force_n[b]))
@@ -188,10 +183,11 @@ fn blind_evaluation_on_concealed_effects() {
 }
 
 /// The real barrier test: the diagnosis must locate where the barrier force departs from
-/// mass × acceleration (near 30 ms), find its best candidate in a separately moving mass on the
-/// bullet loaded ahead of the crossmember accelerometers (engine and front structure), and name
-/// nothing else. Whether that candidate is adequate is decided by the held-out test: it names it
-/// only if it predicts the held-out blocks better with no channel worse, else `unexplained`.
+/// mass × acceleration (near 30 ms) and find its best candidate in the part of the bullet ahead
+/// of the crossmember accelerometers: an engine stack that meets the barrier after a gap. The
+/// model (named, or the best partial of `unexplained`) improves the held-out residual by ≥ 30 %
+/// with no channel worse, and predicts the engine accelerometer, which no fit uses, better than
+/// the paper's model.
 #[test]
 fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -217,21 +213,28 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     let best = d.candidates.iter().find(|c| c.effect != "none").unwrap();
     assert_eq!(best.effect, "sprung_mass");
     assert_eq!(best.vehicle.as_deref(), Some("bullet"));
-    assert_eq!(best.parameters["force_on_instrumented_part"], 0.0);
-    assert!(best.rms_after < 0.9 * d.fit.rms_before);
+    assert!(best.parameters.contains_key("stack_gap_m"), "{best:?}");
+    assert!(best.rms_after < 0.7 * d.fit.rms_before);
     assert!(
         ["sprung_mass", "unexplained"].contains(&d.effect.as_str()),
         "{}",
         d.effect
     );
-    if d.effect == "sprung_mass" {
-        let h = &d.fit.held_out;
-        assert!(h.rms_after <= 0.7 * h.rms_before, "{h:?}");
-        assert!(h.channels.iter().all(|c| !c.worse), "{h:?}");
-    } else {
-        let m = d.misfit.as_ref().expect("misfit described");
-        assert!(m.channels.iter().any(|c| c == "bullet_accel"), "{m:?}");
+    let h = &d.fit.held_out;
+    assert!(h.rms_after <= 0.7 * h.rms_before, "{h:?}");
+    assert!(h.channels.iter().all(|c| !c.worse), "{h:?}");
+    let engine: Vec<_> = d
+        .prediction_test
+        .iter()
+        .filter(|p| p.measures == Measures::EngineLongitudinal)
+        .collect();
+    assert_eq!(engine.len(), 2, "{:?}", d.prediction_test);
+    for p in &engine {
+        println!("{p:?}");
+        assert_eq!(p.diagnosed_predicts_better, Some(true), "{p:?}");
     }
+    // The bottom-of-engine sensor is declared valid only to 66.9 ms.
+    assert!(engine.iter().any(|p| p.compared_s[1] < 0.067));
 }
 
 /// Writes `s` into a temporary folder and diagnoses it from its files.

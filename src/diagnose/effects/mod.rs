@@ -1,5 +1,6 @@
 //! The candidate library: one module per effect, each behind [`super::effect::Effect`].
 
+pub mod engine_stack;
 pub mod fracture;
 pub mod mass_error;
 pub mod no_effect;
@@ -28,6 +29,7 @@ pub fn library(obs: &Observation) -> Vec<Box<dyn Effect>> {
                 }));
             }
         }
+        all.push(Box::new(engine_stack::EngineStack { vehicle }));
         all.push(Box::new(tire_forces::TireForces { vehicle }));
         all.push(Box::new(mass_error::MassError { vehicle }));
         all.push(Box::new(sensor_bias::SensorBias { vehicle }));

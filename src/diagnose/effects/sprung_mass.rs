@@ -73,13 +73,13 @@ impl Effect for SprungMass {
     }
 
     fn augment(&self, model: &mut AugmentedModel, v: &[f64]) {
-        blocks_mut(model, self.vehicle).second_mass = Some(SecondMass {
-            instrumented_fraction: v[0],
-            frequency_hz: v[1],
-            damping_ratio: v[2],
-            force_on_instrumented: self.force_on_instrumented,
-            coupling_restitution: self.crushing.then(|| v[3]),
-        });
+        blocks_mut(model, self.vehicle).second_mass = Some(SecondMass::coupling(
+            v[0],
+            v[1],
+            v[2],
+            self.force_on_instrumented,
+            self.crushing.then(|| v[3]),
+        ));
     }
 
     fn reported(&self, ctx: &Context, v: &[f64]) -> Vec<(&'static str, f64)> {
