@@ -3,7 +3,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender::case::Case;
 use fender::diagnose::diagnose_case;
-use fender::synthetic::{scenario::random_scenario, write_case};
+use fender::synthetic::{random_scenario, write_case};
 
 fn bench(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("temporary folder");

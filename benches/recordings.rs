@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender::case::Case;
-use fender::recording::cfc::{cfc_filter, Cfc};
+use fender::recording::{cfc_filter, Cfc};
 use fender::recording::{ev5, load_recording};
 use rayon::prelude::*;
 use std::path::Path;

@@ -5,12 +5,12 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender::case::Case;
 use fender::law::BumperLaw;
-use fender::model::replay_1d::replay_1d;
+use fender::model::replay_1d;
 use fender::model::{simulate, Collision, SimOptions};
 use fender::replay::Replay;
 use fender::trace::Trace;
-use fender::viz::rrd::{encode_runs, write_rrd};
 use fender::viz::RunView;
+use fender::viz::{encode_runs, write_rrd};
 use fender::world::{simulate_3d, Crash3d, Options3d, OrientationRule};
 use std::hint::black_box;
 use std::path::Path;

@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender::case::Case;
-use fender::model::reconstruct::reconstruct;
+use fender::model::reconstruct;
 use fender::model::{simulate, Collision, SimOptions};
 use std::hint::black_box;
 use std::path::Path;

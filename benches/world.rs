@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender::case::Case;
-use fender::world::sweep::run_sweep;
+use fender::world::run_sweep;
 use fender::world::{simulate_3d, Crash3d, Options3d, OrientationRule, Suspension};
 use std::path::Path;
 use std::time::Duration;

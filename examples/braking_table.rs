@@ -61,7 +61,7 @@ fn main() -> Result<(), fender::Error> {
         let runs = 2000;
         let start = Instant::now();
         for _ in 0..runs {
-            fender::model::paper_model::summarise_contact(&collision, &resistance, &law)?;
+            fender::model::summarise_contact(&collision, &resistance, &law)?;
         }
         let micros = start.elapsed().as_secs_f64() * 1e6 / runs as f64;
         let ledger = s.energy.expect("1-D ledger");

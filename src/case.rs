@@ -3,8 +3,9 @@
 use crate::error::{read_text, Error, InputError, Result};
 use crate::law::{segment_fit::fit_segments, BumperLaw, QsMeasurement, ReboundRule};
 use crate::limits;
+use crate::recording::{RecordingSpec, TestInputs};
 use serde::Deserialize;
-use std::collections::BTreeMap;
+
 use std::path::{Path, PathBuf};
 
 /// The striking vehicle.
@@ -93,76 +94,6 @@ pub struct BumperSystem {
 pub struct Instrumentation {
     /// M_BP, kg: mass between the bullet's load cells and its bumper (Eq. 1).
     pub plate_mass_kg: f64,
-}
-
-/// Where the case's recording is and how to read it (see the README, section Recordings).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RecordingSpec {
-    /// The recording file (or, for multi-file formats, the header file), relative to the case file.
-    pub file: PathBuf,
-    /// The file format; `csv` (the interchange recording CSV) when absent.
-    #[serde(default)]
-    pub format: RecordingFormat,
-    /// SAE J211 channel frequency class (60, 180, 600 or 1000) applied to every channel on
-    /// reading. Absent: the channels are used as the file holds them.
-    pub filter_cfc: Option<u32>,
-    /// Time of first contact on the file's clock, s; it becomes time zero. Default 0.
-    #[serde(default)]
-    pub contact_time_s: f64,
-    /// EV5 and MME only: which source channels make each interchange channel, keyed by the
-    /// interchange name (`contact_force_n`, `bullet_accel_mps2`, ...).
-    #[serde(default)]
-    pub channels: BTreeMap<String, ChannelMap>,
-    /// The case file that holds this table (set on loading), named in mapping errors.
-    #[serde(skip)]
-    pub case_file: PathBuf,
-}
-
-/// The format of a recording file.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum RecordingFormat {
-    /// The interchange recording CSV (../shared/interchange.md).
-    #[default]
-    Csv,
-    /// NHTSA's ASCII EV5 test: a `.EV5` header and one `.NNN` file per channel.
-    Ev5,
-    /// ISO 13499 (ISO-MME): a `.mme` file, its `Channel/` folder, `.chn` list and data files.
-    Mme,
-}
-
-/// How one interchange channel is made from the source file's channels.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ChannelMap {
-    /// Source channel numbers (EV5 curve numbers; MME channel numbers in the `.chn` list).
-    #[serde(default)]
-    pub numbers: Vec<u32>,
-    /// Or: a pattern matched, case-insensitively and in full, against each channel's
-    /// description (EV5) or name and code (MME); `*` matches any run of characters.
-    pub description: Option<String>,
-    /// How several selected channels combine: `"sum"` (load cells) or `"mean"`
-    /// (redundant or paired accelerometers). Required when more than one is selected.
-    pub combine: Option<Combine>,
-    /// Factor applied after conversion to SI, e.g. −1 to make barrier force positive in
-    /// compression. Default 1.
-    #[serde(default = "unit_scale")]
-    pub scale: f64,
-}
-
-fn unit_scale() -> f64 {
-    1.0
-}
-
-/// How several source channels make one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Combine {
-    /// The sum, sample by sample (load cells of a barrier or of the buck).
-    Sum,
-    /// The mean, sample by sample (accelerometers on the same structure).
-    Mean,
 }
 
 /// The raw file layout, before paths are resolved.
@@ -311,7 +242,7 @@ impl Case {
             )?;
         }
         if let Some(spec) = &self.recording {
-            self.validate_recording(spec)?;
+            spec.validate()?;
         }
         if let Some(i) = &self.instrumentation {
             within(
@@ -396,72 +327,6 @@ impl Case {
         Ok(())
     }
 
-    fn validate_recording(&self, spec: &RecordingSpec) -> Result<()> {
-        let bad = |key: String, problem: String, fix: &str| -> Error {
-            InputError::at(&self.path, key, problem, fix).into()
-        };
-        if let Some(cfc) = spec.filter_cfc {
-            if crate::recording::cfc::Cfc::from_class(cfc).is_none() {
-                return Err(bad(
-                    "recording.filter_cfc".into(),
-                    format!("unknown channel frequency class {cfc}"),
-                    "use 60, 180, 600 or 1000 (SAE J211-1)",
-                ));
-            }
-        }
-        if let Err(problem) = limits::TIME_S.check(spec.contact_time_s) {
-            return Err(bad(
-                "recording.contact_time_s".into(),
-                problem,
-                "give the time of first contact on the file's clock",
-            ));
-        }
-        match (spec.format, spec.channels.is_empty()) {
-            (RecordingFormat::Csv, false) => {
-                return Err(bad(
-                    "recording.channels".into(),
-                    "a CSV recording is already in interchange channels".into(),
-                    "remove [recording.channels], or set format = \"ev5\" or \"mme\"",
-                ))
-            }
-            (RecordingFormat::Ev5 | RecordingFormat::Mme, true) => return Err(bad(
-                "recording.channels".into(),
-                "no channel mapping".into(),
-                "map at least one interchange channel, e.g. [recording.channels.contact_force_n]",
-            )),
-            _ => {}
-        }
-        for (name, map) in &spec.channels {
-            let key = format!("recording.channels.{name}");
-            if crate::recording::units::interchange_unit(name).is_none() {
-                return Err(bad(
-                    key,
-                    "not an interchange recording channel".into(),
-                    "use bullet_accel_mps2, target_accel_mps2, loadcell_force_n, deformation_m or contact_force_n",
-                ));
-            }
-            if map.numbers.is_empty() == map.description.is_none() {
-                return Err(bad(
-                    key,
-                    "give exactly one of `numbers` and `description`".into(),
-                    "select the source channels by number or by description pattern",
-                ));
-            }
-            if limits::CHANNEL_SCALE.check(map.scale).is_err() || map.scale == 0.0 {
-                return Err(bad(
-                    format!("{key}.scale"),
-                    format!(
-                        "must be non-zero and {}, got {}",
-                        limits::CHANNEL_SCALE.expected(),
-                        map.scale
-                    ),
-                    "use 1 or -1 to keep or flip the sign",
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// The case's recording, or an error naming the case when it has none; `purpose` says what
     /// needed it (e.g. "to check").
     pub fn require_recording(&self, purpose: &str) -> Result<&RecordingSpec> {
@@ -474,6 +339,19 @@ impl Case {
             )
             .into()
         })
+    }
+
+    /// The inputs of the paper's equations (masses, speed, M_BP) for reading a recording.
+    pub fn test_inputs(&self) -> TestInputs {
+        TestInputs {
+            bullet_mass_kg: self.bullet.mass_kg,
+            target_mass_kg: self.target_mass(),
+            impact_speed_mps: self.bullet.impact_speed_mps,
+            plate_mass_kg: self
+                .instrumentation
+                .as_ref()
+                .map_or(0.0, |i| i.plate_mass_kg),
+        }
     }
 
     /// Target mass, kg; `None` for a rigid barrier.

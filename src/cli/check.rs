@@ -21,7 +21,7 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let spec = case.require_recording("to check")?;
     let recording = load_recording(spec)?;
-    let checks = run_checks(&case, &recording);
+    let checks = run_checks(&case.test_inputs(), &recording);
     println!(
         "Checks of {} ({} channels, {:.0} Hz):",
         case.name,

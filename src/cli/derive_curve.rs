@@ -23,7 +23,7 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let spec = case.require_recording("to derive a curve from")?;
     let recording = load_recording(spec)?;
-    let curve = derive_curve(&case, &recording)?;
+    let curve = derive_curve(&case.test_inputs(), &recording, &case.path)?;
     let chi = match curve.deformation_source {
         DeformationSource::Measured => "measured deformation_m",
         DeformationSource::DoubleIntegrated => "χ double-integrated from bullet_accel_mps2",

@@ -4,10 +4,7 @@ use crate::case::Case;
 use crate::error::Result;
 use crate::model::replay_1d::replay_1d;
 use crate::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
-use crate::recording::{
-    self,
-    quantities::{PaperQuantities, TestInputs},
-};
+use crate::recording::{self, quantities::PaperQuantities};
 use crate::text_report::summary_table;
 use crate::trace::Trace;
 use crate::viz::RunView;
@@ -107,7 +104,7 @@ fn measured_restitution(
     if case.bumper_system.restitution.is_some() {
         return None;
     }
-    let measured = PaperQuantities::from_trace(recording?, &TestInputs::from_case(case))
+    let measured = PaperQuantities::from_trace(recording?, &case.test_inputs())
         .restitution(case.bullet.impact_speed_mps);
     Some(match measured {
         Some(e) if e > 0.0 && e <= 1.0 => Ok(e),

@@ -9,24 +9,26 @@
 //! unexplained residual looks like), [`measurement`] (the sensors' conventions) and [`report`]
 //! (the JSON and the explanation).
 
-pub mod augmented_model;
-pub mod effect;
+pub(crate) mod augmented_model;
+pub(crate) mod effect;
 pub mod effects;
-pub mod evidence;
-pub mod fit;
-pub mod measurement;
-pub mod misfit;
-pub mod observation;
-pub mod report;
-pub mod residual;
-pub mod select;
+pub(crate) mod evidence;
+pub(crate) mod fit;
+pub(crate) mod measurement;
+pub(crate) mod misfit;
+pub(crate) mod observation;
+pub(crate) mod report;
+pub(crate) mod residual;
+pub(crate) mod select;
 
+pub use augmented_model::{AugmentedModel, Prediction, SecondMass, VehicleBlocks};
+pub use fit::predict;
 pub use report::{Candidate, Diagnosis};
 
 use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::trace::Trace;
-use augmented_model::{AugmentedModel, ContactBlocks, VehicleBlocks};
+use augmented_model::ContactBlocks;
 use effect::Context;
 use observation::Observation;
 use rayon::prelude::*;

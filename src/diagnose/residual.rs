@@ -28,14 +28,6 @@ impl Fold {
     pub fn holds(self, i: usize) -> bool {
         (i / self.block_samples.max(1)) % 2 == self.parity
     }
-
-    /// The other fold.
-    pub fn other(self) -> Fold {
-        Fold {
-            parity: 1 - self.parity,
-            ..self
-        }
-    }
 }
 
 /// Which samples a residual covers: all (`None`) or one fold.

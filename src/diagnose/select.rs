@@ -186,8 +186,6 @@ pub struct Scored {
 pub struct Selection {
     /// Every single candidate, best variant per (effect, vehicle), best BIC first.
     pub singles: Vec<Scored>,
-    /// The pairs tried, best BIC first (empty when a single effect was adequate).
-    pub pairs: Vec<Scored>,
     /// The chosen model (a single or a pair) when the verdict is `Effect`; for `Unexplained`,
     /// the best partial explanation.
     pub chosen: Option<Scored>,
@@ -195,10 +193,6 @@ pub struct Selection {
     pub held_out: HeldOut,
     /// The verdict.
     pub verdict: Verdict,
-    /// The noise floor used by the gates (the estimate capped by the best residual).
-    pub floor: f64,
-    /// The BIC margin paid for the structures tried.
-    pub margin: f64,
     /// The paper's model with its restitution refined.
     pub none: Fit,
 }
@@ -238,11 +232,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     let none_effect = library[0].as_ref();
     // The selection, with the held-out figures of the chosen model (computed here unless the
     // gates already did).
-    let finish = |chosen: Option<Scored>,
-                  verdict: Verdict,
-                  pairs: Vec<Scored>,
-                  margin: f64,
-                  held: Option<HeldOut>| {
+    let finish = |chosen: Option<Scored>, verdict: Verdict, held: Option<HeldOut>| {
         let held_out = held.unwrap_or_else(|| match &chosen {
             Some(c) => held_out(
                 ctx,
@@ -254,17 +244,14 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         });
         Selection {
             singles: singles.clone(),
-            pairs,
             chosen,
             held_out,
             verdict,
-            floor,
-            margin,
             none: none.clone(),
         }
     };
     if none.rms <= NOISE_GATE * floor {
-        return finish(None, Verdict::WithinNoise, Vec::new(), margin_now, None);
+        return finish(None, Verdict::WithinNoise, None);
     }
     let gates = |s: &Scored, reference_rms: f64, reference_bic: f64, margin: f64| {
         if s.fit.rms > MIN_IMPROVEMENT * reference_rms {
@@ -296,7 +283,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             None => {
                 if let Some(h) = accepted(b) {
                     let chosen = Some(b.clone());
-                    return finish(chosen, Verdict::Effect, Vec::new(), margin_now, Some(h));
+                    return finish(chosen, Verdict::Effect, Some(h));
                 }
             }
         }
@@ -341,7 +328,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         if gates(p, none.rms, none_bic, margin_now).is_none() && beats_single {
             if let Some(h) = accepted(p) {
                 let chosen = Some(p.clone());
-                return finish(chosen, Verdict::Effect, pairs.clone(), margin_now, Some(h));
+                return finish(chosen, Verdict::Effect, Some(h));
             }
         }
     }
@@ -357,9 +344,9 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             (Some(p), Some(b)) if p.bic < b.bic => Some(p.clone()),
             (_, b) => b.clone(),
         };
-        return finish(partial, Verdict::Unexplained, pairs, margin_now, None);
+        return finish(partial, Verdict::Unexplained, None);
     }
-    finish(None, first_failure, pairs, margin_now, None)
+    finish(None, first_failure, None)
 }
 
 /// The channels a model leaves unexplained: its residual there is above [`ADEQUATE_NOISE`] of

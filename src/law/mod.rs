@@ -1,13 +1,14 @@
 //! The bumper-system force-deformation law: curve from a QS measurement, rebound rules,
 //! hysteresis and energy. Both the 1-D and the 3-D model use [`BumperLaw`].
 
-pub mod bumper_law;
-pub mod curve;
-pub mod measurement;
-pub mod rebound;
-pub mod segment_fit;
+pub(crate) mod bumper_law;
+pub(crate) mod curve;
+pub(crate) mod measurement;
+pub(crate) mod rebound;
+pub(crate) mod segment_fit;
 
 pub use bumper_law::{BumperLaw, LawState};
 pub use curve::PiecewiseLinear;
 pub use measurement::QsMeasurement;
 pub use rebound::ReboundRule;
+pub use segment_fit::fit_segments;

@@ -1,18 +1,24 @@
 //! The paper's 1-D model: exact piecewise solution, summary, and the inverse solve.
 
-pub mod collision;
-pub mod energy;
-pub mod numeric;
-pub mod paper_model;
-pub mod piecewise;
-pub mod reconstruct;
-pub mod replay_1d;
-pub mod resistance;
-pub mod segment_motion;
-pub mod summary;
+pub(crate) mod collision;
+pub(crate) mod energy;
+pub(crate) mod numeric;
+pub(crate) mod paper_model;
+pub(crate) mod piecewise;
+pub(crate) mod reconstruct;
+pub(crate) mod replay_1d;
+pub(crate) mod resistance;
+pub(crate) mod segment_motion;
+pub(crate) mod summary;
 
 pub use collision::Collision;
 pub use energy::EnergyLedger;
+pub use numeric::{simulate_numeric, NumericResult};
+pub use paper_model::summarise_contact;
 pub use paper_model::{simulate, simulate_with_resistance, SimOptions, Simulation};
+pub use reconstruct::{
+    mer_delta_v, reconstruct, reconstruct_with_resistance, MerDeltaV, Reconstruction,
+};
+pub use replay_1d::replay_1d;
 pub use resistance::Resistance;
 pub use summary::Summary;

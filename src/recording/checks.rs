@@ -3,7 +3,7 @@
 //! adds (momentum balance, pre-impact accelerometer offset, sampling rate and filter class,
 //! clipped or flat-lined channels, header facts against the case).
 
-use crate::case::{Case, RecordingFormat};
+use super::RecordingFormat;
 use crate::recording::quantities::{
     energy_available_for_crush, DeformationSource, PaperQuantities, TestInputs, IF_B_SOURCE,
     IF_LC_SOURCE, IF_T_SOURCE,
@@ -88,9 +88,9 @@ impl Check {
     }
 }
 
-/// Runs every check on `recording` for `case`.
-pub fn run_checks(case: &Case, recording: &Recording) -> Vec<Check> {
-    let inputs = TestInputs::from_case(case);
+/// Runs every check on `recording` of a test with `inputs` (masses, speed, M_BP).
+pub fn run_checks(inputs: &TestInputs, recording: &Recording) -> Vec<Check> {
+    let inputs = *inputs;
     let q = PaperQuantities::from_trace(&recording.trace, &inputs);
     let dt = recording.trace.dt_s;
     vec![

@@ -3,11 +3,11 @@
 //! integration of the bullet's acceleration. This is how stiffness is commonly taken from
 //! NHTSA tests.
 
-use crate::case::Case;
 use crate::error::{InputError, Result};
 use crate::recording::quantities::TestInputs;
 use crate::recording::quantities::{DeformationSource, PaperQuantities};
 use crate::recording::Recording;
+use std::path::Path;
 
 /// A dynamic curve: rows in recording order, compression then rebound.
 #[derive(Debug, Clone)]
@@ -20,12 +20,16 @@ pub struct DerivedCurve {
     pub force_source: &'static str,
 }
 
-/// Derives the dynamic F-D curve of `recording` for `case`.
-pub fn derive_curve(case: &Case, recording: &Recording) -> Result<DerivedCurve> {
-    let q = PaperQuantities::from_trace(&recording.trace, &TestInputs::from_case(case));
+/// Derives the dynamic F-D curve of `recording` of a test with `inputs`; errors name `case_file`.
+pub fn derive_curve(
+    inputs: &TestInputs,
+    recording: &Recording,
+    case_file: &Path,
+) -> Result<DerivedCurve> {
+    let q = PaperQuantities::from_trace(&recording.trace, inputs);
     let (Some(curve), Some(source)) = (q.dynamic_curve(), q.deformation_source) else {
         return Err(InputError::at(
-            &case.path,
+            case_file,
             "recording",
             "the recording has no force, or neither χ nor an accelerometer to integrate it from",
             "map contact_force_n (or loadcell_force_n) and deformation_m or bullet_accel_mps2",

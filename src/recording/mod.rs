@@ -1,21 +1,27 @@
 //! Recordings: readers into [`crate::trace::Trace`] (interchange CSV, NHTSA EV5, ISO-MME), the
 //! J211 CFC filter, the paper's quantities derived from them, and the consistency checks.
 
-pub mod cfc;
-pub mod checks;
-pub mod csv_reader;
-pub mod derive_curve;
+pub(crate) mod cfc;
+pub(crate) mod checks;
+pub(crate) mod csv_reader;
+pub(crate) mod derive_curve;
 pub mod ev5;
 pub mod mme;
-pub mod paper_tables;
-pub mod quantities;
-pub mod source;
-pub mod units;
+pub(crate) mod quantities;
+pub(crate) mod source;
+pub(crate) mod spec;
+pub(crate) mod units;
 
-use crate::case::{RecordingFormat, RecordingSpec};
 use crate::error::{InputError, Result};
 use crate::trace::Trace;
-use cfc::{cfc_filter, Cfc};
+pub use cfc::{cfc_filter, j211_corridor_db, Cfc};
+pub use checks::{run_checks, Check, Status};
+pub use csv_reader::{parse_recording_csv, read_recording_csv, recording_csv_text};
+pub use derive_curve::{derive_curve, DerivedCurve};
+pub use quantities::TestInputs;
+pub use quantities::{energy_available_for_crush, DeformationSource, PaperQuantities};
+pub use spec::{ChannelMap, Combine, RecordingFormat, RecordingSpec};
+
 use rayon::prelude::*;
 use source::{SampledChannel, SourceChannel, SourceStats};
 use std::path::Path;

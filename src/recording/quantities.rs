@@ -71,21 +71,6 @@ pub struct TestInputs {
     pub plate_mass_kg: f64,
 }
 
-impl TestInputs {
-    /// The inputs of the paper's equations from a case.
-    pub fn from_case(case: &crate::case::Case) -> Self {
-        TestInputs {
-            bullet_mass_kg: case.bullet.mass_kg,
-            target_mass_kg: case.target_mass(),
-            impact_speed_mps: case.bullet.impact_speed_mps,
-            plate_mass_kg: case
-                .instrumentation
-                .as_ref()
-                .map_or(0.0, |i| i.plate_mass_kg),
-        }
-    }
-}
-
 /// Where χ came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]

@@ -1,7 +1,7 @@
 //! Source channels of multi-channel test files (EV5, ISO-MME) and how a case's
 //! `[recording.channels]` mapping turns them into interchange channels.
 
-use crate::case::{ChannelMap, Combine};
+use super::{ChannelMap, Combine};
 use crate::error::{InputError, Result};
 use crate::recording::units::{interchange_unit, to_si};
 use std::path::{Path, PathBuf};

@@ -5,9 +5,14 @@
 //! noise on every channel, then its CFC class — and writes the case, its QS curve, its recording and,
 //! apart, the truth. [`blind`] runs the diagnosis on such cases and scores it.
 
-pub mod blind;
-pub mod scenario;
-pub mod truth_model;
+pub(crate) mod blind;
+pub(crate) mod scenario;
+pub(crate) mod truth_model;
+
+pub use blind::{evaluate, evaluate_with, BlindReport, CaseResult, Generator};
+pub use scenario::{
+    harder_scenario, random_scenario, DeformationOutside, OutOfVocabulary, Scenario, EFFECTS,
+};
 
 use crate::error::Result;
 use crate::output::write_together;
@@ -17,7 +22,7 @@ use crate::trace::{names, Trace};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use scenario::{DeformationOutside, Scenario, TrueEffect, Who};
+use scenario::{TrueEffect, Who};
 use std::path::{Path, PathBuf};
 
 /// Adds white noise of standard deviation `sigma` and filters to `cfc`.

@@ -8,7 +8,6 @@ use super::scenario::{OutOfVocabulary, Scenario, TrueEffect, Who};
 /// Integration step, s.
 const STEP_S: f64 = 1e-5;
 /// Standard gravity, m/s².
-use crate::units::STANDARD_GRAVITY_MPS2 as G;
 
 /// True motion sampled at the recording rate.
 #[derive(Debug, Clone, Default)]
@@ -343,9 +342,4 @@ pub fn pre_impact_bullet_accel(s: &Scenario) -> f64 {
             _ => 0.0,
         })
         .sum()
-}
-
-/// Weight of `mass_kg`, N.
-pub fn weight(mass_kg: f64) -> f64 {
-    mass_kg * G
 }

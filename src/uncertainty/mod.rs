@@ -3,16 +3,16 @@
 //! deformation), and the outputs are summarised with percentiles, their precision and Sobol'
 //! sensitivity indices. The method is in docs/uncertainty.md.
 
-pub mod analysis;
-pub mod copula;
-pub mod design;
-pub mod distribution;
-pub mod normal;
-pub mod runner;
-pub mod sensitivity;
-pub mod spec;
-pub mod stats;
-pub mod unit;
+pub(crate) mod analysis;
+pub(crate) mod copula;
+pub(crate) mod design;
+pub(crate) mod distribution;
+pub(crate) mod normal;
+pub(crate) mod runner;
+pub(crate) mod sensitivity;
+pub(crate) mod spec;
+pub(crate) mod stats;
+pub(crate) mod unit;
 
 pub use analysis::{analyse, Analysis, Settings};
 pub use design::Sampler;

@@ -3,14 +3,17 @@
 //! Both read the same [`RunView`] (a run's trace, replay, law, recording and diagnosis) and the
 //! same [`series`] table, so a quantity has one name, unit and colour everywhere.
 
-pub mod report;
-pub mod rrd;
-pub mod rrd_layout;
-pub mod rrd_read;
-pub mod rrd_stream;
-pub mod run_view;
-pub mod series;
-pub mod sweep_plot;
-pub mod uncertainty_plot;
+pub(crate) mod report;
+pub(crate) mod rrd;
+pub(crate) mod rrd_layout;
+pub(crate) mod rrd_read;
+pub(crate) mod rrd_stream;
+pub(crate) mod run_view;
+pub(crate) mod series;
+pub(crate) mod sweep_plot;
+pub(crate) mod uncertainty_plot;
 
+pub use report::{write_diagnosis_report, write_simulation_report, REPORT_SIZE_PX};
+pub use rrd::{encode_runs, write_rrd, write_rrd_runs, ARROW_M_PER_N};
+pub use rrd_read::{read_rrd, read_rrd_layout, RecordingContents};
 pub use run_view::{DiagnosisNote, MismatchWindow, RunView};

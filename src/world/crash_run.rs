@@ -22,8 +22,6 @@ use crate::trace::Trace;
 use crate::units::STANDARD_GRAVITY_MPS2;
 use serde::Serialize;
 
-pub use super::crash_recorder::channels;
-
 /// One crash for the 3-D model: the two vehicles, the impact speed and the orientation.
 #[derive(Debug, Clone)]
 pub struct Crash3d {

@@ -7,20 +7,20 @@
 //! the force along the normal, regularised Coulomb friction ([`FaceFriction`]) the tangential
 //! force, and a stiff law the body-to-body force once the bumpers ride over each other.
 
-pub mod bumper_contact;
-pub mod crash_recorder;
-pub mod crash_run;
-pub mod crash_steps;
-pub mod crash_world;
-pub mod energy_ledger;
-pub mod face_friction;
-pub mod orientation;
-pub mod sweep;
-pub mod urdf_extension;
-pub mod urdf_geometry;
-pub mod urdf_loader;
-pub mod vehicle;
-pub mod vehicle_catalog;
+pub(crate) mod bumper_contact;
+pub(crate) mod crash_recorder;
+pub(crate) mod crash_run;
+pub(crate) mod crash_steps;
+pub(crate) mod crash_world;
+pub(crate) mod energy_ledger;
+pub(crate) mod face_friction;
+pub(crate) mod orientation;
+pub(crate) mod sweep;
+pub(crate) mod urdf_extension;
+pub(crate) mod urdf_geometry;
+pub(crate) mod urdf_loader;
+pub(crate) mod vehicle;
+pub(crate) mod vehicle_catalog;
 
 pub use bumper_contact::BumperContact;
 pub use crash_run::{simulate_3d, Crash3d, Options3d, Results3d, Simulation3d};
@@ -29,5 +29,6 @@ pub use crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions}
 
 pub use face_friction::FaceFriction;
 pub use orientation::{OrientationRule, OrientationSet};
+pub use sweep::{run_sweep, OffsetRange, SweepRow};
 pub use urdf_loader::{load_vehicle, parse_vehicle};
 pub use vehicle::{Bumper, BumperFace, BumperPart, PartShape, Vehicle, VehicleBox, Wheel};

@@ -2,14 +2,14 @@
 //! generated recordings with concealed effects, and the real NHTSA 10146 test.
 
 use fender::case::Case;
-use fender::diagnose::augmented_model::{AugmentedModel, SecondMass, VehicleBlocks};
 use fender::diagnose::{diagnose_case, Diagnosis};
+use fender::diagnose::{AugmentedModel, SecondMass, VehicleBlocks};
 use fender::law::{BumperLaw, PiecewiseLinear, ReboundRule};
 use fender::model::{simulate, Collision, SimOptions};
-use fender::recording::cfc::{cfc_filter, Cfc};
-use fender::synthetic::blind::evaluate;
-use fender::synthetic::scenario::{harder_scenario, DeformationOutside};
-use fender::synthetic::{scenario::random_scenario, write_case};
+use fender::recording::{cfc_filter, Cfc};
+use fender::synthetic::evaluate;
+use fender::synthetic::{harder_scenario, DeformationOutside};
+use fender::synthetic::{random_scenario, write_case};
 use fender::trace::names;
 use std::path::Path;
 
@@ -82,10 +82,7 @@ fn a_body_on_its_suspension_reads_more_than_if_over_m_early_and_conserves_moment
     assert!((p.target_velocity_mps[1499] - rigid.target_velocity_mps[1499]).abs() > 1e-3);
 }
 
-fn diagnose_generated(
-    effect: &str,
-    seed: u64,
-) -> (Diagnosis, fender::synthetic::scenario::Scenario) {
+fn diagnose_generated(effect: &str, seed: u64) -> (Diagnosis, fender::synthetic::Scenario) {
     let dir = tempfile::tempdir().unwrap();
     let s = random_scenario(seed, effect);
     let files = write_case(&s, seed, dir.path()).unwrap();
@@ -94,7 +91,7 @@ fn diagnose_generated(
 
 /// Every `effect` value of the interchange (the generator's effects and `unexplained`).
 fn effect_names() -> Vec<&'static str> {
-    let mut names = fender::synthetic::scenario::EFFECTS.to_vec();
+    let mut names = fender::synthetic::EFFECTS.to_vec();
     names.push("unexplained");
     names
 }
@@ -235,7 +232,7 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
 }
 
 /// Writes `s` into a temporary folder and diagnoses it from its files.
-fn diagnose_scenario(s: &fender::synthetic::scenario::Scenario, seed: u64) -> Diagnosis {
+fn diagnose_scenario(s: &fender::synthetic::Scenario, seed: u64) -> Diagnosis {
     let dir = tempfile::tempdir().unwrap();
     let files = write_case(s, seed, dir.path()).unwrap();
     diagnose_case(&Case::load(&files.case).unwrap()).unwrap()
@@ -245,7 +242,7 @@ fn diagnose_scenario(s: &fender::synthetic::scenario::Scenario, seed: u64) -> Di
 /// inside the bounds, and `augment` changing the prediction.
 #[test]
 fn every_effect_in_the_library_is_well_formed() {
-    use fender::diagnose::{effects, fit, Prepared};
+    use fender::diagnose::{effects, predict, Prepared};
     let dir = tempfile::tempdir().unwrap();
     let s = random_scenario(11, "none");
     let files = write_case(&s, 11, dir.path()).unwrap();
@@ -281,7 +278,7 @@ fn every_effect_in_the_library_is_well_formed() {
         }
         let mut model = prepared.baseline.clone();
         e.augment(&mut model, &starts[0]);
-        let p = fit::predict(&ctx, &model);
+        let p = predict(&ctx, &model);
         let changed = p
             .bullet_accel_mps2
             .iter()
@@ -360,18 +357,19 @@ fn an_accelerometer_only_recording_is_diagnosed_checked_and_derived() {
         d.explanation
     );
     let recording = fender::recording::load_recording(case.recording.as_ref().unwrap()).unwrap();
-    let checks = fender::recording::checks::run_checks(&case, &recording);
+    let checks = fender::recording::run_checks(&case.test_inputs(), &recording);
     let forces = checks
         .iter()
         .find(|c| c.name == "impact_forces_agree")
         .unwrap();
     assert_ne!(
         forces.status,
-        fender::recording::checks::Status::Skipped,
+        fender::recording::Status::Skipped,
         "{}",
         forces.message
     );
-    let curve = fender::recording::derive_curve::derive_curve(&case, &recording).unwrap();
+    let curve =
+        fender::recording::derive_curve(&case.test_inputs(), &recording, &case.path).unwrap();
     assert!(
         curve.force_source.contains("inferred"),
         "{}",
@@ -421,7 +419,7 @@ fn an_all_zero_force_channel_is_dropped_and_the_force_inferred() {
 #[test]
 fn out_of_vocabulary_physics_is_unexplained() {
     let mut s = harder_scenario(3, "unexplained");
-    s.out_of_vocabulary = Some(fender::synthetic::scenario::OutOfVocabulary::Yaw {
+    s.out_of_vocabulary = Some(fender::synthetic::OutOfVocabulary::Yaw {
         final_angle_rad: 1.0,
     });
     let d = diagnose_scenario(&s, 3);
@@ -435,7 +433,7 @@ fn out_of_vocabulary_physics_is_unexplained() {
 /// barrier force the case leaves out checks that inference; the diagnosis runs on it.
 #[test]
 fn nhtsa_10146_accelerometers_only_infer_the_barrier_force() {
-    use fender::recording::quantities::{PaperQuantities, TestInputs};
+    use fender::recording::PaperQuantities;
     if crate::common::nhtsa_dir().is_none() {
         return;
     }
@@ -445,7 +443,7 @@ fn nhtsa_10146_accelerometers_only_infer_the_barrier_force() {
     let a = fender::recording::load(accel.recording.as_ref().unwrap()).unwrap();
     let f = fender::recording::load(full.recording.as_ref().unwrap()).unwrap();
     assert!(a.values(names::CONTACT_FORCE).is_none());
-    let q = PaperQuantities::from_trace(&a, &TestInputs::from_case(&accel));
+    let q = PaperQuantities::from_trace(&a, &accel.test_inputs());
     assert!(q.impact_force_inferred(), "{}", q.impact_force_source);
     let inferred = q.impact_force_n.as_ref().unwrap();
     let barrier = f.values(names::CONTACT_FORCE).unwrap();

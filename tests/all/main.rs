@@ -5,6 +5,7 @@ mod common;
 mod diagnosis;
 mod hardening;
 mod paper_model;
+mod paper_tables;
 mod recordings;
 mod replay;
 mod uncertainty;

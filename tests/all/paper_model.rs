@@ -3,8 +3,8 @@
 
 use fender::case::Case;
 use fender::law::ReboundRule;
-use fender::model::numeric::simulate_numeric;
-use fender::model::reconstruct::{mer_delta_v, reconstruct};
+use fender::model::simulate_numeric;
+use fender::model::{mer_delta_v, reconstruct};
 use fender::model::{simulate, simulate_with_resistance, Collision, Resistance, SimOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -378,7 +378,7 @@ fn raw_noisy_crusher_record_gives_the_same_reconstruction_as_the_table() {
     // Work to the paper's A2 point agrees with the straight-line table within 3 %.
     assert!(rel(raw.compression.work(0.069), table.compression.work(0.069)) < 0.03);
     // A straight-line fit of the raw record (the paper's practice) stays close to it.
-    let fit = fender::law::segment_fit::fit_segments(&raw.compression, 6);
+    let fit = fender::law::fit_segments(&raw.compression, 6);
     for d in [0.02, 0.05, 0.069, 0.09] {
         assert!(
             (fit.force(d) - raw.compression.force(d)).abs() < 2.5e3,
@@ -804,7 +804,7 @@ fn pulse_metrics_follow_their_documented_conventions() {
 
 #[test]
 fn reconstruct_with_braking_round_trips_by_root_finding() {
-    use fender::model::reconstruct::reconstruct_with_resistance;
+    use fender::model::reconstruct_with_resistance;
     each_variant(&["A2", "B2", "C3"], |name, label, c, law, r| {
         for target in [0.04, 0.07] {
             let rec =

@@ -3,11 +3,12 @@
 
 use crate::common;
 
-use fender::case::{Case, ChannelMap, Combine, RecordingFormat, RecordingSpec};
-use fender::recording::cfc::{cfc_filter, j211_corridor_db, Cfc};
-use fender::recording::checks::{run_checks, Status};
-use fender::recording::csv_reader::{parse_recording_csv, recording_csv_text};
-use fender::recording::{load, load_recording, paper_tables};
+use fender::case::Case;
+use fender::recording::{cfc_filter, j211_corridor_db, Cfc};
+use fender::recording::{load, load_recording};
+use fender::recording::{parse_recording_csv, recording_csv_text};
+use fender::recording::{run_checks, Status};
+use fender::recording::{ChannelMap, Combine, RecordingFormat, RecordingSpec};
 use fender::trace::{names, Trace};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -409,7 +410,7 @@ fn a_rigid_body_recording_passes_the_papers_three_checks_and_momentum() {
     let dir = tempfile::tempdir().unwrap();
     let case = model_recording_case(dir.path());
     let recording = load_recording(case.recording.as_ref().unwrap()).unwrap();
-    let checks = run_checks(&case, &recording);
+    let checks = run_checks(&case.test_inputs(), &recording);
     let get = |name: &str| checks.iter().find(|c| c.name == name).unwrap();
     for name in [
         "max_deformation_at_common_velocity",
@@ -429,10 +430,7 @@ fn a_rigid_body_recording_passes_the_papers_three_checks_and_momentum() {
     assert!(get("impact_forces_agree").figures["if_b_rms_difference_fraction_of_peak"] < 1e-6);
     assert!(get("impact_forces_agree").figures["if_t_rms_difference_fraction_of_peak"] < 1e-6);
     // And the measured restitution is the case's 0.54.
-    let q = fender::recording::quantities::PaperQuantities::from_trace(
-        &recording.trace,
-        &fender::recording::quantities::TestInputs::from_case(&case),
-    );
+    let q = fender::recording::PaperQuantities::from_trace(&recording.trace, &case.test_inputs());
     assert!((q.restitution(case.bullet.impact_speed_mps).unwrap() - 0.54).abs() < 0.01);
 }
 
@@ -465,7 +463,7 @@ fn a_biased_accelerometer_is_reported() {
     )
     .unwrap();
     let recording = load_recording(case.recording.as_ref().unwrap()).unwrap();
-    let checks = run_checks(&case, &recording);
+    let checks = run_checks(&case.test_inputs(), &recording);
     let offset = checks
         .iter()
         .find(|c| c.name == "pre_impact_offset")
@@ -533,7 +531,7 @@ fn nhtsa_10146_reads_with_si_units_signs_and_header_facts() {
 fn nhtsa_10146_check_reports_momentum_within_5_percent_and_where_forces_disagree() {
     let Some(case) = nhtsa_case() else { return };
     let recording = load_recording(case.recording.as_ref().unwrap()).unwrap();
-    let checks = run_checks(&case, &recording);
+    let checks = run_checks(&case.test_inputs(), &recording);
     let get = |name: &str| checks.iter().find(|c| c.name == name).unwrap();
     let momentum = get("momentum_balance");
     assert_eq!(momentum.status, Status::Pass, "{}", momentum.message);
@@ -592,54 +590,6 @@ fn nhtsa_10146_check_cli_writes_json_and_derive_curve_makes_a_usable_curve() {
     let shipped =
         std::fs::read_to_string(repo().join("models/systems/nhtsa-10146_dynamic.csv")).unwrap();
     assert_eq!(shipped, std::fs::read_to_string(&curve).unwrap());
-}
-
-// ---------------------------------------------------------------- Table 4
-
-#[test]
-fn table4_is_reproduced_and_its_inconsistencies_flagged() {
-    let rows = paper_tables::table4();
-    let get = |t: &str| rows.iter().find(|r| r.test == t).unwrap();
-    // Eq. 6 from Tables 2 and 3 (the systems README's figures).
-    for (t, eq6, implied) in [
-        ("A1", 349.0, 1.002),
-        ("A2", 1010.0, 1.742),
-        ("B3", 6014.0, 4.239),
-        ("C1", 315.0, 0.957),
-        ("C3", 2058.0, 2.387),
-    ] {
-        let r = get(t);
-        assert!((r.eq6_e_afc_j - eq6).abs() < 1.0, "{t}: {}", r.eq6_e_afc_j);
-        assert!(
-            (r.implied_speed_mps - implied).abs() < 0.001,
-            "{t}: {}",
-            r.implied_speed_mps
-        );
-    }
-    // B3 prints −0.1 % but its energies give +1.5 %.
-    let b3 = get("B3");
-    assert!((b3.recomputed_percent - 1.53).abs() < 0.01 && b3.percent_column_wrong);
-    // C1 and C3's E_afc need speeds that do not round to Table 3's.
-    let flagged: Vec<&str> = rows
-        .iter()
-        .filter(|r| r.energy_disagrees_with_speed)
-        .map(|r| r.test)
-        .collect();
-    assert_eq!(flagged, ["C1", "C3"]);
-    let wrong_percent: Vec<&str> = rows
-        .iter()
-        .filter(|r| r.percent_column_wrong)
-        .map(|r| r.test)
-        .collect();
-    assert_eq!(wrong_percent, ["B3"]);
-    // Where consistent, the printed % Dif. is reproduced to its printed digit.
-    for r in rows.iter().filter(|r| !r.percent_column_wrong) {
-        assert!(
-            (r.recomputed_percent - r.printed_percent).abs() <= 0.05 + 1e-9,
-            "{}",
-            r.test
-        );
-    }
 }
 
 // ---------------------------------------------------------------- bad input

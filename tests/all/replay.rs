@@ -5,13 +5,13 @@ use crate::common;
 
 use fender::case::Case;
 use fender::law::BumperLaw;
-use fender::model::replay_1d::replay_1d;
+use fender::model::replay_1d;
 use fender::model::{simulate, Collision, SimOptions, Simulation};
 use fender::replay::Replay;
 use fender::trace::{names, Trace};
-use fender::viz::report::{write_diagnosis_report, write_simulation_report, REPORT_SIZE_PX};
-use fender::viz::rrd::{encode_runs, write_rrd, write_rrd_runs, ARROW_M_PER_N};
-use fender::viz::rrd_read::{read_rrd, read_rrd_layout, RecordingContents};
+use fender::viz::{encode_runs, write_rrd, write_rrd_runs, ARROW_M_PER_N};
+use fender::viz::{read_rrd, read_rrd_layout, RecordingContents};
+use fender::viz::{write_diagnosis_report, write_simulation_report, REPORT_SIZE_PX};
 use fender::viz::{DiagnosisNote, MismatchWindow, RunView};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -542,7 +542,7 @@ fn cli_overlays_the_case_recording() {
     let recording = synthetic_recording(&run.sim.trace);
     std::fs::write(
         dir.path().join("rec.csv"),
-        fender::recording::csv_reader::recording_csv_text(&recording),
+        fender::recording::recording_csv_text(&recording),
     )
     .unwrap();
     let curve = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/systems/A_qs.csv");
@@ -583,7 +583,7 @@ fn cli_overlays_the_case_recording() {
 
 #[test]
 fn diagnose_writes_a_verified_rrd_and_a_report_of_both_models_over_the_recording() {
-    use fender::synthetic::{scenario::random_scenario, write_case};
+    use fender::synthetic::{random_scenario, write_case};
     let dir = tempfile::tempdir().unwrap();
     let generated = write_case(&random_scenario(7, "sprung_mass"), 7, dir.path()).unwrap();
     let rrd = dir.path().join("diag.rrd");
@@ -598,7 +598,7 @@ fn diagnose_writes_a_verified_rrd_and_a_report_of_both_models_over_the_recording
             .arg(&png),
     );
     assert_eq!(&std::fs::read(&png).unwrap()[..4], b"\x89PNG");
-    let recordings = fender::viz::rrd_read::read_rrd(&rrd).unwrap();
+    let recordings = fender::viz::read_rrd(&rrd).unwrap();
     assert_eq!(
         recordings.len(),
         2,

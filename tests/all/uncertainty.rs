@@ -5,7 +5,7 @@
 use crate::common::{fender, repo, run_ok};
 use fender::case::Case;
 use fender::law::{BumperLaw, QsMeasurement, ReboundRule};
-use fender::model::reconstruct::reconstruct;
+use fender::model::reconstruct;
 use fender::model::{simulate, Collision, SimOptions};
 use fender::uncertainty::{analyse, Analysis, ModelRun, Runner, Sampler, Settings};
 use fender::world::OrientationSet;

@@ -405,7 +405,7 @@ fn realistic_suspension_differences_stay_small_and_are_tabulated() {
 
 #[test]
 fn a_sweep_runs_on_every_rayon_thread_and_keeps_grid_order() {
-    use fender::world::sweep::run_sweep;
+    use fender::world::run_sweep;
     use std::collections::BTreeSet;
     use std::sync::Mutex;
     let c = case("A1");
@@ -642,7 +642,7 @@ fn sweep_rrd_holds_one_recording_per_offset() {
             .arg("--rrd")
             .arg(&rrd),
     );
-    let recordings = fender::viz::rrd_read::read_rrd(&rrd).unwrap();
+    let recordings = fender::viz::read_rrd(&rrd).unwrap();
     assert_eq!(recordings.len(), 3, "one recording per offset");
     let ids: std::collections::BTreeSet<&str> =
         recordings.iter().map(|r| r.recording_id.as_str()).collect();

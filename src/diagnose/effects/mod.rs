@@ -1,12 +1,12 @@
 //! The candidate library: one module per effect, each behind [`super::effect::Effect`].
 
-pub mod fracture;
-pub mod mass_error;
-pub mod no_effect;
-pub mod rate_dependence;
-pub mod sensor_bias;
-pub mod sprung_mass;
-pub mod tire_forces;
+pub(crate) mod fracture;
+pub(crate) mod mass_error;
+pub(crate) mod no_effect;
+pub(crate) mod rate_dependence;
+pub(crate) mod sensor_bias;
+pub(crate) mod sprung_mass;
+pub(crate) mod tire_forces;
 
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;

@@ -1,7 +1,7 @@
-//! The arithmetic of the paper's Table 4, redone from its Tables 2 and 3, with the places where
+//! Test: the arithmetic of the paper's Table 4, redone from its Tables 2 and 3, with the places where
 //! the printed tables disagree with themselves flagged (models/systems/README.md has the table).
 
-use crate::recording::quantities::energy_available_for_crush;
+use fender::recording::energy_available_for_crush;
 
 /// One crash test's printed figures: Table 2 masses, Table 3 speed, Table 4 energies and % Dif.
 #[derive(Debug, Clone, Copy)]
@@ -109,4 +109,50 @@ pub fn recompute(t: &PrintedTest) -> Recomputed {
 /// Table 4 redone for all nine tests.
 pub fn table4() -> Vec<Recomputed> {
     PRINTED.iter().map(recompute).collect()
+}
+
+#[test]
+fn table4_is_reproduced_and_its_inconsistencies_flagged() {
+    let rows = table4();
+    let get = |t: &str| rows.iter().find(|r| r.test == t).unwrap();
+    // Eq. 6 from Tables 2 and 3 (the systems README's figures).
+    for (t, eq6, implied) in [
+        ("A1", 349.0, 1.002),
+        ("A2", 1010.0, 1.742),
+        ("B3", 6014.0, 4.239),
+        ("C1", 315.0, 0.957),
+        ("C3", 2058.0, 2.387),
+    ] {
+        let r = get(t);
+        assert!((r.eq6_e_afc_j - eq6).abs() < 1.0, "{t}: {}", r.eq6_e_afc_j);
+        assert!(
+            (r.implied_speed_mps - implied).abs() < 0.001,
+            "{t}: {}",
+            r.implied_speed_mps
+        );
+    }
+    // B3 prints −0.1 % but its energies give +1.5 %.
+    let b3 = get("B3");
+    assert!((b3.recomputed_percent - 1.53).abs() < 0.01 && b3.percent_column_wrong);
+    // C1 and C3's E_afc need speeds that do not round to Table 3's.
+    let flagged: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.energy_disagrees_with_speed)
+        .map(|r| r.test)
+        .collect();
+    assert_eq!(flagged, ["C1", "C3"]);
+    let wrong_percent: Vec<&str> = rows
+        .iter()
+        .filter(|r| r.percent_column_wrong)
+        .map(|r| r.test)
+        .collect();
+    assert_eq!(wrong_percent, ["B3"]);
+    // Where consistent, the printed % Dif. is reproduced to its printed digit.
+    for r in rows.iter().filter(|r| !r.percent_column_wrong) {
+        assert!(
+            (r.recomputed_percent - r.printed_percent).abs() <= 0.05 + 1e-9,
+            "{}",
+            r.test
+        );
+    }
 }
