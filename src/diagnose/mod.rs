@@ -9,17 +9,17 @@
 //! unexplained residual looks like), [`measurement`] (the sensors' conventions) and [`report`]
 //! (the JSON and the explanation).
 
-pub(crate) mod augmented_model;
-pub(crate) mod effect;
+mod augmented_model;
+mod effect;
 pub mod effects;
-pub(crate) mod evidence;
-pub(crate) mod fit;
-pub(crate) mod measurement;
-pub(crate) mod misfit;
-pub(crate) mod observation;
-pub(crate) mod report;
-pub(crate) mod residual;
-pub(crate) mod select;
+mod evidence;
+mod fit;
+mod measurement;
+mod misfit;
+mod observation;
+mod report;
+mod residual;
+mod select;
 
 pub use augmented_model::{AugmentedModel, Prediction, SecondMass, VehicleBlocks};
 pub use fit::predict;

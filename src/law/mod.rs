@@ -1,10 +1,10 @@
 //! The bumper-system force-deformation law: curve from a QS measurement, rebound rules,
 //! hysteresis and energy. Both the 1-D and the 3-D model use [`BumperLaw`].
 
-pub(crate) mod bumper_law;
-pub(crate) mod curve;
-pub(crate) mod measurement;
-pub(crate) mod rebound;
+mod bumper_law;
+mod curve;
+mod measurement;
+mod rebound;
 pub(crate) mod segment_fit;
 
 pub use bumper_law::{BumperLaw, LawState};

@@ -1,14 +1,14 @@
 //! The paper's 1-D model: exact piecewise solution, summary, and the inverse solve.
 
-pub(crate) mod collision;
-pub(crate) mod energy;
+mod collision;
+mod energy;
 pub(crate) mod numeric;
-pub(crate) mod paper_model;
-pub(crate) mod piecewise;
+mod paper_model;
+mod piecewise;
 pub(crate) mod reconstruct;
 pub(crate) mod replay_1d;
-pub(crate) mod resistance;
-pub(crate) mod segment_motion;
+mod resistance;
+mod segment_motion;
 pub(crate) mod summary;
 
 pub use collision::Collision;

@@ -8,9 +8,9 @@ pub(crate) mod derive_curve;
 pub mod ev5;
 pub mod mme;
 pub(crate) mod quantities;
-pub(crate) mod source;
-pub(crate) mod spec;
-pub(crate) mod units;
+mod source;
+mod spec;
+mod units;
 
 use crate::error::{InputError, Result};
 use crate::trace::Trace;

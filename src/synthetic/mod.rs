@@ -5,9 +5,9 @@
 //! noise on every channel, then its CFC class — and writes the case, its QS curve, its recording and,
 //! apart, the truth. [`blind`] runs the diagnosis on such cases and scores it.
 
-pub(crate) mod blind;
-pub(crate) mod scenario;
-pub(crate) mod truth_model;
+mod blind;
+mod scenario;
+mod truth_model;
 
 pub use blind::{evaluate, evaluate_with, BlindReport, CaseResult, Generator};
 pub use scenario::{

@@ -7,8 +7,6 @@ use super::scenario::{OutOfVocabulary, Scenario, TrueEffect, Who};
 
 /// Integration step, s.
 const STEP_S: f64 = 1e-5;
-/// Standard gravity, m/s².
-
 /// True motion sampled at the recording rate.
 #[derive(Debug, Clone, Default)]
 pub struct TruthSamples {

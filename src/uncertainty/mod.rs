@@ -4,15 +4,15 @@
 //! sensitivity indices. The method is in docs/uncertainty.md.
 
 pub(crate) mod analysis;
-pub(crate) mod copula;
-pub(crate) mod design;
-pub(crate) mod distribution;
-pub(crate) mod normal;
-pub(crate) mod runner;
-pub(crate) mod sensitivity;
-pub(crate) mod spec;
-pub(crate) mod stats;
-pub(crate) mod unit;
+mod copula;
+mod design;
+mod distribution;
+mod normal;
+mod runner;
+mod sensitivity;
+mod spec;
+mod stats;
+mod unit;
 
 pub use analysis::{analyse, Analysis, Settings};
 pub use design::Sampler;

@@ -5,11 +5,11 @@
 
 pub(crate) mod report;
 pub(crate) mod rrd;
-pub(crate) mod rrd_layout;
-pub(crate) mod rrd_read;
-pub(crate) mod rrd_stream;
-pub(crate) mod run_view;
-pub(crate) mod series;
+mod rrd_layout;
+mod rrd_read;
+mod rrd_stream;
+mod run_view;
+mod series;
 pub(crate) mod sweep_plot;
 pub(crate) mod uncertainty_plot;
 

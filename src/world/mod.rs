@@ -7,20 +7,20 @@
 //! the force along the normal, regularised Coulomb friction ([`FaceFriction`]) the tangential
 //! force, and a stiff law the body-to-body force once the bumpers ride over each other.
 
-pub(crate) mod bumper_contact;
-pub(crate) mod crash_recorder;
-pub(crate) mod crash_run;
-pub(crate) mod crash_steps;
-pub(crate) mod crash_world;
-pub(crate) mod energy_ledger;
-pub(crate) mod face_friction;
-pub(crate) mod orientation;
+mod bumper_contact;
+mod crash_recorder;
+mod crash_run;
+mod crash_steps;
+mod crash_world;
+mod energy_ledger;
+mod face_friction;
+mod orientation;
 pub(crate) mod sweep;
-pub(crate) mod urdf_extension;
-pub(crate) mod urdf_geometry;
-pub(crate) mod urdf_loader;
-pub(crate) mod vehicle;
-pub(crate) mod vehicle_catalog;
+mod urdf_extension;
+mod urdf_geometry;
+mod urdf_loader;
+mod vehicle;
+mod vehicle_catalog;
 
 pub use bumper_contact::BumperContact;
 pub use crash_run::{simulate_3d, Crash3d, Options3d, Results3d, Simulation3d};

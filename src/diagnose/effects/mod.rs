@@ -1,12 +1,12 @@
 //! The candidate library: one module per effect, each behind [`super::effect::Effect`].
 
-pub(crate) mod fracture;
-pub(crate) mod mass_error;
+mod fracture;
+mod mass_error;
 pub(crate) mod no_effect;
-pub(crate) mod rate_dependence;
-pub(crate) mod sensor_bias;
-pub(crate) mod sprung_mass;
-pub(crate) mod tire_forces;
+mod rate_dependence;
+mod sensor_bias;
+mod sprung_mass;
+mod tire_forces;
 
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;
