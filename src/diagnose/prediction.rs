@@ -5,10 +5,9 @@
 
 use super::augmented_model::{Prediction, Vehicle};
 use super::measurement::{COMPARISON_CFC, FILTER_GUARD_S};
-use crate::case::{Case, RecordingFormat};
-use crate::recording::cfc::{cfc_filter, Cfc};
+use crate::case::Case;
 use crate::recording::ev5;
-use crate::recording::units::to_si;
+use crate::recording::{cfc_filter, to_si, Cfc, RecordingFormat};
 use serde::Serialize;
 
 /// Which part of a vehicle an unfitted accelerometer measures, and along which axis.

@@ -1,13 +1,13 @@
 //! The candidate library: one module per effect, each behind [`super::effect::Effect`].
 
-pub mod engine_stack;
-pub mod fracture;
-pub mod mass_error;
-pub mod no_effect;
-pub mod rate_dependence;
-pub mod sensor_bias;
-pub mod sprung_mass;
-pub mod tire_forces;
+mod engine_stack;
+mod fracture;
+mod mass_error;
+pub(crate) mod no_effect;
+mod rate_dependence;
+mod sensor_bias;
+mod sprung_mass;
+mod tire_forces;
 
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;
