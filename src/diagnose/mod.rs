@@ -54,6 +54,10 @@ pub fn diagnose_recorded(case: &Case, trace: &Trace) -> Result<Diagnosis> {
         d.time_base_s,
         recording_cfc,
     );
+    if let Some(words) = prediction::words(&d.prediction_test) {
+        d.explanation.push(' ');
+        d.explanation.push_str(&words);
+    }
     Ok(d)
 }
 

@@ -205,3 +205,32 @@ pub fn unfitted_channels(case: &Case) -> Vec<UnfittedChannel> {
         })
         .collect()
 }
+
+/// One sentence on the prediction test for the explanation, `None` when nothing was predicted.
+pub fn words(tests: &[PredictionTest]) -> Option<String> {
+    let predicted: Vec<&PredictionTest> = tests
+        .iter()
+        .filter(|t| t.diagnosed_predicts_better.is_some())
+        .collect();
+    if predicted.is_empty() {
+        return None;
+    }
+    let better = predicted
+        .iter()
+        .filter(|t| t.diagnosed_predicts_better == Some(true))
+        .count();
+    let list: Vec<String> = predicted
+        .iter()
+        .map(|t| {
+            format!(
+                "{} {:.3} against {:.3}",
+                t.channel, t.rms_diagnosed_model, t.rms_paper_model
+            )
+        })
+        .collect();
+    Some(format!(
+        "Of the {} longitudinal channels no fit used, the diagnosed model predicts {better} better than the paper's model ({}).",
+        predicted.len(),
+        list.join("; ")
+    ))
+}

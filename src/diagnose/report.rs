@@ -317,10 +317,12 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                 .first()
                 .map(|s| (scored_label(library, s), s.fit.rms));
             let (name, text) = if sel.verdict == Verdict::Unexplained {
-                let partial = sel
-                    .chosen
-                    .as_ref()
-                    .map(|s| (scored_label(library, s), &s.fit));
+                let partial = sel.chosen.as_ref().map(|s| {
+                    let meaning = effect_of(ctx, library, s)
+                        .effect()
+                        .meaning(ctx, &s.fit.values);
+                    (format!("{} ({meaning})", scored_label(library, s)), &s.fit)
+                });
                 (
                     "unexplained",
                     explain_unexplained(ctx, none.rms, partial, &sel),
@@ -533,7 +535,12 @@ fn explain_unexplained(
             " The best partial candidate, {name}, leaves {:.3}{}; it is not named.",
             f.rms,
             if sel.held_out.passes() {
-                String::new()
+                format!(
+                    " and predicts the held-out blocks better ({:.3} against the paper's model's {:.3}, no channel worse) but is not adequate in {}",
+                    sel.held_out.rms_after,
+                    sel.held_out.rms_before,
+                    channels_left(ctx.observation, &f.prediction, &sel.none.prediction).join(", ")
+                )
             } else {
                 " and does not hold on the held-out blocks".into()
             }

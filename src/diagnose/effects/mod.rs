@@ -20,14 +20,20 @@ pub fn library(obs: &Observation) -> Vec<Box<dyn Effect>> {
         Box::new(fracture::Fracture),
     ];
     for vehicle in instrumented_vehicles(obs) {
-        for force_on_instrumented in [true, false] {
-            for crushing in [false, true] {
-                all.push(Box::new(sprung_mass::SprungMass {
-                    vehicle,
-                    force_on_instrumented,
-                    crushing,
-                }));
-            }
+        // (force on the instrumented part, crushing coupling, mount with free play)
+        for (force_on_instrumented, crushing, free_play) in [
+            (true, false, false),
+            (true, true, false),
+            (false, false, false),
+            (false, true, false),
+            (true, false, true),
+        ] {
+            all.push(Box::new(sprung_mass::SprungMass {
+                vehicle,
+                force_on_instrumented,
+                crushing,
+                free_play,
+            }));
         }
         all.push(Box::new(engine_stack::EngineStack { vehicle }));
         all.push(Box::new(tire_forces::TireForces { vehicle }));

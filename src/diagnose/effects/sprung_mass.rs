@@ -16,7 +16,13 @@ pub struct SprungMass {
     /// True for a crushing coupling (compression only, plastic unloading) instead of an
     /// elastic mount; it adds the parameter `coupling_restitution`.
     pub crushing: bool,
+    /// True for an elastic mount with free play (it carries nothing until the parts have moved
+    /// `free_play_m` apart, as a worn or loose engine mount); it adds `free_play_m`.
+    pub free_play: bool,
 }
+
+/// Largest free play of a mount, m.
+const MAX_FREE_PLAY_M: f64 = 0.02;
 
 impl Effect for SprungMass {
     fn name(&self) -> &'static str {
@@ -52,6 +58,13 @@ impl Effect for SprungMass {
                 upper: 0.95,
             });
         }
+        if self.free_play {
+            p.push(Parameter {
+                name: "free_play_m",
+                lower: 0.0,
+                upper: MAX_FREE_PLAY_M,
+            });
+        }
         p
     }
 
@@ -65,6 +78,9 @@ impl Effect for SprungMass {
                     if self.crushing {
                         start.push(0.3);
                     }
+                    if self.free_play {
+                        start.push(0.005);
+                    }
                     grid.push(start);
                 }
             }
@@ -73,13 +89,17 @@ impl Effect for SprungMass {
     }
 
     fn augment(&self, model: &mut AugmentedModel, v: &[f64]) {
-        blocks_mut(model, self.vehicle).second_mass = Some(SecondMass::coupling(
+        let mut part = SecondMass::coupling(
             v[0],
             v[1],
             v[2],
             self.force_on_instrumented,
             self.crushing.then(|| v[3]),
-        ));
+        );
+        if self.free_play {
+            part.free_play_m = v[3];
+        }
+        blocks_mut(model, self.vehicle).second_mass = Some(part);
     }
 
     fn reported(&self, ctx: &Context, v: &[f64]) -> Vec<(&'static str, f64)> {
@@ -96,6 +116,7 @@ impl Effect for SprungMass {
                 "coupling_restitution",
                 if self.crushing { v[3] } else { 1.0 },
             ),
+            ("free_play_m", if self.free_play { v[3] } else { 0.0 }),
         ]
     }
 
@@ -131,7 +152,15 @@ impl Effect for SprungMass {
                 v[3], v[1], v[2]
             )
         } else {
-            format!("mounts at {:.1} Hz with damping ratio {:.2}", v[1], v[2])
+            let play = if self.free_play {
+                format!(" and {:.1} mm of free play", 1e3 * v[3])
+            } else {
+                String::new()
+            };
+            format!(
+                "mounts at {:.1} Hz with damping ratio {:.2}{play}",
+                v[1], v[2]
+            )
         };
         if self.force_on_instrumented {
             format!(
