@@ -528,8 +528,13 @@ impl AugmentedModel {
         let [acc_b, acc_t, other_b, other_t] = readings;
         let bullet_accel_mps2 = filter(acc_b);
         let target_accel_mps2 = filter(acc_t);
-        let bullet_other_accel_mps2 = filter(other_b);
-        let target_other_accel_mps2 = filter(other_t);
+        // A rigid vehicle's other part is the vehicle itself: no second filtering.
+        let other = |b: Option<&Body>, raw: Vec<f64>, filtered: &[f64]| match b {
+            Some(b) if b.other_kg > 0.0 => filter(raw),
+            _ => filtered.to_vec(),
+        };
+        let bullet_other_accel_mps2 = other(Some(&bullet), other_b, &bullet_accel_mps2);
+        let target_other_accel_mps2 = other(target.as_ref(), other_t, &target_accel_mps2);
         let deformation_m = filter(chi);
         let zero = contact_index(start_s, dt_s, n);
         let velocity = |a: &[f64], initial: f64| {

@@ -46,6 +46,10 @@ pub trait Effect: Send + Sync {
     fn name(&self) -> &'static str;
     /// The vehicle it acts on, if it belongs to one.
     fn vehicle(&self) -> Option<Vehicle>;
+    /// Whether it is a candidate for this recording at all (physics it cannot show is not tried).
+    fn applies(&self, _obs: &Observation) -> bool {
+        true
+    }
     /// Its parameters with bounds for this case.
     fn parameters(&self, ctx: &Context) -> Vec<Parameter>;
     /// Starting points for the fit (multi-start), each inside the bounds.

@@ -5,8 +5,7 @@
 //!   [`NOISE_GATE`] noise floors, the effect lowers the residual below [`MIN_IMPROVEMENT`] of the
 //!   baseline's and beats it on BIC by [`BIC_MARGIN`] plus the price of the structures tried —
 //!   and it is **adequate**: in every channel its residual is within [`ADEQUATE_NOISE`] of that
-//!   channel's noise floors or below [`ADEQUATE_FRACTION`] of the baseline's residual there (or
-//!   the baseline already fits that channel within [`GROSS_MISFIT`] and the model no worse), and
+//!   channel's noise floors or below [`ADEQUATE_FRACTION`] of the baseline's residual there, and
 //!   on the held-out blocks it predicts better than the paper's model with no channel clearly
 //!   worse ([`WORSE_CHANNEL`]).
 //! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors (or one
@@ -352,8 +351,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
 
 /// The channels a model leaves unexplained: its residual there is above [`ADEQUATE_NOISE`] of
 /// the channel's noise floors and above [`ADEQUATE_FRACTION`] of the refined paper's model's
-/// (`none`), unless `none` already fits that channel within [`GROSS_MISFIT`] of its scale and the
-/// model does not fit it worse. Adequate models leave none.
+/// (`none`). Adequate models leave none.
 pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -> Vec<String> {
     let after = channel_rms(obs, model);
     let before = channel_rms(obs, none);
@@ -361,13 +359,9 @@ pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -
         .iter()
         .zip(after.iter().zip(&before))
         .filter(|(c, (a, b))| {
-            // A channel the paper's model already fits to within what an imperfect QS curve
-            // leaves (GROSS_MISFIT of its scale) need not improve, only not get worse.
-            let not_misfit = b.1 <= GROSS_MISFIT && a.1 <= b.1;
             a.1.is_finite()
                 && a.1 > ADEQUATE_NOISE * c.noise / c.scale
                 && a.1 > ADEQUATE_FRACTION * b.1
-                && !not_misfit
         })
         .map(|(c, _)| c.kind.name().to_string())
         .collect()

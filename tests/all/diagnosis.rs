@@ -253,7 +253,7 @@ fn every_effect_in_the_library_is_well_formed() {
     let trace = fender::recording::load(case.recording.as_ref().unwrap()).unwrap();
     let prepared = Prepared::new(&case, &trace).unwrap();
     let ctx = prepared.context();
-    let library = effects::library(&prepared.observation);
+    let library = effects::catalogue(&prepared.observation);
     assert!(library.len() >= 10, "{} effects", library.len());
     for e in &library {
         let params = e.parameters(&ctx);

@@ -5,9 +5,16 @@
 //! reads nothing until the gap closes, then a hard pulse that stops it, while the body's
 //! accelerometer reads less than IF/M during that pulse and more after it.
 
+use super::sprung_mass::SprungMass;
 use crate::diagnose::augmented_model::{AugmentedModel, SecondMass, Stack, Vehicle};
 use crate::diagnose::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::diagnose::observation::Observation;
 use crate::units::STANDARD_GRAVITY_MPS2 as G;
+
+/// Least crush of the front structure before an engine stack can be reached, m: bumper beam,
+/// crush cans and radiator support lie ahead of it. Shallower crashes (the bumper-to-bumper
+/// tests of the paper) are not offered this candidate.
+pub const ENGINE_REACH_M: f64 = 0.15;
 
 /// Restitution of the stack's crush: engine and radiator crush nearly plastically.
 pub const STACK_RESTITUTION: f64 = 0.1;
@@ -33,6 +40,11 @@ impl Effect for EngineStack {
 
     fn vehicle(&self) -> Option<Vehicle> {
         Some(self.vehicle)
+    }
+
+    fn applies(&self, obs: &Observation) -> bool {
+        // Ahead of the striking vehicle's accelerometer, behind ENGINE_REACH_M of structure.
+        self.vehicle == Vehicle::Bullet && obs.max_deformation_m() >= ENGINE_REACH_M
     }
 
     fn parameters(&self, ctx: &Context) -> Vec<Parameter> {
@@ -77,9 +89,7 @@ impl Effect for EngineStack {
             for gap in [0.25 * d, 0.5 * d] {
                 for stack in [10.0, 25.0] {
                     for mount in [3.0, 10.0] {
-                        for yield_g in [5.0, 20.0] {
-                            grid.push(vec![fraction, gap, stack, mount, yield_g, 0.3]);
-                        }
+                        grid.push(vec![fraction, gap, stack, mount, 10.0, 0.3]);
                     }
                 }
             }
@@ -117,16 +127,14 @@ impl Effect for EngineStack {
     }
 
     fn observed(&self, ctx: &Context) -> String {
-        let Some(e) = ctx.evidence.vehicle(self.vehicle) else {
-            return String::new();
-        };
-        format!(
-            "The accelerometer-implied force is {:.0} % of IF while the force rises and {:.0} % while it falls; the largest departure, {:+.0} % of the peak force, is at {:.0} ms.",
-            100.0 * e.accel_force_ratio_early,
-            100.0 * e.accel_force_ratio_late,
-            100.0 * e.accel_force_largest_departure,
-            1e3 * e.accel_force_largest_departure_s
-        )
+        // What the accelerometer shows against IF is the same evidence as for any second mass.
+        SprungMass {
+            vehicle: self.vehicle,
+            force_on_instrumented: true,
+            crushing: false,
+            free_play: false,
+        }
+        .observed(ctx)
     }
 
     fn caveats(&self, _ctx: &Context) -> Vec<String> {

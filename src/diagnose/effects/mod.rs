@@ -12,9 +12,9 @@ mod tire_forces;
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;
 
-/// Every candidate for this recording: the law's effects once, the per-vehicle effects for
-/// each instrumented vehicle.
-pub fn library(obs: &Observation) -> Vec<Box<dyn Effect>> {
+/// Every registered effect: the law's effects once, the per-vehicle effects for each
+/// instrumented vehicle.
+pub fn catalogue(obs: &Observation) -> Vec<Box<dyn Effect>> {
     let mut all: Vec<Box<dyn Effect>> = vec![
         Box::new(rate_dependence::RateDependence),
         Box::new(fracture::Fracture),
@@ -41,4 +41,12 @@ pub fn library(obs: &Observation) -> Vec<Box<dyn Effect>> {
         all.push(Box::new(sensor_bias::SensorBias { vehicle }));
     }
     all
+}
+
+/// The candidates for this recording: the entries of [`catalogue`] that apply to it.
+pub fn library(obs: &Observation) -> Vec<Box<dyn Effect>> {
+    catalogue(obs)
+        .into_iter()
+        .filter(|e| e.applies(obs))
+        .collect()
 }
