@@ -355,13 +355,22 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
 pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -> Vec<String> {
     let after = channel_rms(obs, model);
     let before = channel_rms(obs, none);
+    // A bystander channel carries little of the paper's model's misfit (below ADEQUATE_FRACTION
+    // of the worst channel's): it need only not get worse. The worst channel always counts.
+    let worst = before
+        .iter()
+        .map(|b| b.1)
+        .filter(|b| b.is_finite())
+        .fold(0.0f64, f64::max);
     obs.channels
         .iter()
         .zip(after.iter().zip(&before))
         .filter(|(c, (a, b))| {
+            let bystander = b.1 <= ADEQUATE_FRACTION * worst && a.1 <= b.1;
             a.1.is_finite()
                 && a.1 > ADEQUATE_NOISE * c.noise / c.scale
                 && a.1 > ADEQUATE_FRACTION * b.1
+                && !bystander
         })
         .map(|(c, _)| c.kind.name().to_string())
         .collect()
