@@ -22,7 +22,7 @@ mod report;
 mod residual;
 mod select;
 
-pub use augmented_model::{AugmentedModel, Prediction, SecondMass, VehicleBlocks};
+pub use augmented_model::{AugmentedModel, Prediction, SecondMass, Stack, VehicleBlocks};
 pub use fit::predict;
 pub use prediction::{Measures, PredictionTest};
 pub use report::{Candidate, Diagnosis};

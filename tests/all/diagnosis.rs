@@ -4,7 +4,7 @@
 use fender::case::Case;
 use fender::diagnose::Measures;
 use fender::diagnose::{diagnose_case, Diagnosis};
-use fender::diagnose::{AugmentedModel, SecondMass, VehicleBlocks};
+use fender::diagnose::{AugmentedModel, SecondMass, Stack, VehicleBlocks};
 use fender::law::{BumperLaw, PiecewiseLinear, ReboundRule};
 use fender::model::{simulate, Collision, SimOptions};
 use fender::recording::{cfc_filter, Cfc};
@@ -232,6 +232,50 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     }
     // The bottom-of-engine sensor is declared valid only to 66.9 ms.
     assert!(engine.iter().any(|p| p.compared_s[1] < 0.067));
+}
+
+/// The engine stack: the engine reads only its mount's pull until it has travelled the gap, then
+/// the stack's pulse stops it; the barrier's impulse equals the momentum lost by body and engine
+/// together (the stack's force and the structure's both act on the vehicle).
+#[test]
+fn an_engine_stack_engages_after_its_gap_and_conserves_momentum() {
+    let mut m = model();
+    m.target = None;
+    m.impact_speed_mps = 8.0;
+    let mut part = SecondMass::coupling(0.8, 5.0, 0.3, true, None);
+    part.yield_force_n = Some(5.0 * 9.80665 * 360.0);
+    part.stack = Some(Stack {
+        gap_m: 0.04,
+        frequency_hz: 20.0,
+        restitution: 0.1,
+    });
+    m.bullet.second_mass = Some(part);
+    let (dt, n) = (1e-4, 3000);
+    let p = m.predict(0.0, dt, n, &[]);
+    // Before the engine has travelled 4 cm (about 5 ms at 8 m/s) it feels at most its mount.
+    let early = (0..40)
+        .map(|i| p.bullet_other_accel_mps2[i].abs())
+        .fold(0.0, f64::max);
+    assert!(
+        early <= 5.0 * 9.80665 + 1e-6,
+        "engine reads {early} m/s² before the gap closes"
+    );
+    let hard = p
+        .bullet_other_accel_mps2
+        .iter()
+        .fold(0.0f64, |a, &x| a.min(x));
+    assert!(
+        hard < -20.0 * 9.80665,
+        "the stack never stops the engine: {hard} m/s²"
+    );
+    let integral = |x: &[f64]| x.iter().sum::<f64>() * dt;
+    let impulse = integral(&p.force_n);
+    let momentum =
+        -(1440.0 * integral(&p.bullet_accel_mps2) + 360.0 * integral(&p.bullet_other_accel_mps2));
+    assert!(
+        (impulse - momentum).abs() < 0.01 * impulse,
+        "impulse {impulse} N·s, momentum lost {momentum} kg·m/s"
+    );
 }
 
 /// Writes `s` into a temporary folder and diagnoses it from its files.
