@@ -36,6 +36,12 @@ pub struct EnergyLedger {
     pub tyre_j: f64,
     /// Energy dissipated in the suspension dampers (0 in 1-D).
     pub suspension_j: f64,
+    /// Potential energy (gravity and suspension springs) that the physics engine's position
+    /// correction added by moving bodies without velocity (chiefly the tyre contacts'
+    /// penetration correction); negative when it removed energy (0 in 1-D). Absent from older
+    /// JSON.
+    #[serde(default)]
+    pub position_correction_j: f64,
 }
 
 impl EnergyLedger {
@@ -49,9 +55,12 @@ impl EnergyLedger {
     }
 
     /// The signed relative balance error: (initial kinetic energy − final kinetic energy −
-    /// potential change − everything dissipated) / initial kinetic energy.
+    /// potential change + its part from position correction − everything dissipated) /
+    /// initial kinetic energy.
     pub fn balance_error(&self) -> f64 {
-        let explained = self.final_kinetic_j + self.potential_change_j + self.dissipated_j();
+        let explained = self.final_kinetic_j + self.potential_change_j
+            - self.position_correction_j
+            + self.dissipated_j();
         (self.initial_kinetic_j - explained) / self.initial_kinetic_j
     }
 }

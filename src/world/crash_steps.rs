@@ -130,7 +130,7 @@ pub fn run_steps(
         WorkMeter::default(),
         WorkMeter::default(),
     );
-    let (mut tyre_j, mut damper_j) = (0.0, 0.0);
+    let (mut tyre_j, mut damper_j, mut correction_j) = (0.0, 0.0, 0.0);
     let mut max_deformation = (0.0f64, 0.0, 0.0);
     let mut peak_force_n = 0.0f64;
     let mut peak_accel = [0.0f64; 2];
@@ -228,6 +228,7 @@ pub fn run_steps(
                 body: body_work,
                 tyre_j,
                 damper_j,
+                correction_j,
             };
             ledger_at_separation = Some(close_ledger(world, &energy0, &works));
         }
@@ -249,6 +250,7 @@ pub fn run_steps(
             );
         }
         let damper_before = world.damper_power_w();
+        let potential_before = world.potential_j();
         world.step();
         let power_after = powers(world, &forces);
         law_work.add(power_before[0], power_after[0], dt);
@@ -256,6 +258,10 @@ pub fn run_steps(
         body_work.add(power_before[2], power_after[2], dt);
         tyre_j -= wheel_power * dt;
         damper_j += 0.5 * (damper_before + world.damper_power_w()) * dt;
+        // The potential energy the step's motion converted is minus the conservative forces'
+        // work along the integrated velocities; what else changed it is rapier's position
+        // correction, which moves bodies without velocity.
+        correction_j += world.potential_j() - potential_before + world.conservative_power_w() * dt;
         let accel = [
             (world.chassis_velocity(&world.bullet).x - chassis_v[0]) / dt,
             (world.chassis_velocity(&world.target).x - chassis_v[1]) / dt,
@@ -331,6 +337,7 @@ struct Works {
     body: WorkMeter,
     tyre_j: f64,
     damper_j: f64,
+    correction_j: f64,
 }
 
 /// The ledger from first contact (`energy0`) to now.
@@ -355,6 +362,7 @@ fn close_ledger(world: &CrashWorld, energy0: &[WorldEnergy; 2], works: &Works) -
         contact_friction_j: works.friction.net_j(),
         body_contact_j: works.body.net_j(),
         suspension_j: works.damper_j,
+        position_correction_j: works.correction_j,
     }
 }
 

@@ -125,6 +125,15 @@ pub struct VehicleBodies {
     pub drivetrain: Drivetrain,
 }
 
+/// One wheel's suspension force for the current step, split into spring and damper parts, N.
+#[derive(Debug, Clone, Copy)]
+struct SuspensionForce {
+    chassis: RigidBodyHandle,
+    wheel: RigidBodyHandle,
+    spring_on_wheel: Vector,
+    damper_on_wheel: Vector,
+}
+
 /// Collision groups: bodies and wheels meet only the ground (bumpers are not rapier colliders).
 const GROUND: Group = Group::GROUP_1;
 const BODY: Group = Group::GROUP_2;
@@ -161,6 +170,8 @@ pub struct CrashWorld {
     pub bullet_dive_rad: f64,
     /// Potential energy of the world at first contact (the reference for [`WorldEnergy`]).
     potential_zero_j: f64,
+    /// The suspension forces applied for the current step.
+    suspension_forces: Vec<SuspensionForce>,
     time_s: f64,
 }
 
@@ -244,6 +255,7 @@ impl CrashWorld {
             offset_overlap_m,
             bullet_dive_rad: 0.0,
             potential_zero_j: 0.0,
+            suspension_forces: Vec::new(),
             time_s: 0.0,
         };
         crash.settle();
@@ -268,6 +280,7 @@ impl CrashWorld {
         self.world.integration_parameters.num_solver_iterations = 2;
         let steps = (SETTLE_TIME_S / SETTLE_STEP_S).round() as usize;
         for _ in 0..steps {
+            self.apply_contact_forces(&[]);
             self.world.step();
         }
         self.world.integration_parameters.dt = dt;
@@ -458,7 +471,76 @@ impl CrashWorld {
                 }
             }
         }
+        self.apply_suspension();
         self.apply_wheel_forces(false) + self.apply_wheel_forces(true)
+    }
+
+    /// Applies each sprung wheel's spring-damper force between wheel and chassis at the wheel
+    /// centre, along the chassis' vertical axis, and keeps it for the power of the step.
+    fn apply_suspension(&mut self) {
+        self.suspension_forces.clear();
+        for v in [&self.bullet, &self.target] {
+            let chassis = &self.world.bodies[v.chassis];
+            let pose = *chassis.position();
+            let up = pose.rotation * Vector::Z;
+            for wheel in &v.wheel_bodies {
+                let (Some(h), (k, c, rest)) = (wheel.body, wheel.spring) else {
+                    continue;
+                };
+                let centre = self.world.bodies[h].translation();
+                let travel = (pose.inverse() * centre - wheel.center_m).z;
+                let rate =
+                    (self.world.bodies[h].linvel() - chassis.velocity_at_point(centre)).dot(up);
+                self.suspension_forces.push(SuspensionForce {
+                    chassis: v.chassis,
+                    wheel: h,
+                    spring_on_wheel: -up * (k * (travel - rest)),
+                    damper_on_wheel: -up * (c * rate),
+                });
+            }
+        }
+        for f in &self.suspension_forces {
+            let centre = self.world.bodies[f.wheel].translation();
+            let on_wheel = f.spring_on_wheel + f.damper_on_wheel;
+            self.world.bodies[f.wheel].add_force(on_wheel, true);
+            self.world.bodies[f.chassis].add_force_at_point(-on_wheel, centre, true);
+        }
+    }
+
+    /// Power of the conservative forces at the current velocities, W: gravity on every body
+    /// and the suspension springs as applied for the current step. Their work is the potential
+    /// energy the motion itself converts.
+    pub fn conservative_power_w(&self) -> f64 {
+        let gravity: f64 = self
+            .all_bodies(&self.bullet)
+            .chain(self.all_bodies(&self.target))
+            .map(|h| {
+                let b = &self.world.bodies[h];
+                -b.mass() * STANDARD_GRAVITY_MPS2 * b.linvel().z
+            })
+            .sum();
+        gravity
+            + self
+                .suspension_forces
+                .iter()
+                .map(|f| f.spring_on_wheel.dot(self.suspension_rate(f)))
+                .sum::<f64>()
+    }
+
+    /// Power dissipated in the suspension dampers as applied for the current step, at the
+    /// current velocities, W (≥ 0 while the damper force opposes the motion).
+    pub fn damper_power_w(&self) -> f64 {
+        -self
+            .suspension_forces
+            .iter()
+            .map(|f| f.damper_on_wheel.dot(self.suspension_rate(f)))
+            .sum::<f64>()
+    }
+
+    /// Velocity of a suspension force's wheel relative to its chassis at the wheel centre.
+    fn suspension_rate(&self, f: &SuspensionForce) -> Vector {
+        let w = &self.world.bodies[f.wheel];
+        w.linvel() - self.world.bodies[f.chassis].velocity_at_point(w.translation())
     }
 
     /// Brakes (once `brake_onset_s` is reached) and rolling resistance of the bullet or (with
@@ -587,6 +669,12 @@ impl CrashWorld {
         both
     }
 
+    /// The potential energy (gravity and suspension springs) of both vehicles now, J.
+    pub fn potential_j(&self) -> f64 {
+        let [b, t] = self.energy();
+        b.potential_j + t.potential_j
+    }
+
     /// The energy one vehicle holds now (potential from the world's zero), J.
     fn vehicle_energy(&self, v: &VehicleBodies) -> WorldEnergy {
         let mut e = WorldEnergy::default();
@@ -613,24 +701,6 @@ impl CrashWorld {
             e.potential_j += 0.5 * k * (travel - target).powi(2);
         }
         e
-    }
-
-    /// Power dissipated in the suspension dampers now, W (≥ 0).
-    pub fn damper_power_w(&self) -> f64 {
-        let mut power = 0.0;
-        for v in [&self.bullet, &self.target] {
-            let chassis = &self.world.bodies[v.chassis];
-            let up = chassis.position().rotation * Vector::Z;
-            for wheel in &v.wheel_bodies {
-                let (Some(h), (_, c, _)) = (wheel.body, wheel.spring) else {
-                    continue;
-                };
-                let body = &self.world.bodies[h];
-                let rate = (body.linvel() - chassis.velocity_at_point(body.translation())).dot(up);
-                power += c * rate * rate;
-            }
-        }
-        power
     }
 }
 
@@ -753,17 +823,12 @@ fn add_vehicle(
                     locked |= JointAxesMask::ANG_Y;
                 }
                 // Spring preloaded so that the design ride height is the static equilibrium.
+                // fender applies the spring-damper force itself (`apply_suspension`), so that
+                // its work is measured like every other force; the joint only guides the wheel.
                 let preload_m = -load_n / wheel.stiffness_npm;
                 let joint = GenericJointBuilder::new(locked)
                     .local_anchor1(center)
                     .local_anchor2(Vector::ZERO)
-                    .motor_model(JointAxis::LinZ, MotorModel::ForceBased)
-                    .motor_position(
-                        JointAxis::LinZ,
-                        preload_m,
-                        wheel.stiffness_npm,
-                        wheel.damping_nspm,
-                    )
                     .build();
                 world.impulse_joints.insert(chassis, handle, joint, true);
                 wheels.push((handle, wheel.radius_m));
@@ -864,3 +929,4 @@ fn matched_overlap(bullet: &VehicleBox, target: &VehicleBox) -> (f64, f64) {
     };
     (overlap(1), overlap(2))
 }
+

@@ -674,14 +674,16 @@ fn a2_raised(raise_m: f64) -> Simulation3d {
 #[test]
 fn the_vertical_force_follows_the_face_geometry_above_and_below() {
     // The van's face bar is flat over its lower 19 cm and leans back over its top 5 cm
-    // (models/vehicles/README.md). Lowered 5 cm, the Tercel's cover supports (top 6 cm below
-    // the bar's top when aligned) meet the inclined top: the normal tilts up, the target is
-    // pushed up and forward, the van down and back. Raised 5 cm, they meet the flat face: only
-    // the face friction acts vertically, and it resists the faces' relative slide.
+    // (models/vehicles/README.md). Lowered 6 cm, the Tercel's cover supports (top 6 cm below
+    // the bar's top when aligned) sit 1 cm up the inclined top: the normal tilts up, the target
+    // is pushed up and forward, the van down and back. (Lowered exactly 5 cm, the supports'
+    // lower edge sits on the lower edge of the incline, and sub-millimetre settling decides
+    // which face they meet; docs/3d.md.) Raised 5 cm, they meet the flat face: only the face
+    // friction acts vertically, and it resists the faces' relative slide.
     let level = a2_raised(0.0);
-    let low = a2_raised(-0.05);
+    let low = a2_raised(-0.06);
     let high = a2_raised(0.05);
-    for (name, s) in [("aligned", &level), ("-5 cm", &low), ("+5 cm", &high)] {
+    for (name, s) in [("aligned", &level), ("-6 cm", &low), ("+5 cm", &high)] {
         println!(
             "{name}: ΔV T {:.4} B {:.4} m/s, peak normal {:.0} N, vertical on target {:+.0} N, pitch B {:+.3}° T {:+.3}°, override {:?}",
             s.summary.delta_v_target_mps,
@@ -701,7 +703,7 @@ fn the_vertical_force_follows_the_face_geometry_above_and_below() {
     );
     assert!(
         low.results.vertical_force_target_n * high.results.vertical_force_target_n < 0.0,
-        "the vertical force changes sign between -5 and +5 cm"
+        "the vertical force changes sign between -6 and +5 cm"
     );
     // Lowered: the target's rear is lifted (pitch nose-down, +) and the van's nose pushed down.
     assert!(
@@ -748,17 +750,18 @@ fn a_raise_that_misses_the_beam_is_an_override_and_the_bodies_stop_the_bullet() 
 
 #[test]
 fn the_energy_ledger_closes_on_every_paper_case() {
-    // In the locked world every force that does work is applied by fender and measured. With
-    // sprung wheels rapier's own tyre contacts and suspension joints also do a little work that
-    // is not measured; those figures are printed and tabulated in docs/3d.md, not asserted.
+    // Every force on the vehicles is either applied by fender (law, face friction, body
+    // contact, brakes, rolling resistance, suspension springs and dampers) and metered, or is a
+    // rapier constraint (tyre contacts, joint axes). Rapier's position correction, which moves
+    // bodies without velocity, is metered as `position_correction_j`.
     for name in ["A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"] {
         for options in [Options3d::one_d_equivalent(), Options3d::default()] {
             let s = run_3d(&case(name), Offsets::default(), &options);
             let e = s.summary.energy.as_ref().unwrap();
+            let error = s.summary.energy_balance_error.unwrap();
             println!(
-                "{name} {:?}: error {:.5}, KE {:.1} -> {:.1} + {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
+                "{name} {:?}: error {error:.6}, KE {:.1} -> {:.1} + {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, potential {:+.2} J (correction {:+.2} J), wheels {:.1} J",
                 options.world.suspension,
-                s.summary.energy_balance_error.unwrap(),
                 e.initial_kinetic_j,
                 e.final_kinetic_bullet_j,
                 e.final_kinetic_target_j,
@@ -766,14 +769,19 @@ fn the_energy_ledger_closes_on_every_paper_case() {
                 e.returned_by_law_j,
                 e.contact_friction_j,
                 e.suspension_j,
+                e.potential_change_j,
+                e.position_correction_j,
                 e.final_wheels_j
             );
-            if options.world.suspension == fender::world::Suspension::Locked {
-                assert!(
-                    s.summary.energy_balance_error.unwrap().abs() <= 0.005,
-                    "{name}"
-                );
-            }
+            assert!(error.abs() <= 0.005, "{name} {:?}: {error}", options.world.suspension);
+            assert_eq!(error, e.balance_error());
+            // The position correction is a few joules of sinking into the soft tyre contacts,
+            // not a hidden remainder: it stays far below the crash energy.
+            assert!(
+                e.position_correction_j.abs() < 0.01 * e.initial_kinetic_j,
+                "{name}: correction {} J",
+                e.position_correction_j
+            );
             // The law's measured work matches its curve: absorbed up to D_max, returned after.
             assert!(
                 rel(e.absorbed_by_law_j, s.summary.energy_absorbed_j) < 0.01,
@@ -781,6 +789,18 @@ fn the_energy_ledger_closes_on_every_paper_case() {
             );
         }
     }
+}
+
+#[test]
+fn an_unmetered_force_shows_in_the_ledger() {
+    // A target whose wheels are locked against spin by their joints (`target_braked`) slides
+    // on rapier's tyre friction, which fender does not meter: the ledger must not close.
+    let mut options = Options3d::default();
+    options.world.target_braked = true;
+    let s = run_3d(&case("A2"), Offsets::default(), &options);
+    let error = s.summary.energy_balance_error.unwrap();
+    println!("target sliding on locked wheels: balance error {error:.4}");
+    assert!(error > 0.01, "{error}");
 }
 
 #[test]
