@@ -58,8 +58,7 @@ impl EnergyLedger {
     /// potential change + its part from position correction − everything dissipated) /
     /// initial kinetic energy.
     pub fn balance_error(&self) -> f64 {
-        let explained = self.final_kinetic_j + self.potential_change_j
-            - self.position_correction_j
+        let explained = self.final_kinetic_j + self.potential_change_j - self.position_correction_j
             + self.dissipated_j();
         (self.initial_kinetic_j - explained) / self.initial_kinetic_j
     }

@@ -122,6 +122,7 @@ pub fn run_steps(
         attitude(&world.chassis_pose(&world.target)),
     ];
     let energy0 = world.energy();
+    let mut potential = world.potential_j();
     let mut recorder = Recorder::default();
     let mut state = LawState::new();
     let mut friction = FaceFriction::new(settings.face_friction);
@@ -250,8 +251,9 @@ pub fn run_steps(
             );
         }
         let damper_before = world.damper_power_w();
-        let potential_before = world.potential_j();
+        let potential_before = potential;
         world.step();
+        potential = world.potential_j();
         let power_after = powers(world, &forces);
         law_work.add(power_before[0], power_after[0], dt);
         friction_work.add(power_before[1], power_after[1], dt);
@@ -261,7 +263,7 @@ pub fn run_steps(
         // The potential energy the step's motion converted is minus the conservative forces'
         // work along the integrated velocities; what else changed it is rapier's position
         // correction, which moves bodies without velocity.
-        correction_j += world.potential_j() - potential_before + world.conservative_power_w() * dt;
+        correction_j += potential - potential_before + world.conservative_power_w() * dt;
         let accel = [
             (world.chassis_velocity(&world.bullet).x - chassis_v[0]) / dt,
             (world.chassis_velocity(&world.target).x - chassis_v[1]) / dt,

@@ -1,7 +1,9 @@
 //! `CrashWorld`: the rapier3d-f64 world of one crash — ground, gravity, the two vehicles as rigid
 //! bodies (wheels on spring-damper suspension, or locked to the chassis) with their brakes and
 //! rolling resistance, and the bumper parts and body shapes, which rapier never sees: fender
-//! measures their contact at the current poses and applies the forces itself.
+//! measures their contact at the current poses and applies the forces itself. The suspension
+//! spring-dampers are fender's forces too (rapier's joints only guide the wheels), so that
+//! their work is measured like every other force's.
 
 use super::bumper_contact::{BumperContact, PlacedPart};
 use super::urdf_geometry::{local_points, part_rotation};
@@ -929,4 +931,3 @@ fn matched_overlap(bullet: &VehicleBox, target: &VehicleBox) -> (f64, f64) {
     };
     (overlap(1), overlap(2))
 }
-

@@ -2,10 +2,11 @@
 //! (`crate::model::EnergyLedger`, shared with the 1-D model).
 //!
 //! Every term is measured on its own: kinetic and potential energy from the bodies' states,
-//! and each dissipation as the integral of the power of a force fender applies (the law, the
-//! face friction, the body contact, brakes and rolling resistance) or of the suspension
-//! dampers. The balance error is what is left unexplained: the work of rapier's own tyre
-//! friction and solver, and integration error.
+//! each dissipation as the integral of the power of a force fender applies (the law, the face
+//! friction, the body contact, brakes and rolling resistance, the suspension dampers), and the
+//! potential energy rapier's position correction changes without motion. The balance error is
+//! what is left unexplained: the work of rapier's own constraints (tyres sliding, joints) and
+//! integration error.
 
 /// Integrates the power of one force pair over steps, split into its positive and negative
 /// parts.

@@ -773,7 +773,11 @@ fn the_energy_ledger_closes_on_every_paper_case() {
                 e.position_correction_j,
                 e.final_wheels_j
             );
-            assert!(error.abs() <= 0.005, "{name} {:?}: {error}", options.world.suspension);
+            assert!(
+                error.abs() <= 0.005,
+                "{name} {:?}: {error}",
+                options.world.suspension
+            );
             assert_eq!(error, e.balance_error());
             // The position correction is a few joules of sinking into the soft tyre contacts,
             // not a hidden remainder: it stays far below the crash energy.
