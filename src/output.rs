@@ -100,6 +100,24 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     }
 }
 
+/// Checks, before a command computes, that its outputs can be written: each resolves to a
+/// place a file can go, none is a file the command has read so far, and no two are the same
+/// file. Staging the bytes repeats the check against every input read by then.
+pub fn check_outputs<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<()> {
+    let planned: Vec<Staged> = paths
+        .into_iter()
+        .map(|path| Staged {
+            path: path.to_path_buf(),
+            bytes: Vec::new(),
+        })
+        .collect();
+    let inputs = lock(&COMMAND)
+        .as_ref()
+        .map(|command| command.inputs.clone())
+        .unwrap_or_default();
+    plan(&planned, &inputs).map(|_| ())
+}
+
 /// Writes several files all or nothing (as far as the file system allows: a failure before the
 /// renames leaves every file as it was).
 pub fn write_together(files: &[(&Path, &[u8])]) -> Result<()> {

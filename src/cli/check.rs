@@ -21,6 +21,7 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let spec = case.require_recording("to check")?;
     let recording = load_recording(spec)?;
+    crate::output::check_outputs(args.json.as_deref())?;
     let checks = run_checks(&case.test_inputs(), &recording);
     println!(
         "Checks of {} ({} channels, {:.0} Hz):",

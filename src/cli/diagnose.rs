@@ -80,6 +80,11 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
 pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let recording = crate::recording::load(case.require_recording("to diagnose against")?)?;
+    crate::output::check_outputs(
+        [&args.json, &args.rrd, &args.report]
+            .into_iter()
+            .filter_map(Option::as_deref),
+    )?;
     let d = diagnose(&case, &recording)?;
     print!("{}", text(&case, &d));
     if let Some(path) = &args.json {

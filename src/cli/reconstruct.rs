@@ -25,6 +25,7 @@ pub struct Args {
 pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let law = case.law_with(super::simulate::recording_restitution(&case)?)?;
+    crate::output::check_outputs(args.json.as_deref())?;
     let mut r = reconstruct_with_resistance(
         &Collision::from_case(&case),
         &Resistance::from_case(&case),

@@ -135,6 +135,7 @@ pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
     let recording = case.recording.as_ref().map(recording::load).transpose()?;
     let law = case.law_with(restitution_from(&case, recording.as_ref()))?;
+    crate::output::check_outputs(args.json.as_deref().into_iter().chain(args.visuals.paths()))?;
     // Warnings and the finiteness vetting go into the summary before any JSON is made of it.
     let rule_note = rebound_rule_note(&case, recording.as_ref());
     let finish = |summary: &mut crate::model::Summary| {

@@ -66,6 +66,25 @@ pub fn run(args: Args) -> Result<()> {
     eprintln!("{description}");
     let total = (vertical.len() * lateral.len()) as u64;
     check_grid_size(&args.case, total, args.rrd.is_some())?;
+    let prefix = args
+        .out
+        .unwrap_or_else(|| PathBuf::from(format!("{}_sweep", case.name)));
+    let with_extension = |ext: &str| {
+        let mut p = prefix.clone().into_os_string();
+        p.push(ext);
+        PathBuf::from(p)
+    };
+    let (csv_path, json_path, png_path) = (
+        with_extension(".csv"),
+        with_extension(".json"),
+        with_extension(".png"),
+    );
+    crate::output::check_outputs(
+        [&csv_path, &json_path, &png_path]
+            .into_iter()
+            .chain(&args.rrd)
+            .map(PathBuf::as_path),
+    )?;
     let bar = ProgressBar::new(total).with_style(
         ProgressStyle::with_template(
             "{prefix} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, eta {eta}",
@@ -96,14 +115,6 @@ pub fn run(args: Args) -> Result<()> {
             )));
         }
     }
-    let prefix = args
-        .out
-        .unwrap_or_else(|| PathBuf::from(format!("{}_sweep", case.name)));
-    let with_extension = |ext: &str| {
-        let mut p = prefix.clone().into_os_string();
-        p.push(ext);
-        PathBuf::from(p)
-    };
     let suspension = match args.suspension {
         SuspensionArg::Sprung => "sprung",
         SuspensionArg::Locked => "locked",
@@ -116,11 +127,6 @@ pub fn run(args: Args) -> Result<()> {
         rows: &rows,
     };
     let json = serde_json::to_string_pretty(&report).expect("sweep serialises");
-    let (csv_path, json_path, png_path) = (
-        with_extension(".csv"),
-        with_extension(".json"),
-        with_extension(".png"),
-    );
     write_atomically(&csv_path, sweep_csv(&rows).as_bytes())?;
     write_atomically(&json_path, format!("{json}\n").as_bytes())?;
     let title = format!(

@@ -88,6 +88,11 @@ pub fn run(args: Args) -> Result<()> {
         batch: args.batch,
         progress: std::io::stderr().is_terminal(),
     };
+    crate::output::check_outputs(
+        [&args.json, &args.report, &args.rrd]
+            .into_iter()
+            .filter_map(Option::as_deref),
+    )?;
     let started = std::time::Instant::now();
     let analysis = analyse(&case, &runner, &settings)?;
     print!("{}", text_table(&analysis));

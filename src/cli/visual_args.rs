@@ -21,6 +21,11 @@ impl VisualArgs {
         self.rrd.is_some() || self.report.is_some()
     }
 
+    /// The paths of the requested outputs.
+    pub fn paths(&self) -> impl Iterator<Item = &std::path::Path> {
+        self.rrd.iter().chain(&self.report).map(PathBuf::as_path)
+    }
+
     /// Writes the requested outputs of `run`.
     pub fn write(&self, run: &RunView) -> Result<()> {
         if let Some(path) = &self.rrd {

@@ -306,6 +306,43 @@ fn diagnose_writes_nothing_when_one_output_fails() {
     ]);
     assert_refused(&out, "does not exist");
     assert_eq!(snapshot(dir.path()), before);
+    // Refused before the diagnosis ran: it prints its verdict only after computing.
+    assert!(
+        out.stdout.is_empty(),
+        "the diagnosis ran before the refusal: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+}
+
+#[test]
+fn uncertainty_refuses_an_output_onto_its_case_before_sampling() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = dir.path().join("a2.toml");
+    let text = std::fs::read_to_string(repo().join("models/cases/A2_uncertainty.toml")).unwrap();
+    let systems = repo().join("models/systems");
+    std::fs::write(
+        &case,
+        text.replace("../systems", &systems.display().to_string()),
+    )
+    .unwrap();
+    let before = snapshot(dir.path());
+    let out = run(&[
+        "uncertainty".as_ref(),
+        case.as_os_str(),
+        "--max-deformation".as_ref(),
+        "0.069".as_ref(),
+        "--samples".as_ref(),
+        "200".as_ref(),
+        "--json".as_ref(),
+        case.as_os_str(),
+    ]);
+    assert_refused(&out, "is a file this command reads");
+    assert_eq!(snapshot(dir.path()), before);
+    assert!(
+        out.stdout.is_empty(),
+        "the samples ran before the refusal: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
 
 /// Interrupts `simulate --json --rrd --report` after `delay` with `signal` (or lets it finish
