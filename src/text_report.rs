@@ -1,7 +1,6 @@
 //! Plain-text tables of results for the terminal.
 
-use crate::model::reconstruct::MerDeltaV;
-use crate::model::Summary;
+use crate::model::{MerDeltaV, Summary};
 use std::fmt::Write;
 
 /// A readable table of a simulation summary.
@@ -61,6 +60,17 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
         ),
     );
     row(
+        "mean acceleration bullet / target",
+        format!(
+            "{:8.2} g / {:.2} g",
+            s.mean_accel_bullet_g, s.mean_accel_target_g
+        ),
+    );
+    row(
+        "peak force at",
+        format!("{:8.1} ms", s.time_to_peak_force_s * 1e3),
+    );
+    row(
         "common velocity at",
         format!("{:8.1} ms", s.common_velocity_time_s * 1e3),
     );
@@ -103,6 +113,9 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
     }
     if let Some(v) = s.overlap_fraction {
         row("bumper face overlap", format!("{:8.1} %", v * 100.0));
+    }
+    if let Some(e) = s.energy_balance_error {
+        row("energy balance error", format!("{:8.3} %", e * 100.0));
     }
     for w in &s.warnings {
         let _ = writeln!(out, "  warning: {w}");

@@ -960,3 +960,48 @@ fn random_braking_runs_solve_close_their_ledger_and_match_the_integrator() {
         assert_rel(numeric.max_deformation_m, s.max_deformation_m, 5e-3, &what);
     }
 }
+
+/// The terminal table shows the interchange v2 figures that the JSON carries.
+#[test]
+fn the_printed_table_shows_the_version_2_figures() {
+    let out = crate::common::run_ok(
+        crate::common::fender().args([
+            "simulate",
+            crate::common::repo()
+                .join("models/cases/A2.toml")
+                .to_str()
+                .unwrap(),
+        ]),
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let s = simulate(
+        &Collision::from_case(&load("A2")),
+        &load("A2").law_with(None).unwrap(),
+        &SimOptions::default(),
+    )
+    .unwrap()
+    .summary;
+    for (label, value) in [
+        (
+            "mean acceleration bullet / target",
+            format!(
+                "{:.2} g / {:.2} g",
+                s.mean_accel_bullet_g, s.mean_accel_target_g
+            ),
+        ),
+        (
+            "peak force at",
+            format!("{:.1} ms", s.time_to_peak_force_s * 1e3),
+        ),
+        (
+            "energy balance error",
+            format!("{:.3} %", s.energy_balance_error.unwrap() * 100.0),
+        ),
+    ] {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("no `{label}` line in:\n{text}"));
+        assert!(line.contains(&value), "`{line}` lacks {value}");
+    }
+}
