@@ -60,32 +60,22 @@ fn main() {
     let simulate = simulate.to_str().expect("UTF-8 path");
     let json = dir.join("out.json");
     let json = json.to_str().expect("UTF-8 path");
+    let reconstruct_a2 = [
+        "uncertainty",
+        paper,
+        "--max-deformation",
+        "0.069",
+        "--samples",
+        "10000",
+    ];
     time(
         "1d reconstruct A2, 10000 samples + 1024x6 sensitivity runs",
-        &[
-            "uncertainty",
-            paper,
-            "--max-deformation",
-            "0.069",
-            "--samples",
-            "10000",
-            "--json",
-            json,
-        ],
+        &[&reconstruct_a2[..], &["--json", json]].concat(),
         5,
     );
     time(
         "1d reconstruct A2, 10000 samples, no sensitivity",
-        &[
-            "uncertainty",
-            paper,
-            "--max-deformation",
-            "0.069",
-            "--samples",
-            "10000",
-            "--sensitivity-samples",
-            "0",
-        ],
+        &[&reconstruct_a2[..], &["--sensitivity-samples", "0"]].concat(),
         5,
     );
     time(

@@ -14,30 +14,9 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
     let mut row = |label: &str, value: String| {
         let _ = writeln!(out, "  {label:<34} {value}");
     };
-    row(
-        "impact speed",
-        format!(
-            "{:8.3} m/s  ({:.1} km/h)",
-            s.impact_speed_mps,
-            s.impact_speed_mps * 3.6
-        ),
-    );
-    row(
-        "ΔV bullet",
-        format!(
-            "{:8.3} m/s  ({:.1} km/h)",
-            s.delta_v_bullet_mps,
-            s.delta_v_bullet_mps * 3.6
-        ),
-    );
-    row(
-        "ΔV target",
-        format!(
-            "{:8.3} m/s  ({:.1} km/h)",
-            s.delta_v_target_mps,
-            s.delta_v_target_mps * 3.6
-        ),
-    );
+    row("impact speed", speed(s.impact_speed_mps));
+    row("ΔV bullet", speed(s.delta_v_bullet_mps));
+    row("ΔV target", speed(s.delta_v_target_mps));
     row("restitution ε (Eq. 8)", format!("{:8.3}", s.restitution));
     row(
         "max deformation D_max",
@@ -121,6 +100,11 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
         let _ = writeln!(out, "  warning: {w}");
     }
     out
+}
+
+/// A speed in m/s with km/h beside it.
+fn speed(mps: f64) -> String {
+    format!("{mps:8.3} m/s  ({:.1} km/h)", mps * 3.6)
 }
 
 /// The MER lines printed after a reconstruction.
