@@ -1,7 +1,6 @@
 //! Plain-text tables of results for the terminal.
 
-use crate::model::reconstruct::MerDeltaV;
-use crate::model::Summary;
+use crate::model::{MerDeltaV, Summary};
 use std::fmt::Write;
 
 /// A readable table of a simulation summary.
@@ -15,30 +14,9 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
     let mut row = |label: &str, value: String| {
         let _ = writeln!(out, "  {label:<34} {value}");
     };
-    row(
-        "impact speed",
-        format!(
-            "{:8.3} m/s  ({:.1} km/h)",
-            s.impact_speed_mps,
-            s.impact_speed_mps * 3.6
-        ),
-    );
-    row(
-        "ΔV bullet",
-        format!(
-            "{:8.3} m/s  ({:.1} km/h)",
-            s.delta_v_bullet_mps,
-            s.delta_v_bullet_mps * 3.6
-        ),
-    );
-    row(
-        "ΔV target",
-        format!(
-            "{:8.3} m/s  ({:.1} km/h)",
-            s.delta_v_target_mps,
-            s.delta_v_target_mps * 3.6
-        ),
-    );
+    row("impact speed", speed(s.impact_speed_mps));
+    row("ΔV bullet", speed(s.delta_v_bullet_mps));
+    row("ΔV target", speed(s.delta_v_target_mps));
     row("restitution ε (Eq. 8)", format!("{:8.3}", s.restitution));
     row(
         "max deformation D_max",
@@ -59,6 +37,17 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
             "{:8.2} g / {:.2} g",
             s.peak_accel_bullet_g, s.peak_accel_target_g
         ),
+    );
+    row(
+        "mean acceleration bullet / target",
+        format!(
+            "{:8.2} g / {:.2} g",
+            s.mean_accel_bullet_g, s.mean_accel_target_g
+        ),
+    );
+    row(
+        "peak force at",
+        format!("{:8.1} ms", s.time_to_peak_force_s * 1e3),
     );
     row(
         "common velocity at",
@@ -104,10 +93,18 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
     if let Some(v) = s.overlap_fraction {
         row("bumper face overlap", format!("{:8.1} %", v * 100.0));
     }
+    if let Some(e) = s.energy_balance_error {
+        row("energy balance error", format!("{:8.3} %", e * 100.0));
+    }
     for w in &s.warnings {
         let _ = writeln!(out, "  warning: {w}");
     }
     out
+}
+
+/// A speed in m/s with km/h beside it.
+fn speed(mps: f64) -> String {
+    format!("{mps:8.3} m/s  ({:.1} km/h)", mps * 3.6)
 }
 
 /// The MER lines printed after a reconstruction.

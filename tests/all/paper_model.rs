@@ -3,8 +3,8 @@
 
 use fender::case::Case;
 use fender::law::ReboundRule;
-use fender::model::numeric::simulate_numeric;
-use fender::model::reconstruct::{mer_delta_v, reconstruct};
+use fender::model::simulate_numeric;
+use fender::model::{mer_delta_v, reconstruct};
 use fender::model::{simulate, simulate_with_resistance, Collision, Resistance, SimOptions};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -378,7 +378,7 @@ fn raw_noisy_crusher_record_gives_the_same_reconstruction_as_the_table() {
     // Work to the paper's A2 point agrees with the straight-line table within 3 %.
     assert!(rel(raw.compression.work(0.069), table.compression.work(0.069)) < 0.03);
     // A straight-line fit of the raw record (the paper's practice) stays close to it.
-    let fit = fender::law::segment_fit::fit_segments(&raw.compression, 6);
+    let fit = fender::law::fit_segments(&raw.compression, 6);
     for d in [0.02, 0.05, 0.069, 0.09] {
         assert!(
             (fit.force(d) - raw.compression.force(d)).abs() < 2.5e3,
@@ -804,7 +804,7 @@ fn pulse_metrics_follow_their_documented_conventions() {
 
 #[test]
 fn reconstruct_with_braking_round_trips_by_root_finding() {
-    use fender::model::reconstruct::reconstruct_with_resistance;
+    use fender::model::reconstruct_with_resistance;
     each_variant(&["A2", "B2", "C3"], |name, label, c, law, r| {
         for target in [0.04, 0.07] {
             let rec =
@@ -958,5 +958,50 @@ fn random_braking_runs_solve_close_their_ledger_and_match_the_integrator() {
             s.delta_v_bullet_mps
         );
         assert_rel(numeric.max_deformation_m, s.max_deformation_m, 5e-3, &what);
+    }
+}
+
+/// The terminal table shows the interchange v2 figures that the JSON carries.
+#[test]
+fn the_printed_table_shows_the_version_2_figures() {
+    let out = crate::common::run_ok(
+        crate::common::fender().args([
+            "simulate",
+            crate::common::repo()
+                .join("models/cases/A2.toml")
+                .to_str()
+                .unwrap(),
+        ]),
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let s = simulate(
+        &Collision::from_case(&load("A2")),
+        &load("A2").law_with(None).unwrap(),
+        &SimOptions::default(),
+    )
+    .unwrap()
+    .summary;
+    for (label, value) in [
+        (
+            "mean acceleration bullet / target",
+            format!(
+                "{:.2} g / {:.2} g",
+                s.mean_accel_bullet_g, s.mean_accel_target_g
+            ),
+        ),
+        (
+            "peak force at",
+            format!("{:.1} ms", s.time_to_peak_force_s * 1e3),
+        ),
+        (
+            "energy balance error",
+            format!("{:.3} %", s.energy_balance_error.unwrap() * 100.0),
+        ),
+    ] {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("no `{label}` line in:\n{text}"));
+        assert!(line.contains(&value), "`{line}` lacks {value}");
     }
 }
