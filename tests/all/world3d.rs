@@ -320,6 +320,19 @@ fn the_3d_world_converges_in_the_time_step() {
     let coarse = at(2.0 * step);
     let default = at(step);
     let fine = at(2.5e-5);
+    for (name, s) in [
+        ("0.8 ms", &coarse),
+        ("0.4 ms", &default),
+        ("0.025 ms", &fine),
+    ] {
+        let e = s.energy.as_ref().unwrap();
+        println!(
+            "step {name}: ledger error {:.2e}, position correction {:+.3} J",
+            s.energy_balance_error.unwrap(),
+            e.position_correction_j
+        );
+        assert!(s.energy_balance_error.unwrap().abs() <= 0.005, "{name}");
+    }
     let quantities = |s: &Summary| {
         [
             s.delta_v_target_mps,
