@@ -449,9 +449,10 @@ impl CrashWorld {
     }
 
     /// Sets the contact forces for the next step: each (point, force on the target) is applied
-    /// on the target's chassis and the opposite on the bullet's, together with the brake and
-    /// rolling-resistance forces at the wheels. Earlier forces and torques are cleared (rapier
-    /// keeps user forces until reset). Returns the power of the wheel forces, W (≤ 0).
+    /// on the target's chassis and the opposite on the bullet's, together with the suspension
+    /// spring-dampers and the brake and rolling-resistance forces at the wheels. Earlier forces
+    /// and torques are cleared (rapier keeps user forces until reset). Returns the power of the
+    /// brake and rolling-resistance forces, W (≤ 0).
     pub fn apply_contact_forces(&mut self, forces: &[(Vector, Vector)]) -> f64 {
         for handle in self
             .all_bodies(&self.bullet)
