@@ -57,14 +57,6 @@ pub struct Target {
     pub rolling_resistance: f64,
 }
 
-/// Default Coulomb friction coefficient between the two bumpers' faces (docs/model.md gives the
-/// grounds).
-pub const DEFAULT_FACE_FRICTION: f64 = 0.3;
-
-fn default_face_friction() -> f64 {
-    DEFAULT_FACE_FRICTION
-}
-
 /// The bumper system: its QS curve and rebound behaviour.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -82,10 +74,10 @@ pub struct BumperSystem {
     /// Extension (3-D): curves measured at several vertical offsets, interpolated at the
     /// bullet's `vertical_offset_m` (format: src/world/orientation.rs). Relative to the case file.
     pub orientations: Option<PathBuf>,
-    /// Coulomb friction coefficient between the two bumpers' faces, ≥ 0 (3-D model; default
-    /// [`DEFAULT_FACE_FRICTION`]). Interchange v2.
-    #[serde(default = "default_face_friction")]
-    pub face_friction: f64,
+    /// Coulomb friction coefficient between the two bumpers' faces, ≥ 0 (3-D model;
+    /// interchange v2). Absent: the bumpers' URDF `face_friction`, else the 3-D model's documented
+    /// default (`world::DEFAULT_FACE_FRICTION`).
+    pub face_friction: Option<f64>,
 }
 
 /// Instrumentation details needed by the paper's equations.
@@ -293,7 +285,7 @@ impl Case {
             ),
             (
                 "bumper_system.face_friction",
-                self.bumper_system.face_friction,
+                self.bumper_system.face_friction.unwrap_or(0.0),
                 "give the Coulomb friction coefficient between the bumper faces",
             ),
         ];

@@ -91,7 +91,7 @@ fn set_known_key(case: &mut Case, path: &[String], x: f64) -> bool {
         ("bullet", "rolling_resistance") => &mut case.bullet.rolling_resistance,
         ("target", "brake_mu") => &mut case.target.brake_mu,
         ("target", "rolling_resistance") => &mut case.target.rolling_resistance,
-        ("bumper_system", "face_friction") => &mut case.bumper_system.face_friction,
+        ("bumper_system", "face_friction") => case.bumper_system.face_friction.get_or_insert(x),
         ("target", "mass_kg") if case.target.mass_kg.is_some() => {
             case.target.mass_kg.get_or_insert(x)
         }

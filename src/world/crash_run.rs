@@ -35,8 +35,8 @@ pub struct Crash3d {
     pub offsets: Offsets,
     /// Things the user should know about how the crash was set up (default vehicles, masses).
     pub notes: Vec<String>,
-    /// Coulomb friction between the bumper faces (a case always gives one: its
-    /// `bumper_system.face_friction`, default 0.3); `None` for the URDFs' value or the default.
+    /// Coulomb friction between the bumper faces: the case's `bumper_system.face_friction`;
+    /// `None` for the URDFs' value or, failing that, [`DEFAULT_FACE_FRICTION`].
     pub face_friction: Option<f64>,
     /// Brakes and rolling resistance of [bullet, target].
     pub drivetrains: [Drivetrain; 2],
@@ -71,7 +71,7 @@ impl Crash3d {
                 lateral_m: case.bullet.lateral_offset_m,
             },
             notes,
-            face_friction: Some(case.bumper_system.face_friction),
+            face_friction: case.bumper_system.face_friction,
             drivetrains: [
                 Drivetrain {
                     brake_mu: case.bullet.brake_mu,

@@ -27,7 +27,7 @@ pub use crash_run::{simulate_3d, Crash3d, Options3d, Results3d, Simulation3d};
 pub use crash_steps::Override;
 pub use crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions};
 
-pub use face_friction::FaceFriction;
+pub use face_friction::{FaceFriction, DEFAULT_FACE_FRICTION};
 pub use orientation::{OrientationRule, OrientationSet};
 pub use sweep::{run_sweep, OffsetRange, SweepRow};
 pub use urdf_loader::{load_vehicle, parse_vehicle};

@@ -419,10 +419,7 @@ fn v2_braking_keys_default_to_no_resistance_and_are_read() {
     assert_eq!(plain.bullet.rolling_resistance, 0.0);
     assert_eq!(plain.target.brake_mu, 0.0);
     assert_eq!(plain.target.rolling_resistance, 0.0);
-    assert_eq!(
-        plain.bumper_system.face_friction,
-        fender::case::DEFAULT_FACE_FRICTION
-    );
+    assert_eq!(plain.bumper_system.face_friction, None);
     let braked = parse_case(
         "brake_mu = 0.7\nbrake_onset_s = -0.3\nrolling_resistance = 0.015",
         "brake_mu = 0.6\nrolling_resistance = 0.012",
@@ -434,7 +431,7 @@ fn v2_braking_keys_default_to_no_resistance_and_are_read() {
     assert_eq!(braked.bullet.rolling_resistance, 0.015);
     assert_eq!(braked.target.brake_mu, 0.6);
     assert_eq!(braked.target.rolling_resistance, 0.012);
-    assert_eq!(braked.bumper_system.face_friction, 0.25);
+    assert_eq!(braked.bumper_system.face_friction, Some(0.25));
 }
 
 #[test]

@@ -963,3 +963,38 @@ fn a_braked_target_in_3d_gains_the_delta_v_of_the_1d_reference() {
         "the brake matters: {reference} vs {free}"
     );
 }
+
+/// μ comes from the case when it sets `bumper_system.face_friction`, else from the bumpers'
+/// URDF `face_friction`, else the documented default.
+#[test]
+fn a_urdf_face_friction_applies_when_the_case_gives_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("tercel.urdf");
+    let with_mu = tercel_text().replace(
+        "width_m=\"1.3\"/>\n  </link>\n  <joint name=\"rear",
+        "width_m=\"1.3\" face_friction=\"0.8\"/>\n  </link>\n  <joint name=\"rear",
+    );
+    assert_ne!(with_mu, tercel_text(), "the edit found its place");
+    std::fs::write(&urdf, with_mu).unwrap();
+    let a2 = std::fs::read_to_string(repo("models/cases/A2.toml"))
+        .unwrap()
+        .replace(
+            "../systems/",
+            &format!("{}/", repo("models/systems").display()),
+        );
+    let mu_of = |case_text: String| {
+        let path = dir.path().join("a2.toml");
+        std::fs::write(&path, case_text).unwrap();
+        Crash3d::from_case(&Case::load(&path).unwrap())
+            .unwrap()
+            .face_friction()
+    };
+    assert_eq!(mu_of(a2.clone()), fender::world::DEFAULT_FACE_FRICTION);
+    let with_urdf = a2.replace("[target]\n", &format!("[target]\nurdf = {:?}\n", urdf));
+    assert_eq!(mu_of(with_urdf.clone()), 0.8);
+    let with_key = with_urdf.replace(
+        "restitution = 0.54",
+        "restitution = 0.54\nface_friction = 0.25",
+    );
+    assert_eq!(mu_of(with_key), 0.25);
+}
