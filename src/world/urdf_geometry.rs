@@ -6,6 +6,7 @@ use super::vehicle::{BumperPart, PartShape, VehicleBox};
 use crate::error::{read_text, InputError, Result};
 use rapier3d_f64::glamx::EulerRot;
 use rapier3d_f64::math::{Rotation, Vector};
+use rapier3d_f64::parry::shape::Shape;
 use std::path::Path;
 
 /// A documented physical range of one URDF number.
@@ -181,6 +182,10 @@ pub fn bumper_parts(
     Ok(parts)
 }
 
+/// The smallest convex hull a mesh part may have, m³ (1 cm³): a flat or degenerate mesh has no
+/// depth for the bumper law to act through.
+const MIN_PART_VOLUME_M3: f64 = 1e-6;
+
 /// Reads a mesh file (Wavefront OBJ `v x y z` lines or ASCII STL `vertex x y z` lines) relative
 /// to the URDF's folder and returns its vertices scaled, as a convex hull part.
 fn mesh_hull(path: &Path, location: &str, filename: &str, scale: [f64; 3]) -> Result<PartShape> {
@@ -210,15 +215,18 @@ fn mesh_hull(path: &Path, location: &str, filename: &str, scale: [f64; 3]) -> Re
         }
     }
     let hull: Vec<Vector> = points.iter().map(|p| Vector::from(*p)).collect();
-    if rapier3d_f64::parry::shape::ConvexPolyhedron::from_convex_hull(&hull).is_none() {
+    let volume_m3 = rapier3d_f64::parry::shape::ConvexPolyhedron::from_convex_hull(&hull)
+        .map_or(0.0, |h| h.mass_properties(1.0).mass());
+    if !(volume_m3 >= MIN_PART_VOLUME_M3) {
         return Err(InputError::at(
             path,
             location,
             format!(
-                "mesh `{filename}` has no solid convex hull ({} vertices)",
-                points.len()
+                "mesh `{filename}` has no solid convex hull ({} vertices, {:.1} cm³)",
+                points.len(),
+                volume_m3 * 1e6
             ),
-            "give a mesh with at least four vertices that are not in one plane",
+            "give a mesh with at least four vertices that are not in one plane, enclosing at least 1 cm³",
         )
         .into());
     }

@@ -998,3 +998,72 @@ fn a_urdf_face_friction_applies_when_the_case_gives_none() {
     );
     assert_eq!(mu_of(with_key), 0.25);
 }
+
+/// A bumper part given as a `<mesh>` (OBJ or ASCII STL, read as its convex hull) behaves as the
+/// `<box>` it describes, and a mesh with no solid hull is refused naming the file.
+#[test]
+fn a_mesh_part_acts_as_the_box_it_describes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (hx, hy, hz) = (0.081, 0.65, 0.06);
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            let s = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+            [s(1) * hx, s(2) * hy, s(4) * hz]
+        })
+        .collect();
+    let obj: String = corners
+        .iter()
+        .map(|[x, y, z]| format!("v {x} {y} {z}\n"))
+        .collect();
+    let stl: String = corners
+        .iter()
+        .map(|[x, y, z]| format!("vertex {x} {y} {z}\n"))
+        .collect();
+    std::fs::write(dir.path().join("bar.obj"), obj).unwrap();
+    std::fs::write(dir.path().join("bar.stl"), stl).unwrap();
+    std::fs::write(
+        dir.path().join("flat.obj"),
+        "v 0 -0.65 -0.06\nv 0 0.65 -0.06\nv 0 -0.65 0.06\nv 0 0.65 0.06\n",
+    )
+    .unwrap();
+    let box_geometry = "<geometry><box size=\"0.162 1.3 0.12\"/></geometry>";
+    assert!(tercel_text().contains(box_geometry));
+    let a2 = std::fs::read_to_string(repo("models/cases/A2.toml"))
+        .unwrap()
+        .replace(
+            "../systems/",
+            &format!("{}/", repo("models/systems").display()),
+        );
+    let run_with = |geometry: &str| {
+        let urdf = dir.path().join("tercel.urdf");
+        std::fs::write(&urdf, tercel_text().replacen(box_geometry, geometry, 1)).unwrap();
+        let path = dir.path().join("a2.toml");
+        std::fs::write(
+            &path,
+            a2.replace("[target]\n", &format!("[target]\nurdf = {urdf:?}\n")),
+        )
+        .unwrap();
+        let case = Case::load(&path).map_err(|e| e.to_string())?;
+        Crash3d::from_case(&case)
+            .map(|_| run_3d(&case, Offsets::default(), &Options3d::one_d_equivalent()).summary)
+            .map_err(|e| e.to_string())
+    };
+    let as_box = run_with(box_geometry).unwrap();
+    for mesh in ["bar.obj", "bar.stl"] {
+        let as_mesh =
+            run_with(&format!("<geometry><mesh filename=\"{mesh}\"/></geometry>")).unwrap();
+        for (what, a, b) in [
+            (
+                "ΔV target",
+                as_mesh.delta_v_target_mps,
+                as_box.delta_v_target_mps,
+            ),
+            ("D_max", as_mesh.max_deformation_m, as_box.max_deformation_m),
+            ("peak force", as_mesh.peak_force_n, as_box.peak_force_n),
+        ] {
+            assert!(rel(a, b) < 1e-3, "{mesh}: {what} {a} against the box's {b}");
+        }
+    }
+    let e = run_with("<geometry><mesh filename=\"flat.obj\"/></geometry>").unwrap_err();
+    assert!(e.contains("flat.obj") && e.contains("convex hull"), "{e}");
+}
