@@ -320,6 +320,19 @@ fn the_3d_world_converges_in_the_time_step() {
     let coarse = at(2.0 * step);
     let default = at(step);
     let fine = at(2.5e-5);
+    for (name, s) in [
+        ("0.8 ms", &coarse),
+        ("0.4 ms", &default),
+        ("0.025 ms", &fine),
+    ] {
+        let e = s.energy.as_ref().unwrap();
+        println!(
+            "step {name}: ledger error {:.2e}, position correction {:+.3} J",
+            s.energy_balance_error.unwrap(),
+            e.position_correction_j
+        );
+        assert!(s.energy_balance_error.unwrap().abs() <= 0.005, "{name}");
+    }
     let quantities = |s: &Summary| {
         [
             s.delta_v_target_mps,
@@ -674,14 +687,16 @@ fn a2_raised(raise_m: f64) -> Simulation3d {
 #[test]
 fn the_vertical_force_follows_the_face_geometry_above_and_below() {
     // The van's face bar is flat over its lower 19 cm and leans back over its top 5 cm
-    // (models/vehicles/README.md). Lowered 5 cm, the Tercel's cover supports (top 6 cm below
-    // the bar's top when aligned) meet the inclined top: the normal tilts up, the target is
-    // pushed up and forward, the van down and back. Raised 5 cm, they meet the flat face: only
-    // the face friction acts vertically, and it resists the faces' relative slide.
+    // (models/vehicles/README.md). Lowered 6 cm, the Tercel's cover supports (top 6 cm below
+    // the bar's top when aligned) sit 1 cm up the inclined top: the normal tilts up, the target
+    // is pushed up and forward, the van down and back. (Lowered exactly 5 cm, the supports'
+    // lower edge sits on the lower edge of the incline, and sub-millimetre settling decides
+    // which face they meet; docs/3d.md.) Raised 5 cm, they meet the flat face: only the face
+    // friction acts vertically, and it resists the faces' relative slide.
     let level = a2_raised(0.0);
-    let low = a2_raised(-0.05);
+    let low = a2_raised(-0.06);
     let high = a2_raised(0.05);
-    for (name, s) in [("aligned", &level), ("-5 cm", &low), ("+5 cm", &high)] {
+    for (name, s) in [("aligned", &level), ("-6 cm", &low), ("+5 cm", &high)] {
         println!(
             "{name}: ΔV T {:.4} B {:.4} m/s, peak normal {:.0} N, vertical on target {:+.0} N, pitch B {:+.3}° T {:+.3}°, override {:?}",
             s.summary.delta_v_target_mps,
@@ -701,7 +716,7 @@ fn the_vertical_force_follows_the_face_geometry_above_and_below() {
     );
     assert!(
         low.results.vertical_force_target_n * high.results.vertical_force_target_n < 0.0,
-        "the vertical force changes sign between -5 and +5 cm"
+        "the vertical force changes sign between -6 and +5 cm"
     );
     // Lowered: the target's rear is lifted (pitch nose-down, +) and the van's nose pushed down.
     assert!(
@@ -748,17 +763,18 @@ fn a_raise_that_misses_the_beam_is_an_override_and_the_bodies_stop_the_bullet() 
 
 #[test]
 fn the_energy_ledger_closes_on_every_paper_case() {
-    // In the locked world every force that does work is applied by fender and measured. With
-    // sprung wheels rapier's own tyre contacts and suspension joints also do a little work that
-    // is not measured; those figures are printed and tabulated in docs/3d.md, not asserted.
+    // Every force on the vehicles is either applied by fender (law, face friction, body
+    // contact, brakes, rolling resistance, suspension springs and dampers) and metered, or is a
+    // rapier constraint (tyre contacts, joint axes). Rapier's position correction, which moves
+    // bodies without velocity, is metered as `position_correction_j`.
     for name in ["A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"] {
         for options in [Options3d::one_d_equivalent(), Options3d::default()] {
             let s = run_3d(&case(name), Offsets::default(), &options);
             let e = s.summary.energy.as_ref().unwrap();
+            let error = s.summary.energy_balance_error.unwrap();
             println!(
-                "{name} {:?}: error {:.5}, KE {:.1} -> {:.1} + {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, wheels {:.1} J",
+                "{name} {:?}: error {error:.6}, KE {:.1} -> {:.1} + {:.1} J, law {:.1}/{:.1} J, friction {:.3} J, dampers {:.2} J, potential {:+.2} J (correction {:+.2} J), wheels {:.1} J",
                 options.world.suspension,
-                s.summary.energy_balance_error.unwrap(),
                 e.initial_kinetic_j,
                 e.final_kinetic_bullet_j,
                 e.final_kinetic_target_j,
@@ -766,14 +782,23 @@ fn the_energy_ledger_closes_on_every_paper_case() {
                 e.returned_by_law_j,
                 e.contact_friction_j,
                 e.suspension_j,
+                e.potential_change_j,
+                e.position_correction_j,
                 e.final_wheels_j
             );
-            if options.world.suspension == fender::world::Suspension::Locked {
-                assert!(
-                    s.summary.energy_balance_error.unwrap().abs() <= 0.005,
-                    "{name}"
-                );
-            }
+            assert!(
+                error.abs() <= 0.005,
+                "{name} {:?}: {error}",
+                options.world.suspension
+            );
+            assert_eq!(error, e.balance_error());
+            // The position correction is a few joules of sinking into the soft tyre contacts,
+            // not a hidden remainder: it stays far below the crash energy.
+            assert!(
+                e.position_correction_j.abs() < 0.01 * e.initial_kinetic_j,
+                "{name}: correction {} J",
+                e.position_correction_j
+            );
             // The law's measured work matches its curve: absorbed up to D_max, returned after.
             assert!(
                 rel(e.absorbed_by_law_j, s.summary.energy_absorbed_j) < 0.01,
@@ -781,6 +806,18 @@ fn the_energy_ledger_closes_on_every_paper_case() {
             );
         }
     }
+}
+
+#[test]
+fn an_unmetered_force_shows_in_the_ledger() {
+    // A target whose wheels are locked against spin by their joints (`target_braked`) slides
+    // on rapier's tyre friction, which fender does not meter: the ledger must not close.
+    let mut options = Options3d::default();
+    options.world.target_braked = true;
+    let s = run_3d(&case("A2"), Offsets::default(), &options);
+    let error = s.summary.energy_balance_error.unwrap();
+    println!("target sliding on locked wheels: balance error {error:.4}");
+    assert!(error > 0.01, "{error}");
 }
 
 #[test]
@@ -925,4 +962,108 @@ fn a_braked_target_in_3d_gains_the_delta_v_of_the_1d_reference() {
         reference < free - 0.05,
         "the brake matters: {reference} vs {free}"
     );
+}
+
+/// μ comes from the case when it sets `bumper_system.face_friction`, else from the bumpers'
+/// URDF `face_friction`, else the documented default.
+#[test]
+fn a_urdf_face_friction_applies_when_the_case_gives_none() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("tercel.urdf");
+    let with_mu = tercel_text().replace(
+        "width_m=\"1.3\"/>\n  </link>\n  <joint name=\"rear",
+        "width_m=\"1.3\" face_friction=\"0.8\"/>\n  </link>\n  <joint name=\"rear",
+    );
+    assert_ne!(with_mu, tercel_text(), "the edit found its place");
+    std::fs::write(&urdf, with_mu).unwrap();
+    let a2 = std::fs::read_to_string(repo("models/cases/A2.toml"))
+        .unwrap()
+        .replace(
+            "../systems/",
+            &format!("{}/", repo("models/systems").display()),
+        );
+    let mu_of = |case_text: String| {
+        let path = dir.path().join("a2.toml");
+        std::fs::write(&path, case_text).unwrap();
+        Crash3d::from_case(&Case::load(&path).unwrap())
+            .unwrap()
+            .face_friction()
+    };
+    assert_eq!(mu_of(a2.clone()), fender::world::DEFAULT_FACE_FRICTION);
+    let with_urdf = a2.replace("[target]\n", &format!("[target]\nurdf = {:?}\n", urdf));
+    assert_eq!(mu_of(with_urdf.clone()), 0.8);
+    let with_key = with_urdf.replace(
+        "restitution = 0.54",
+        "restitution = 0.54\nface_friction = 0.25",
+    );
+    assert_eq!(mu_of(with_key), 0.25);
+}
+
+/// A bumper part given as a `<mesh>` (OBJ or ASCII STL, read as its convex hull) behaves as the
+/// `<box>` it describes, and a mesh with no solid hull is refused naming the file.
+#[test]
+fn a_mesh_part_acts_as_the_box_it_describes() {
+    let dir = tempfile::tempdir().unwrap();
+    let (hx, hy, hz) = (0.081, 0.65, 0.06);
+    let corners: Vec<[f64; 3]> = (0..8)
+        .map(|i| {
+            let s = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+            [s(1) * hx, s(2) * hy, s(4) * hz]
+        })
+        .collect();
+    let obj: String = corners
+        .iter()
+        .map(|[x, y, z]| format!("v {x} {y} {z}\n"))
+        .collect();
+    let stl: String = corners
+        .iter()
+        .map(|[x, y, z]| format!("vertex {x} {y} {z}\n"))
+        .collect();
+    std::fs::write(dir.path().join("bar.obj"), obj).unwrap();
+    std::fs::write(dir.path().join("bar.stl"), stl).unwrap();
+    std::fs::write(
+        dir.path().join("flat.obj"),
+        "v 0 -0.65 -0.06\nv 0 0.65 -0.06\nv 0 -0.65 0.06\nv 0 0.65 0.06\n",
+    )
+    .unwrap();
+    let box_geometry = "<geometry><box size=\"0.162 1.3 0.12\"/></geometry>";
+    assert!(tercel_text().contains(box_geometry));
+    let a2 = std::fs::read_to_string(repo("models/cases/A2.toml"))
+        .unwrap()
+        .replace(
+            "../systems/",
+            &format!("{}/", repo("models/systems").display()),
+        );
+    let run_with = |geometry: &str| {
+        let urdf = dir.path().join("tercel.urdf");
+        std::fs::write(&urdf, tercel_text().replacen(box_geometry, geometry, 1)).unwrap();
+        let path = dir.path().join("a2.toml");
+        std::fs::write(
+            &path,
+            a2.replace("[target]\n", &format!("[target]\nurdf = {urdf:?}\n")),
+        )
+        .unwrap();
+        let case = Case::load(&path).map_err(|e| e.to_string())?;
+        Crash3d::from_case(&case)
+            .map(|_| run_3d(&case, Offsets::default(), &Options3d::one_d_equivalent()).summary)
+            .map_err(|e| e.to_string())
+    };
+    let as_box = run_with(box_geometry).unwrap();
+    for mesh in ["bar.obj", "bar.stl"] {
+        let as_mesh =
+            run_with(&format!("<geometry><mesh filename=\"{mesh}\"/></geometry>")).unwrap();
+        for (what, a, b) in [
+            (
+                "ΔV target",
+                as_mesh.delta_v_target_mps,
+                as_box.delta_v_target_mps,
+            ),
+            ("D_max", as_mesh.max_deformation_m, as_box.max_deformation_m),
+            ("peak force", as_mesh.peak_force_n, as_box.peak_force_n),
+        ] {
+            assert!(rel(a, b) < 1e-3, "{mesh}: {what} {a} against the box's {b}");
+        }
+    }
+    let e = run_with("<geometry><mesh filename=\"flat.obj\"/></geometry>").unwrap_err();
+    assert!(e.contains("flat.obj") && e.contains("convex hull"), "{e}");
 }
