@@ -17,12 +17,14 @@ mod fit;
 mod measurement;
 mod misfit;
 mod observation;
+mod prediction;
 mod report;
 mod residual;
 mod select;
 
-pub use augmented_model::{AugmentedModel, Prediction, SecondMass, VehicleBlocks};
+pub use augmented_model::{AugmentedModel, Prediction, SecondMass, Stack, VehicleBlocks};
 pub use fit::predict;
+pub use prediction::{Measures, PredictionTest};
 pub use report::{Candidate, Diagnosis};
 
 use crate::case::Case;
@@ -36,7 +38,27 @@ use rayon::prelude::*;
 /// Diagnoses a case against its recording (the case must have `[recording]`).
 pub fn diagnose_case(case: &Case) -> Result<Diagnosis> {
     let trace = crate::recording::load(case.require_recording("to diagnose against")?)?;
-    diagnose(case, &trace)
+    diagnose_recorded(case, &trace)
+}
+
+/// Diagnoses `case` against `trace`, read from the case's recording, and predicts the recording's
+/// channels that no fit uses ([`prediction`]).
+pub fn diagnose_recorded(case: &Case, trace: &Trace) -> Result<Diagnosis> {
+    let mut d = diagnose(case, trace)?;
+    let unfitted = prediction::unfitted_channels(case);
+    let recording_cfc = measurement::MeasurementModel::recording_class(case).0;
+    d.prediction_test = prediction::test(
+        &unfitted,
+        &d.baseline,
+        &d.validated,
+        d.time_base_s,
+        recording_cfc,
+    );
+    if let Some(words) = prediction::words(&d.prediction_test) {
+        d.explanation.push(' ');
+        d.explanation.push_str(&words);
+    }
+    Ok(d)
 }
 
 /// Everything a diagnosis compares against: the prepared recording, the paper's model, its

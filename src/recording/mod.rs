@@ -21,6 +21,7 @@ pub use derive_curve::{derive_curve, DerivedCurve};
 pub use quantities::TestInputs;
 pub use quantities::{energy_available_for_crush, DeformationSource, PaperQuantities};
 pub use spec::{ChannelMap, Combine, RecordingFormat, RecordingSpec};
+pub use units::to_si;
 
 use rayon::prelude::*;
 use source::{SampledChannel, SourceChannel, SourceStats};

@@ -2,8 +2,9 @@
 //! generated recordings with concealed effects, and the real NHTSA 10146 test.
 
 use fender::case::Case;
+use fender::diagnose::Measures;
 use fender::diagnose::{diagnose_case, Diagnosis};
-use fender::diagnose::{AugmentedModel, SecondMass, VehicleBlocks};
+use fender::diagnose::{AugmentedModel, SecondMass, Stack, VehicleBlocks};
 use fender::law::{BumperLaw, PiecewiseLinear, ReboundRule};
 use fender::model::{simulate, Collision, SimOptions};
 use fender::recording::{cfc_filter, Cfc};
@@ -64,13 +65,7 @@ fn augmented_model_without_blocks_is_the_papers_exact_model() {
 #[test]
 fn a_body_on_its_suspension_reads_more_than_if_over_m_early_and_conserves_momentum() {
     let mut m = model();
-    m.target.as_mut().unwrap().second_mass = Some(SecondMass {
-        instrumented_fraction: 0.7,
-        frequency_hz: 8.0,
-        damping_ratio: 0.2,
-        force_on_instrumented: true,
-        coupling_restitution: None,
-    });
+    m.target.as_mut().unwrap().second_mass = Some(SecondMass::coupling(0.7, 8.0, 0.2, true, None));
     let p = m.predict(0.0, 2e-4, 1500, &[Cfc::C60]);
     let peak_i = (0..1500)
         .max_by(|&a, &b| p.force_n[a].total_cmp(&p.force_n[b]))
@@ -185,10 +180,11 @@ fn blind_evaluation_on_concealed_effects() {
 }
 
 /// The real barrier test: the diagnosis must locate where the barrier force departs from
-/// mass × acceleration (near 30 ms), find its best candidate in a separately moving mass on the
-/// bullet loaded ahead of the crossmember accelerometers (engine and front structure), and name
-/// nothing else. Whether that candidate is adequate is decided by the held-out test: it names it
-/// only if it predicts the held-out blocks better with no channel worse, else `unexplained`.
+/// mass × acceleration (near 30 ms) and find its best candidate in the part of the bullet ahead
+/// of the crossmember accelerometers: an engine stack that meets the barrier after a gap. The
+/// model (named, or the best partial of `unexplained`) improves the held-out residual by ≥ 30 %
+/// with no channel worse, and predicts the engine accelerometer, which no fit uses, better than
+/// the paper's model.
 #[test]
 fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -214,21 +210,72 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     let best = d.candidates.iter().find(|c| c.effect != "none").unwrap();
     assert_eq!(best.effect, "sprung_mass");
     assert_eq!(best.vehicle.as_deref(), Some("bullet"));
-    assert_eq!(best.parameters["force_on_instrumented_part"], 0.0);
-    assert!(best.rms_after < 0.9 * d.fit.rms_before);
+    assert!(best.parameters.contains_key("stack_gap_m"), "{best:?}");
+    assert!(best.rms_after < 0.7 * d.fit.rms_before);
     assert!(
         ["sprung_mass", "unexplained"].contains(&d.effect.as_str()),
         "{}",
         d.effect
     );
-    if d.effect == "sprung_mass" {
-        let h = &d.fit.held_out;
-        assert!(h.rms_after <= 0.7 * h.rms_before, "{h:?}");
-        assert!(h.channels.iter().all(|c| !c.worse), "{h:?}");
-    } else {
-        let m = d.misfit.as_ref().expect("misfit described");
-        assert!(m.channels.iter().any(|c| c == "bullet_accel"), "{m:?}");
+    let h = &d.fit.held_out;
+    assert!(h.rms_after <= 0.7 * h.rms_before, "{h:?}");
+    assert!(h.channels.iter().all(|c| !c.worse), "{h:?}");
+    let engine: Vec<_> = d
+        .prediction_test
+        .iter()
+        .filter(|p| p.measures == Measures::EngineLongitudinal)
+        .collect();
+    assert_eq!(engine.len(), 2, "{:?}", d.prediction_test);
+    for p in &engine {
+        println!("{p:?}");
+        assert_eq!(p.diagnosed_predicts_better, Some(true), "{p:?}");
     }
+    // The bottom-of-engine sensor is declared valid only to 66.9 ms.
+    assert!(engine.iter().any(|p| p.compared_s[1] < 0.067));
+}
+
+/// The engine stack: the engine reads only its mount's pull until it has travelled the gap, then
+/// the stack's pulse stops it; the barrier's impulse equals the momentum lost by body and engine
+/// together (the stack's force and the structure's both act on the vehicle).
+#[test]
+fn an_engine_stack_engages_after_its_gap_and_conserves_momentum() {
+    let mut m = model();
+    m.target = None;
+    m.impact_speed_mps = 8.0;
+    let mut part = SecondMass::coupling(0.8, 5.0, 0.3, true, None);
+    part.yield_force_n = Some(5.0 * 9.80665 * 360.0);
+    part.stack = Some(Stack {
+        gap_m: 0.04,
+        frequency_hz: 20.0,
+        restitution: 0.1,
+    });
+    m.bullet.second_mass = Some(part);
+    let (dt, n) = (1e-4, 3000);
+    let p = m.predict(0.0, dt, n, &[]);
+    // Before the engine has travelled 4 cm (about 5 ms at 8 m/s) it feels at most its mount.
+    let early = (0..40)
+        .map(|i| p.bullet_other_accel_mps2[i].abs())
+        .fold(0.0, f64::max);
+    assert!(
+        early <= 5.0 * 9.80665 + 1e-6,
+        "engine reads {early} m/s² before the gap closes"
+    );
+    let hard = p
+        .bullet_other_accel_mps2
+        .iter()
+        .fold(0.0f64, |a, &x| a.min(x));
+    assert!(
+        hard < -20.0 * 9.80665,
+        "the stack never stops the engine: {hard} m/s²"
+    );
+    let integral = |x: &[f64]| x.iter().sum::<f64>() * dt;
+    let impulse = integral(&p.force_n);
+    let momentum =
+        -(1440.0 * integral(&p.bullet_accel_mps2) + 360.0 * integral(&p.bullet_other_accel_mps2));
+    assert!(
+        (impulse - momentum).abs() < 0.01 * impulse,
+        "impulse {impulse} N·s, momentum lost {momentum} kg·m/s"
+    );
 }
 
 /// Writes `s` into a temporary folder and diagnoses it from its files.
@@ -250,7 +297,7 @@ fn every_effect_in_the_library_is_well_formed() {
     let trace = fender::recording::load(case.recording.as_ref().unwrap()).unwrap();
     let prepared = Prepared::new(&case, &trace).unwrap();
     let ctx = prepared.context();
-    let library = effects::library(&prepared.observation);
+    let library = effects::catalogue(&prepared.observation);
     assert!(library.len() >= 10, "{} effects", library.len());
     for e in &library {
         let params = e.parameters(&ctx);
