@@ -71,8 +71,10 @@ pub const PLATE_MASS_KG: Range = range(0.0, 1e4, "kg");
 pub const OFFSET_M: Range = range(-1.0, 1.0, "m");
 /// Straight-line segments fitted to a compression branch.
 pub const SEGMENTS: Range = range(1.0, 1000.0, "segments");
-/// Bumper deformation in a curve or a recording (slightly negative readings are noise).
-pub const DEFORMATION_M: Range = range(-1.0, 2.0, "m");
+/// Bumper deformation in a curve or a recording: at most 2 m of crush. Below zero it is a
+/// signed sensor's growing distance after separation (metres per second of record), so only a
+/// gross error is refused; a curve drops its rows below zero anyway.
+pub const DEFORMATION_M: Range = range(-1e3, 2.0, "m");
 /// Bumper or load-cell force in a curve or a recording.
 pub const FORCE_N: Range = range(-1e7, 1e7, "N");
 /// Accelerometer reading in a recording (about ±10 000 g).

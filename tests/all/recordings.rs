@@ -747,3 +747,34 @@ fn case_channel_mapping_errors_name_the_key() {
         "{e}"
     );
 }
+
+/// A signed deformation sensor keeps reading after separation: the distance between the
+/// vehicles grows past −1 m in a long record, and that is read; a crush of more than 2 m is a
+/// unit error and is refused naming the row and the column.
+#[test]
+fn a_signed_deformation_far_below_zero_after_separation_is_read_but_a_huge_crush_is_not() {
+    let csv = |last_m: f64| {
+        let mut text = String::from("time_s,contact_force_n,deformation_m\n");
+        for i in 0..200 {
+            let t = f64::from(i) * 0.01;
+            let (force, chi) = if i < 10 {
+                (1e4 * f64::from(i), 0.005 * f64::from(i))
+            } else {
+                (0.0, 0.05 + (last_m - 0.05) * f64::from(i - 10) / 189.0)
+            };
+            text.push_str(&format!("{t:e},{force:e},{chi:e}\n"));
+        }
+        text
+    };
+    let path = std::path::Path::new("signed.csv");
+    let apart = fender::recording::parse_recording_csv(path, &csv(-3.0)).unwrap();
+    let chi = apart.values(fender::trace::names::DEFORMATION).unwrap();
+    assert!((chi.last().unwrap() + 3.0).abs() < 1e-9);
+    let e = fender::recording::parse_recording_csv(path, &csv(5.0))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("deformation_m") && e.contains("[-1000, 2] m"),
+        "{e}"
+    );
+}
