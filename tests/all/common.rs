@@ -43,3 +43,15 @@ pub fn nhtsa_dir() -> Option<std::path::PathBuf> {
     );
     None
 }
+
+/// The keys of the JSON `energy` object that both models must give (docs/model.md, docs/3d.md).
+pub const ENERGY_LEDGER_KEYS: [&str; 8] = [
+    "initial_kinetic_j",
+    "final_kinetic_j",
+    "final_kinetic_bullet_j",
+    "final_kinetic_target_j",
+    "absorbed_by_law_j",
+    "returned_by_law_j",
+    "tyre_j",
+    "contact_friction_j",
+];

@@ -878,16 +878,7 @@ fn simulate_and_reconstruct_json_carry_the_v2_fields() {
             assert!(v[key].is_f64(), "{}: {key} missing", path.display());
         }
         assert!(v["energy_balance_error"].as_f64().unwrap().abs() <= 5e-3);
-        for key in [
-            "initial_kinetic_j",
-            "final_kinetic_j",
-            "final_kinetic_bullet_j",
-            "final_kinetic_target_j",
-            "absorbed_by_law_j",
-            "returned_by_law_j",
-            "tyre_j",
-            "contact_friction_j",
-        ] {
+        for key in crate::common::ENERGY_LEDGER_KEYS {
             assert!(
                 v["energy"][key].is_f64(),
                 "{}: energy.{key}",

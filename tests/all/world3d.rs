@@ -622,15 +622,7 @@ fn simulate_3d_json_has_the_1d_fields_and_the_3d_fields() {
         assert!(json[key].is_number(), "{key} missing");
     }
     assert!(json["override"].is_null(), "aligned A2 has no override");
-    for key in [
-        "initial_kinetic_j",
-        "final_kinetic_bullet_j",
-        "final_kinetic_target_j",
-        "absorbed_by_law_j",
-        "returned_by_law_j",
-        "tyre_j",
-        "contact_friction_j",
-    ] {
+    for key in common::ENERGY_LEDGER_KEYS {
         assert!(json["energy"][key].is_number(), "energy.{key} missing");
     }
     assert_eq!(json["model"], "3d");
