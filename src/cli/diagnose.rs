@@ -2,7 +2,7 @@
 //! it left out, fit it and report the improvement.
 
 use crate::case::Case;
-use crate::diagnose::{diagnose_recorded, Diagnosis};
+use crate::diagnose::{diagnose, Diagnosis};
 use crate::error::Result;
 use crate::trace::Trace;
 use crate::viz::{report, rrd, DiagnosisNote, MismatchWindow, RunView};
@@ -98,7 +98,7 @@ pub fn run(args: Args) -> Result<()> {
             .into_iter()
             .filter_map(Option::as_deref),
     )?;
-    let d = diagnose_recorded(&case, &recording)?;
+    let d = diagnose(&case, &recording)?;
     print!("{}", text(&case, &d));
     if let Some(path) = &args.json {
         super::write_json(path, &d.to_json())?;

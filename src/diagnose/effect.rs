@@ -3,6 +3,7 @@
 //! ([`super::fit`]) and the selection ([`super::select`]) are separate parts.
 
 use super::augmented_model::{AugmentedModel, Prediction, Vehicle};
+use super::collinearity::Collinearity;
 use super::evidence::Evidence;
 use super::observation::Observation;
 
@@ -28,6 +29,8 @@ pub struct Context<'a> {
     pub baseline_prediction: &'a Prediction,
     /// The recording's internal-consistency figures.
     pub evidence: &'a Evidence,
+    /// Whether the crash was collinear (`None`: no lateral accelerometer to tell).
+    pub collinearity: Option<&'a Collinearity>,
 }
 
 impl Context<'_> {

@@ -6,10 +6,13 @@
 //! [`evidence`] (the recording's internal consistency), [`effect`] and [`effects`] (the candidate
 //! library), [`fit`] (Levenberg-Marquardt, multi-start, parameter uncertainties), [`select`]
 //! (BIC, adequacy, held-out validation, pairs and the three verdicts), [`misfit`] (what an
-//! unexplained residual looks like), [`measurement`] (the sensors' conventions) and [`report`]
+//! unexplained residual looks like), [`measurement`] (the sensors' conventions), [`prediction`]
+//! (the channels no fit uses, predicted), [`collinearity`] (whether the crash was collinear) and
+//! [`report`]
 //! (the JSON and the explanation).
 
 mod augmented_model;
+mod collinearity;
 mod effect;
 pub mod effects;
 mod evidence;
@@ -23,6 +26,7 @@ mod residual;
 mod select;
 
 pub use augmented_model::{AugmentedModel, Prediction, SecondMass, Stack, VehicleBlocks};
+pub use collinearity::{Collinearity, LateralMotion, OBLIQUE_LIMIT_DEG};
 pub use fit::predict;
 pub use prediction::{Measures, PredictionTest};
 pub use report::{Candidate, Diagnosis};
@@ -38,27 +42,7 @@ use rayon::prelude::*;
 /// Diagnoses a case against its recording (the case must have `[recording]`).
 pub fn diagnose_case(case: &Case) -> Result<Diagnosis> {
     let trace = crate::recording::load(case.require_recording("to diagnose against")?)?;
-    diagnose_recorded(case, &trace)
-}
-
-/// Diagnoses `case` against `trace`, read from the case's recording, and predicts the recording's
-/// channels that no fit uses ([`prediction`]).
-pub fn diagnose_recorded(case: &Case, trace: &Trace) -> Result<Diagnosis> {
-    let mut d = diagnose(case, trace)?;
-    let unfitted = prediction::unfitted_channels(case);
-    let recording_cfc = measurement::MeasurementModel::recording_class(case).0;
-    d.prediction_test = prediction::test(
-        &unfitted,
-        &d.baseline,
-        &d.validated,
-        d.time_base_s,
-        recording_cfc,
-    );
-    if let Some(words) = prediction::words(&d.prediction_test) {
-        d.explanation.push(' ');
-        d.explanation.push_str(&words);
-    }
-    Ok(d)
+    diagnose(case, &trace)
 }
 
 /// Everything a diagnosis compares against: the prepared recording, the paper's model, its
@@ -72,12 +56,21 @@ pub struct Prepared {
     pub baseline_prediction: augmented_model::Prediction,
     /// The recording's internal consistency.
     pub evidence: evidence::Evidence,
+    /// The recording's channels that no fit uses ([`prediction`]).
+    pub unfitted: Vec<prediction::UnfittedChannel>,
+    /// Declared channels that could not be read for the prediction test, with why.
+    pub unfitted_skipped: Vec<String>,
+    /// Whether the crash was collinear, from the lateral accelerometers among `unfitted`.
+    pub collinearity: Option<Collinearity>,
 }
 
 impl Prepared {
-    /// Prepares `trace` for `case`.
+    /// Prepares `trace`, read from the case's recording, for `case`; reads the recording's
+    /// channels that no fit uses.
     pub fn new(case: &Case, trace: &Trace) -> Result<Self> {
         let observation = Observation::new(case, trace)?;
+        let (unfitted, unfitted_skipped) = prediction::unfitted_channels(case)?;
+        let collinearity = Collinearity::assess(&observation, &unfitted);
         let law = case.law_with(observation.restitution)?;
         let baseline = AugmentedModel {
             law,
@@ -104,6 +97,9 @@ impl Prepared {
             baseline,
             baseline_prediction,
             evidence,
+            unfitted,
+            unfitted_skipped,
+            collinearity,
         })
     }
 
@@ -114,11 +110,13 @@ impl Prepared {
             baseline: &self.baseline,
             baseline_prediction: &self.baseline_prediction,
             evidence: &self.evidence,
+            collinearity: self.collinearity.as_ref(),
         }
     }
 }
 
-/// Diagnoses `case` against `trace`.
+/// Diagnoses `case` against `trace`, read from the case's recording, and predicts the
+/// recording's channels that no fit uses ([`prediction`]).
 pub fn diagnose(case: &Case, trace: &Trace) -> Result<Diagnosis> {
     let prepared = Prepared::new(case, trace)?;
     let ctx = prepared.context();
@@ -129,5 +127,13 @@ pub fn diagnose(case: &Case, trace: &Trace) -> Result<Diagnosis> {
         .map(|e| fit::fit_effect(&ctx, e.as_ref()))
         .collect();
     let selection = select::select(&ctx, &library, fits);
-    Ok(report::build(&ctx, &library, selection))
+    let mut d = report::build(&ctx, &library, selection);
+    d.prediction_test =
+        prediction::test(&prepared.unfitted, &d.baseline, &d.validated, d.time_base_s);
+    d.prediction_skipped = prepared.unfitted_skipped.clone();
+    if let Some(words) = prediction::words(&d.prediction_test) {
+        d.explanation.push(' ');
+        d.explanation.push_str(&words);
+    }
+    Ok(d)
 }

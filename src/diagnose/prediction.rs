@@ -6,8 +6,8 @@
 use super::augmented_model::{Prediction, Vehicle};
 use super::measurement::{COMPARISON_CFC, FILTER_GUARD_S};
 use crate::case::Case;
-use crate::recording::ev5;
-use crate::recording::{cfc_filter, to_si, Cfc, RecordingFormat};
+use crate::error::Result;
+use crate::recording::{cfc_filter, unmapped_accelerometers, SensorAxis, UnmappedAccelerometer};
 use serde::Serialize;
 
 /// Which part of a vehicle an unfitted accelerometer measures, and along which axis.
@@ -22,23 +22,15 @@ pub enum Measures {
     OffAxis,
 }
 
-/// A recorded channel that no fit used, on its own time base (time zero at first contact).
+/// A recorded channel that no fit used, and what it measures.
 #[derive(Debug, Clone)]
 pub struct UnfittedChannel {
-    /// Source label, e.g. `95: TOP OF ENGINE X`.
-    pub label: String,
+    /// The channel as read (SI units, the recording's class, time zero at first contact).
+    pub source: UnmappedAccelerometer,
     /// The vehicle it is on.
     pub vehicle: Vehicle,
     /// What it measures.
     pub measures: Measures,
-    /// Time of the first sample, s.
-    pub start_s: f64,
-    /// Sampling interval, s.
-    pub dt_s: f64,
-    /// Values, m/s², in the interchange sign convention of the vehicle's accelerometer.
-    pub values: Vec<f64>,
-    /// The span its sensor is declared valid, s.
-    pub valid_s: [f64; 2],
 }
 
 /// The prediction test of one unfitted channel (JSON `prediction_test`).
@@ -70,35 +62,40 @@ fn predicted(p: &Prediction, vehicle: Vehicle, m: Measures) -> Option<&[f64]> {
     }
 }
 
+/// The valid span of `c` (first and last sample) and its samples there filtered to the
+/// comparison band, as the fitted channels were; `None` when fewer than a dozen are valid.
+pub fn in_comparison_band(c: &UnmappedAccelerometer) -> Option<(usize, usize, Vec<f64>)> {
+    let first = ((c.valid_s[0] - c.start_s) / c.dt_s).ceil().max(0.0) as usize;
+    let last = (((c.valid_s[1] - c.start_s) / c.dt_s).floor().max(0.0) as usize)
+        .min(c.values.len().checked_sub(1)?);
+    if last <= first + 10 {
+        return None;
+    }
+    let mut x = c.values[first..=last].to_vec();
+    if COMPARISON_CFC.supports(c.dt_s) {
+        x = cfc_filter(&x, c.dt_s, COMPARISON_CFC);
+    }
+    Some((first, last, x))
+}
+
 /// Predicts each of `channels` with the paper's model (`paper`) and the diagnosed model
-/// (`diagnosed`), both on the comparison time base (`start_s`, `dt_s`). The channel goes through
-/// the recording's class (`recording_cfc`) and the comparison band, as the fitted channels did,
-/// and is compared only inside its validity window less the filter's settling time.
+/// (`diagnosed`), both on the comparison time base (`start_s`, `dt_s`). The channel is compared
+/// in the comparison band, as the fitted channels were, and only inside its validity window
+/// less the filter's settling time.
 pub fn test(
     channels: &[UnfittedChannel],
     paper: &Prediction,
     diagnosed: &Prediction,
     time_base_s: (f64, f64),
-    recording_cfc: Option<Cfc>,
 ) -> Vec<PredictionTest> {
     let (start_s, dt_s) = time_base_s;
     channels
         .iter()
         .filter_map(|c| {
-            let first = ((c.valid_s[0] - c.start_s) / c.dt_s).ceil().max(0.0) as usize;
-            let last = (((c.valid_s[1] - c.start_s) / c.dt_s).floor() as usize)
-                .min(c.values.len().checked_sub(1)?);
-            if last <= first + 10 {
-                return None;
-            }
-            let mut x = c.values[first..=last].to_vec();
-            for class in recording_cfc.into_iter().chain([COMPARISON_CFC]) {
-                if class.supports(c.dt_s) {
-                    x = cfc_filter(&x, c.dt_s, class);
-                }
-            }
-            let t0 = c.start_s + first as f64 * c.dt_s + FILTER_GUARD_S;
-            let t1 = c.start_s + last as f64 * c.dt_s - FILTER_GUARD_S;
+            let (first, last, x) = in_comparison_band(&c.source)?;
+            let source = &c.source;
+            let t0 = source.start_s + first as f64 * source.dt_s + FILTER_GUARD_S;
+            let t1 = source.start_s + last as f64 * source.dt_s - FILTER_GUARD_S;
             let n = paper.bullet_accel_mps2.len();
             let samples: Vec<(usize, f64)> = (0..n)
                 .filter_map(|i| {
@@ -106,7 +103,7 @@ pub fn test(
                     if t < t0.max(0.0) || t > t1 {
                         return None;
                     }
-                    let j = ((t - c.start_s) / c.dt_s).round() as usize;
+                    let j = ((t - source.start_s) / source.dt_s).round() as usize;
                     x.get(j.checked_sub(first)?).map(|&v| (i, v))
                 })
                 .collect();
@@ -128,7 +125,7 @@ pub fn test(
             let a = rms(predicted(paper, c.vehicle, c.measures));
             let b = rms(predicted(diagnosed, c.vehicle, c.measures));
             Some(PredictionTest {
-                channel: c.label.clone(),
+                channel: source.label.clone(),
                 measures: c.measures,
                 compared_s: [
                     start_s + samples[0].0 as f64 * dt_s,
@@ -142,68 +139,38 @@ pub fn test(
         .collect()
 }
 
-/// The accelerometers on the vehicles' structure that an EV5 recording's header lists and the
-/// case's channel mapping does not use, with the validity span the header declares (the whole
-/// record when it declares none). Engine channels (location `ENGN`) measure the engine; other
-/// X channels the body; Y and Z channels are off-axis. A channel whose file is missing or
-/// unreadable is left out. Other formats give none.
-pub fn unfitted_channels(case: &Case) -> Vec<UnfittedChannel> {
+/// The structure accelerometers of the case's recording that its channel mapping leaves out
+/// ([`crate::recording::unmapped_accelerometers`]), on the bullet (vehicle 1) or the target
+/// (vehicle 2), with what each measures: engine channels (location `ENGN`) the engine, other x
+/// channels the body, y and z channels off-axis motion. Also the lines of the channels that
+/// could not be read, with why.
+pub fn unfitted_channels(case: &Case) -> Result<(Vec<UnfittedChannel>, Vec<String>)> {
     let Some(spec) = case.recording.as_ref() else {
-        return Vec::new();
+        return Ok((Vec::new(), Vec::new()));
     };
-    if spec.format != RecordingFormat::Ev5 {
-        return Vec::new();
-    }
-    let Ok(header) = ev5::read_header(&spec.file) else {
-        return Vec::new();
-    };
-    let mapped: Vec<u32> = spec
+    let unmapped = unmapped_accelerometers(spec)?;
+    let channels = unmapped
         .channels
-        .values()
-        .flat_map(|m| m.numbers.iter().copied())
-        .collect();
-    let vehicle_of = |number: u32| match number {
-        1 => Some(Vehicle::Bullet),
-        2 if case.target_mass().is_some() => Some(Vehicle::Target),
-        _ => None,
-    };
-    header
-        .channels
-        .iter()
-        .filter(|c| {
-            c.sensor_type == "AC" && c.occupant == "NA" && !mapped.contains(&c.source.number)
-        })
-        .filter_map(|c| {
-            let vehicle = vehicle_of(c.vehicle)?;
-            let factor = to_si(&c.source.unit)
-                .filter(|u| u.si_unit == "m/s^2")?
-                .factor;
-            if !ev5::channel_file(&header.path, c.source.number).exists() {
-                return None;
-            }
-            let data = ev5::read_channel(&header, &c.source).ok()?;
-            let measures = match (c.location.as_str(), c.axis.chars().next()) {
-                (_, Some('Y' | 'Z')) => Measures::OffAxis,
-                ("ENGN", _) => Measures::EngineLongitudinal,
-                _ => Measures::BodyLongitudinal,
+        .into_iter()
+        .filter_map(|source| {
+            let vehicle = match source.vehicle {
+                1 => Vehicle::Bullet,
+                2 if case.target_mass().is_some() => Vehicle::Target,
+                _ => return None,
             };
-            let start_s = data.start_s - spec.contact_time_s;
-            let end_s = start_s + (data.values.len() - 1) as f64 * data.dt_s;
-            let valid_s = c
-                .valid_window_s(data.dt_s)
-                .map(|[a, b]| [a.max(start_s), b.min(end_s)])
-                .unwrap_or([start_s, end_s]);
+            let measures = match (source.axis, source.location.as_str()) {
+                (SensorAxis::Lateral | SensorAxis::Vertical, _) => Measures::OffAxis,
+                (SensorAxis::Longitudinal, "ENGN") => Measures::EngineLongitudinal,
+                (SensorAxis::Longitudinal, _) => Measures::BodyLongitudinal,
+            };
             Some(UnfittedChannel {
-                label: format!("{}: {}", c.source.number, c.source.description),
+                source,
                 vehicle,
                 measures,
-                start_s,
-                dt_s: data.dt_s,
-                values: data.values.iter().map(|v| v * factor).collect(),
-                valid_s,
             })
         })
-        .collect()
+        .collect();
+    Ok((channels, unmapped.skipped))
 }
 
 /// One sentence on the prediction test for the explanation, `None` when nothing was predicted.

@@ -1,6 +1,7 @@
 //! The diagnosis result as the interchange JSON, and the explanation a reconstructionist reads.
 
 use super::augmented_model::{Prediction, Vehicle};
+use super::collinearity::Collinearity;
 use super::effect::{Context, Effect};
 use super::evidence::Evidence;
 use super::fit::{parameter_sd, Fit};
@@ -136,6 +137,12 @@ pub struct Diagnosis {
     /// accelerometer), each predicted by the paper's model and by the diagnosed model (for
     /// `unexplained`, the best partial candidate) inside its sensor's validity window.
     pub prediction_test: Vec<PredictionTest>,
+    /// Extension: the recording's declared accelerometers that no fit uses and that could not be
+    /// read for the prediction test, each `label: reason`.
+    pub prediction_skipped: Vec<String>,
+    /// Extension: whether the crash was collinear, from the lateral accelerometers the case does
+    /// not map; `null` when the recording has none.
+    pub collinearity: Option<Collinearity>,
     /// The paper's model's prediction (for plots; not serialised).
     #[serde(skip)]
     pub baseline: Prediction,
@@ -424,6 +431,8 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         measurement: obs.measurement.clone(),
         confounded_without_force: confounded,
         prediction_test: Vec::new(),
+        prediction_skipped: Vec::new(),
+        collinearity: ctx.collinearity.cloned(),
         baseline,
         augmented,
         validated: misfit_of.clone(),
@@ -554,7 +563,10 @@ fn explain_unexplained(
         s.push(' ');
         s.push_str(&m.description);
     }
-    s.push_str(" Physics outside the vocabulary (for example yaw or an offset impact, several structural modes, a test artefact) is the likely cause.");
+    match ctx.collinearity.and_then(Collinearity::words) {
+        Some(oblique) => s.push_str(&oblique),
+        None => s.push_str(" Physics outside the vocabulary (for example yaw or an offset impact, several structural modes, a test artefact) is the likely cause."),
+    }
     s.push_str(&measurement_words(ctx));
     s
 }
@@ -577,13 +589,23 @@ fn explain_none(
     };
     let detail = match (why, best) {
         (Verdict::WithinNoise, _) | (_, None) => String::new(),
-        (_, Some((name, r))) => format!(
-            " The residual stands above the noise{}; the best candidate, {name}, only lowers it to {r:.3} (an effect must bring it below {:.0} % and beat its added parameters' BIC penalty).",
+        (why, Some((name, r))) => format!(
+            " The residual stands above the noise{}; the best candidate, {name}, lowers it to {r:.3} {}.",
             mismatch.map_or(String::new(), |w| format!(" {}", span_words(ctx, w))),
-            100.0 * super::select::MIN_IMPROVEMENT
+            match why {
+                Verdict::NotAdequate => "but does not make the fit adequate (every channel explained, the held-out blocks predicted better)".to_string(),
+                Verdict::NotSignificant => "but not by enough to pay its added parameters' BIC penalty".to_string(),
+                _ => format!(
+                    "only (an effect must bring it below {:.0} % and beat its added parameters' BIC penalty)",
+                    100.0 * super::select::MIN_IMPROVEMENT
+                ),
+            }
         ),
     };
     s.push_str(&detail);
+    if let Some(oblique) = ctx.collinearity.and_then(Collinearity::words) {
+        s.push_str(&oblique);
+    }
     for v in &ctx.evidence.vehicles {
         if (v.impulse_ratio - 1.0).abs() > 0.03 {
             s.push_str(&format!(

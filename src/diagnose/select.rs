@@ -9,8 +9,9 @@
 //!   on the held-out blocks it predicts better than the paper's model with no channel clearly
 //!   worse ([`WORSE_CHANNEL`]).
 //! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors (or one
-//!   channel by more than [`GROSS_MISFIT`] of its scale) and no candidate, alone or in a pair, is
-//!   adequate.
+//!   channel by more than [`GROSS_MISFIT`] of its scale, or above [`NOISE_GATE`] in a crash that
+//!   was not collinear) and no candidate, alone or in a pair, is adequate. In a crash that was
+//!   not collinear ([`super::collinearity`]) no candidate is adequate.
 //!
 //! Every threshold here was frozen on the blind seed 1 (and on development runs before it);
 //! figures are reported from other seeds.
@@ -74,6 +75,9 @@ pub enum Verdict {
     TooLittleImprovement,
     /// The best candidate did not beat `none` on BIC.
     NotSignificant,
+    /// The best candidate passed the gates but did not make the fit adequate, or did not hold on
+    /// the held-out blocks.
+    NotAdequate,
     /// The baseline misfits well above the noise and nothing in the vocabulary is adequate.
     Unexplained,
 }
@@ -263,8 +267,10 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         }
     };
     // Adequate in every channel, and holding on the held-out blocks: the held-out figures.
+    // An oblique or yawing crash lies outside the one-dimensional vocabulary: nothing is adequate.
+    let collinear = ctx.collinearity.is_none_or(|c| c.collinear);
     let accepted = |s: &Scored| -> Option<HeldOut> {
-        if !channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
+        if !collinear || !channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
             return None;
         }
         let h = held_out(
@@ -285,6 +291,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
                     let chosen = Some(b.clone());
                     return finish(chosen, Verdict::Effect, Some(h));
                 }
+                first_failure = Verdict::NotAdequate;
             }
         }
     }
@@ -338,7 +345,9 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         .iter()
         .zip(&obs.channels)
         .any(|((_, r), c)| *r > GROSS_MISFIT && *r > UNEXPLAINED_GATE * c.noise / c.scale);
-    if none.rms > UNEXPLAINED_GATE * floor || gross {
+    // An oblique crash misfitting above the noise is physics outside the vocabulary, however
+    // small the misfit.
+    if none.rms > UNEXPLAINED_GATE * floor || gross || !collinear {
         // Report the best partial explanation, single or pair.
         let partial = match (pairs.first(), &best) {
             (Some(p), Some(b)) if p.bic < b.bic => Some(p.clone()),

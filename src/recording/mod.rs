@@ -11,6 +11,7 @@ pub(crate) mod quantities;
 mod source;
 mod spec;
 mod units;
+mod unmapped;
 
 use crate::error::{InputError, Result};
 use crate::trace::Trace;
@@ -22,6 +23,7 @@ pub use quantities::TestInputs;
 pub use quantities::{energy_available_for_crush, DeformationSource, PaperQuantities};
 pub use spec::{ChannelMap, Combine, RecordingFormat, RecordingSpec};
 pub use units::to_si;
+pub use unmapped::{unmapped_accelerometers, SensorAxis, Unmapped, UnmappedAccelerometer};
 
 use rayon::prelude::*;
 use source::{SampledChannel, SourceChannel, SourceStats};

@@ -55,3 +55,82 @@ pub const ENERGY_LEDGER_KEYS: [&str; 8] = [
     "tyre_j",
     "contact_friction_j",
 ];
+
+/// One channel of an EV5 test written by [`write_ev5`].
+pub struct Ev5TestChannel<'a> {
+    /// Vehicle number (0: the barrier).
+    pub vehicle: u32,
+    /// Sensor type (`AC`, `LC`, ...).
+    pub sensor_type: &'a str,
+    /// Location code (`ENGN`, `FLLR`, ...).
+    pub location: &'a str,
+    /// Axis (`XG`, `YG`, ...).
+    pub axis: &'a str,
+    /// Unit as EV5 writes it (`G'S`, `NWT`).
+    pub unit: &'a str,
+    /// Description.
+    pub description: &'a str,
+    /// Samples, in `unit`, one per time step from `start_s`.
+    pub values: Vec<f64>,
+}
+
+/// Writes an EV5 test into `dir` as `STEM.EV5` plus one `STEM.NNN` file per channel (curve
+/// numbers 1, 2, ... in order): `vehicles` as (test weight kg, impact speed km/h), every
+/// channel sampled every `dt_s` from `start_s` and declared valid over its whole record.
+/// Returns the header's path.
+pub fn write_ev5(
+    dir: &std::path::Path,
+    stem: &str,
+    vehicles: &[(f64, f64)],
+    channels: &[Ev5TestChannel],
+    start_s: f64,
+    dt_s: f64,
+) -> std::path::PathBuf {
+    let vehicle_lines: Vec<String> = vehicles
+        .iter()
+        .enumerate()
+        .map(|(i, (mass, kmh))| {
+            let mut fields: Vec<String> = (0..45).map(|k| k.to_string()).collect();
+            fields[0] = (i + 1).to_string();
+            fields[10] = mass.to_string();
+            fields[41] = kmh.to_string();
+            fields.join("|")
+        })
+        .collect();
+    let first = (start_s / dt_s).round() as i64;
+    let instrumentation: Vec<String> = channels
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            let last = first + c.values.len() as i64 - 1;
+            format!(
+                "{}|{}|{}|NA|{}|{}|SEC|{}|2800|MFG|01/JAN/2020|1|1|36.0|{first}|{last}|{}|AM|P|{}",
+                c.vehicle,
+                i + 1,
+                c.sensor_type,
+                c.location,
+                c.axis,
+                c.unit,
+                (1.0 / dt_s).round(),
+                c.description
+            )
+        })
+        .collect();
+    let closing_kmh = vehicles.first().map_or(0.0, |v| v.1);
+    let header = format!(
+        "# synthetic\n----- EV5 -----\n----- TEST -----\nV5|SYNTHETIC|X|D|L|C|R|NCA|VTB|CON|DRY|22|OTH|OTH|{closing_kmh}|0|0|0|3|DAS\n----- VEHICLE -----\n{}\n----- BARRIER -----\nR|LCB|0|0|BARRIER\n----- INSTRUMENTATION -----\n{}\n----- END -----\n",
+        vehicle_lines.join("\n"),
+        instrumentation.join("\n"),
+    );
+    let path = dir.join(format!("{stem}.EV5"));
+    std::fs::write(&path, header).unwrap();
+    for (i, c) in channels.iter().enumerate() {
+        let mut text = String::new();
+        for (k, v) in c.values.iter().enumerate() {
+            let t = start_s + k as f64 * dt_s;
+            text.push_str(&format!("{t:.6}\t{v:.6}\n"));
+        }
+        std::fs::write(dir.join(format!("{stem}.{:03}", i + 1)), text).unwrap();
+    }
+    path
+}

@@ -1,6 +1,7 @@
 //! fender's integration tests, in one test binary (each binary links rapier and rerun, so one
 //! binary builds and links once). One module per subject.
 
+mod collinearity;
 mod common;
 mod diagnosis;
 mod hardening;

@@ -111,43 +111,44 @@ fn csv_round_trip_loses_nothing() {
 }
 
 /// A small EV5 test written by hand in `dir`: a barrier with two load cells (curves 1, 2, NWT,
-/// negative in compression) and a vehicle accelerometer (curve 3, G'S). Returns the header.
+/// negative in compression) and a vehicle accelerometer (curve 3, G'S), sampled at 10 kHz from
+/// −10 ms. Returns the header.
 fn write_ev5(dir: &Path, samples: usize) -> PathBuf {
-    let mut vehicle: Vec<String> = (0..45).map(|i| i.to_string()).collect();
-    vehicle[0] = "1".into();
-    vehicle[10] = "1500".into();
-    vehicle[41] = "36.0".into();
-    let line = |veh: u32, curve: u32, typ: &str, axis: &str, unit: &str, desc: &str| {
-        format!("{veh}|{curve}|{typ}|NA|LOC|{axis}|SEC|{unit}|2800|MFG|01/JAN/2020|1|1|36.0|-100|{}|100|AM|P|{desc}", samples - 101)
-    };
-    let header = format!(
-        "# synthetic\n----- EV5 -----\n----- TEST -----\nV5|SYNTHETIC|X|D|L|C|R|NCA|VTB|CON|DRY|22|OTH|OTH|36.0|0|0|0|3|DAS\n----- VEHICLE -----\n{}\n----- BARRIER -----\nR|LCB|0|0|BARRIER\n----- INSTRUMENTATION -----\n{}\n{}\n{}\n----- END -----\n",
-        vehicle.join("|"),
-        line(0, 1, "LC", "XG", "NWT", "BARRIER A-01 Fx"),
-        line(0, 2, "LC", "XG", "NWT", "BARRIER A-02 Fx"),
-        line(1, 3, "AC", "XG", "G'S", "SEAT CROSSMEMBER X"),
-    );
-    let path = dir.join("t1.EV5");
-    std::fs::write(&path, header).unwrap();
-    for curve in 1..=3u32 {
-        let mut text = String::new();
-        for i in 0..samples {
-            let t = (i as f64 - 100.0) * 1e-4;
-            let pulse = if (0.0..0.05).contains(&t) {
-                (std::f64::consts::PI * t / 0.05).sin()
-            } else {
-                0.0
-            };
-            let v = match curve {
-                1 => -60_000.0 * pulse,
-                2 => -40_000.0 * pulse,
-                _ => -100_000.0 * pulse / 1500.0 / 9.80665,
-            };
-            text.push_str(&format!("{t:.6}\t{v:.6}\n"));
+    let pulse = |i: usize| {
+        let t = (i as f64 - 100.0) * 1e-4;
+        if (0.0..0.05).contains(&t) {
+            (std::f64::consts::PI * t / 0.05).sin()
+        } else {
+            0.0
         }
-        std::fs::write(dir.join(format!("t1.{curve:03}")), text).unwrap();
-    }
-    path
+    };
+    let channel = |vehicle, sensor_type, unit, description, peak: f64| common::Ev5TestChannel {
+        vehicle,
+        sensor_type,
+        location: "LOC",
+        axis: "XG",
+        unit,
+        description,
+        values: (0..samples).map(|i| peak * pulse(i)).collect(),
+    };
+    common::write_ev5(
+        dir,
+        "t1",
+        &[(1500.0, 36.0)],
+        &[
+            channel(0, "LC", "NWT", "BARRIER A-01 Fx", -60_000.0),
+            channel(0, "LC", "NWT", "BARRIER A-02 Fx", -40_000.0),
+            channel(
+                1,
+                "AC",
+                "G'S",
+                "SEAT CROSSMEMBER X",
+                -100_000.0 / 1500.0 / 9.80665,
+            ),
+        ],
+        -0.01,
+        1e-4,
+    )
 }
 
 fn ev5_spec(header: PathBuf) -> RecordingSpec {
