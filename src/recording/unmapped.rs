@@ -1,11 +1,13 @@
-//! The structure accelerometers a multi-channel test file holds and the case's channel mapping
-//! leaves out: read in SI units, filtered to the recording's class like the mapped channels, on
+//! The structure accelerometers a multi-channel test file (EV5, ISO-MME) holds and the case's
+//! channel mapping leaves out: read in SI units, filtered to the recording's class like the mapped channels, on
 //! the case's time (zero at first contact), with the span their header declares valid. The
 //! diagnosis predicts them (an engine or a redundant body sensor) and reads the lateral ones to
 //! tell whether the crash was collinear.
 
-use super::{ev5, to_si, Cfc, RecordingFormat, RecordingSpec};
-use crate::error::Result;
+use super::source::{matches_pattern, SourceChannel};
+use super::{ev5, mme, to_si, Cfc, RecordingFormat, RecordingSpec};
+use crate::error::{read_text, Result};
+use std::path::PathBuf;
 
 /// The axis an accelerometer measures, in the vehicle's or the test's frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,62 +50,128 @@ pub struct Unmapped {
     pub skipped: Vec<String>,
 }
 
-/// The unmapped structure accelerometers of the recording `spec` points at. EV5 recordings list
-/// them in their header (sensor type `AC`, occupant `NA`); the other formats give none. A
-/// declared channel whose file is absent, unreadable or in an unknown unit is left out and
-/// listed in [`Unmapped::skipped`]; an unreadable header is an error.
+/// A structure accelerometer as a test file's header declares it.
+struct Declared {
+    source: SourceChannel,
+    vehicle: u32,
+    location: String,
+    axis: char,
+    /// First and last valid sample numbers (sample 0 at the file's time zero), when declared.
+    valid_samples: Option<(i64, i64)>,
+    file: PathBuf,
+}
+
+/// The structure accelerometers an EV5 header declares (sensor type `AC`, occupant `NA`).
+fn declared_ev5(header: &ev5::Ev5Header) -> Vec<Declared> {
+    header
+        .channels
+        .iter()
+        .filter(|c| c.sensor_type == "AC" && c.occupant == "NA")
+        .map(|c| Declared {
+            source: c.source.clone(),
+            vehicle: c.vehicle,
+            location: c.location.clone(),
+            axis: c.axis.chars().next().unwrap_or('?'),
+            valid_samples: c.valid_samples,
+            file: ev5::channel_file(&header.path, c.source.number),
+        })
+        .collect()
+}
+
+/// The vehicle, main location and axis an ISO 13499 channel code gives for a structure
+/// accelerometer: test object `1` or `2`, position `0` (the structure, not an occupant),
+/// physical dimension `AC` at characters 13–14 and the direction at 15. `None` for any other
+/// channel.
+pub fn iso_structure_accelerometer(code: &str) -> Option<(u32, String, char)> {
+    let c: Vec<char> = code.trim().to_uppercase().chars().collect();
+    if c.len() < 15 || c[1] != '0' || c[12] != 'A' || c[13] != 'C' {
+        return None;
+    }
+    let vehicle = c[0].to_digit(10).filter(|v| (1..=2).contains(v))?;
+    Some((vehicle, c[2..6].iter().collect(), c[14]))
+}
+
+/// The structure accelerometers an ISO-MME channel list declares, from their channel codes.
+fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
+    test.channels
+        .iter()
+        .zip(&test.files)
+        .filter_map(|(source, file)| {
+            let (vehicle, location, axis) = iso_structure_accelerometer(&source.code)?;
+            Some(Declared {
+                source: source.clone(),
+                vehicle,
+                location: if location.starts_with("ENG") {
+                    "ENGN".into()
+                } else {
+                    location
+                },
+                axis,
+                valid_samples: None,
+                file: file.clone(),
+            })
+        })
+        .collect()
+}
+
+/// The unmapped structure accelerometers of the recording `spec` points at: those an EV5
+/// header lists (sensor type `AC`, occupant `NA`) or an ISO-MME channel list codes
+/// ([`iso_structure_accelerometer`]); a CSV recording gives none. A declared channel whose file
+/// is absent, unreadable or in an unknown unit is left out and listed in [`Unmapped::skipped`];
+/// an unreadable header is an error.
 pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
     let mut out = Unmapped::default();
-    if spec.format != RecordingFormat::Ev5 {
-        return Ok(out);
-    }
-    let header = ev5::read_header(&spec.file)?;
+    let declared = match spec.format {
+        RecordingFormat::Csv => return Ok(out),
+        RecordingFormat::Ev5 => declared_ev5(&ev5::read_header(&spec.file)?),
+        RecordingFormat::Mme => declared_mme(&mme::read_test(&spec.file)?),
+    };
     let class = spec.filter_cfc.and_then(Cfc::from_class);
     let mapped: Vec<u32> = spec
         .channels
         .values()
         .flat_map(|m| m.numbers.iter().copied())
         .collect();
-    let mapped_by_description = |description: &str| {
+    let mapped_by_pattern = |c: &SourceChannel| {
         spec.channels.values().any(|m| {
-            m.description
-                .as_deref()
-                .is_some_and(|p| super::source::matches_pattern(p, description))
+            m.description.as_deref().is_some_and(|p| {
+                matches_pattern(p, &c.description)
+                    || (!c.code.is_empty() && matches_pattern(p, &c.code))
+            })
         })
     };
-    for c in &header.channels {
-        let structure_accelerometer = c.sensor_type == "AC" && c.occupant == "NA";
-        if !structure_accelerometer
-            || mapped.contains(&c.source.number)
-            || mapped_by_description(&c.source.description)
-        {
+    for d in declared {
+        if mapped.contains(&d.source.number) || mapped_by_pattern(&d.source) {
             continue;
         }
-        let label = format!("{}: {}", c.source.number, c.source.description);
-        let axis = match c.axis.chars().next() {
-            Some('X') => SensorAxis::Longitudinal,
-            Some('Y') => SensorAxis::Lateral,
-            Some('Z') => SensorAxis::Vertical,
-            _ => {
+        let label = format!("{}: {}", d.source.number, d.source.description);
+        let axis = match d.axis {
+            'X' => SensorAxis::Longitudinal,
+            'Y' => SensorAxis::Lateral,
+            'Z' => SensorAxis::Vertical,
+            other => {
                 out.skipped
-                    .push(format!("{label}: axis `{}` is not x, y or z", c.axis));
+                    .push(format!("{label}: axis `{other}` is not x, y or z"));
                 continue;
             }
         };
-        let Some(unit) = to_si(&c.source.unit).filter(|u| u.si_unit == "m/s^2") else {
+        let Some(unit) = to_si(&d.source.unit).filter(|u| u.si_unit == "m/s^2") else {
             out.skipped.push(format!(
                 "{label}: unit `{}` is not an acceleration fender knows",
-                c.source.unit
+                d.source.unit
             ));
             continue;
         };
-        let file = ev5::channel_file(&header.path, c.source.number);
-        if !file.exists() {
+        if !d.file.exists() {
             out.skipped
-                .push(format!("{label}: file {} not found", file.display()));
+                .push(format!("{label}: file {} not found", d.file.display()));
             continue;
         }
-        let data = match ev5::read_channel(&header, &c.source) {
+        let read = match spec.format {
+            RecordingFormat::Mme => mme::read_channel(&d.file),
+            _ => read_text(&d.file).and_then(|text| ev5::parse_channel(&d.file, &text)),
+        };
+        let data = match read {
             Ok(data) => data,
             Err(e) => {
                 out.skipped.push(format!("{label}: {e}"));
@@ -116,15 +184,19 @@ pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
         }
         let start_s = data.start_s - spec.contact_time_s;
         let end_s = start_s + (values.len().max(1) - 1) as f64 * data.dt_s;
-        let valid_s = c
-            .valid_window_s(data.dt_s)
-            .map(|[a, b]| [a - spec.contact_time_s, b - spec.contact_time_s])
-            .map(|[a, b]| [a.max(start_s), b.min(end_s)])
+        let valid_s = d
+            .valid_samples
+            .map(|(a, b)| {
+                [
+                    (a as f64 * data.dt_s - spec.contact_time_s).max(start_s),
+                    (b as f64 * data.dt_s - spec.contact_time_s).min(end_s),
+                ]
+            })
             .unwrap_or([start_s, end_s]);
         out.channels.push(UnmappedAccelerometer {
             label,
-            vehicle: c.vehicle,
-            location: c.location.clone(),
+            vehicle: d.vehicle,
+            location: d.location,
             axis,
             start_s,
             dt_s: data.dt_s,
@@ -133,4 +205,26 @@ pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
         });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::iso_structure_accelerometer;
+
+    #[test]
+    fn iso_codes_of_structure_accelerometers_are_told_from_the_rest() {
+        assert_eq!(
+            iso_structure_accelerometer("10SILLLE0000ACYD"),
+            Some((1, "SILL".into(), 'Y'))
+        );
+        assert_eq!(
+            iso_structure_accelerometer("20ENGI000000ACXP"),
+            Some((2, "ENGI".into(), 'X'))
+        );
+        // A driver's head, a barrier force, a displacement: not structure accelerometers.
+        assert_eq!(iso_structure_accelerometer("11HEAD0000H3ACXA"), None);
+        assert_eq!(iso_structure_accelerometer("B0WALL000000FOXP"), None);
+        assert_eq!(iso_structure_accelerometer("10VEHC000000DSXP"), None);
+        assert_eq!(iso_structure_accelerometer("10VEHC"), None);
+    }
 }
