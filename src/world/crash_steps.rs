@@ -139,6 +139,7 @@ pub fn run_steps(
     let mut override_event = None;
     let mut overlap_lost_s = None;
     let mut max_body_penetration_m = 0.0f64;
+    let mut joining = JoiningPairs::default();
     let mut loaded = false;
     let mut previous = (0.0, start.deformation_m);
     let mut ledger_at_separation = None;
@@ -152,7 +153,8 @@ pub fn run_steps(
         let t = world.time_s();
         let dt = world.step_s();
         let contact = world.bumper_contact().unwrap_or(start);
-        let body = world.body_contact(override_event.is_some());
+        let (body, geometric_penetration) =
+            joining.deepest(world.body_contacts(override_event.is_some()));
         let chi = contact.deformation_m;
         let (width, height) = world.bumper_overlap_m();
         let overlap_m2 = width.max(0.0) * height.max(0.0);
@@ -187,9 +189,7 @@ pub fn run_steps(
         let slip = world.relative_velocity_at(contact.point);
         let friction_force = friction.update(contact.normal, normal_n, slip, dt);
         let forces = body_and_total(body.as_ref(), &contact, normal_n, friction_force, world);
-        if let Some(b) = &body {
-            max_body_penetration_m = max_body_penetration_m.max(b.deformation_m);
-        }
+        max_body_penetration_m = max_body_penetration_m.max(geometric_penetration);
         let total = forces.step.total_on_target.length();
         if total > 0.0 {
             loaded = true;
@@ -375,6 +375,41 @@ fn override_at(world: &CrashWorld, t: f64) -> Override {
         time_s: t,
         rider: if offset >= 0.0 { "bullet" } else { "target" },
         offset_m: offset,
+    }
+}
+
+/// The body contact's pairs that join it mid-crash (each bumper's parts against the other body,
+/// after an override) start from the interpenetration they already have: what lies there is
+/// crushed bumper, so only further closing is resisted, and a pair that joins deep does not
+/// throw the vehicles apart with the stiff law's full force. The reference follows the pair as
+/// it opens (never above its current interpenetration).
+#[derive(Debug, Default)]
+struct JoiningPairs {
+    reference_m: [Option<f64>; 3],
+}
+
+impl JoiningPairs {
+    /// The deepest of `pairs` with each joining pair's reference taken off, and the deepest
+    /// geometric interpenetration among them, m.
+    fn deepest(&mut self, pairs: [Option<BumperContact>; 3]) -> (Option<BumperContact>, f64) {
+        let mut geometric = 0.0f64;
+        let mut deepest: Option<BumperContact> = None;
+        for (i, pair) in pairs.into_iter().enumerate() {
+            let Some(mut c) = pair else { continue };
+            geometric = geometric.max(c.deformation_m);
+            if i > 0 {
+                let reference = self.reference_m[i].get_or_insert(c.deformation_m.max(0.0));
+                *reference = reference.min(c.deformation_m.max(0.0));
+                c.deformation_m -= *reference;
+            }
+            if deepest
+                .as_ref()
+                .is_none_or(|d| c.deformation_m > d.deformation_m)
+            {
+                deepest = Some(c);
+            }
+        }
+        (deepest, geometric)
     }
 }
 

@@ -417,24 +417,26 @@ impl CrashWorld {
         )
     }
 
-    /// The contact of the two body shapes at the current poses (`None` for a barrier). With
-    /// `with_bumpers` (after an override) each bumper's parts also meet the other body.
-    pub fn body_contact(&self, with_bumpers: bool) -> Option<BumperContact> {
+    /// The contacts of the two body shapes at the current poses: [body with body, the bullet's
+    /// bumper parts with the target's body, the bullet's body with the target's bumper parts]
+    /// (each `None` where the shapes do not face each other, all `None` for a barrier). The
+    /// bumper pairs only with `with_bumpers` (after an override).
+    pub fn body_contacts(&self, with_bumpers: bool) -> [Option<BumperContact>; 3] {
         let body = |v: &VehicleBodies| v.body_shape.iter().cloned().collect::<Vec<_>>();
         let (b, t) = (body(&self.bullet), body(&self.target));
         let (b, t) = (self.placed(&self.bullet, &b), self.placed(&self.target, &t));
         let forward = self.forward();
-        let mut pairs = vec![BumperContact::between(&b, &t, forward)];
-        if with_bumpers {
-            let bullet_bumper = self.placed(&self.bullet, &self.bullet.bumper_parts);
-            let target_bumper = self.placed(&self.target, &self.target.bumper_parts);
-            pairs.push(BumperContact::between(&bullet_bumper, &t, forward));
-            pairs.push(BumperContact::between(&b, &target_bumper, forward));
+        let body_with_body = BumperContact::between(&b, &t, forward);
+        if !with_bumpers {
+            return [body_with_body, None, None];
         }
-        pairs
-            .into_iter()
-            .flatten()
-            .max_by(|x, y| x.deformation_m.total_cmp(&y.deformation_m))
+        let bullet_bumper = self.placed(&self.bullet, &self.bullet.bumper_parts);
+        let target_bumper = self.placed(&self.target, &self.target.bumper_parts);
+        [
+            body_with_body,
+            BumperContact::between(&bullet_bumper, &t, forward),
+            BumperContact::between(&b, &target_bumper, forward),
+        ]
     }
 
     /// The bullet chassis' forward axis in the world.

@@ -754,6 +754,33 @@ fn a_raise_that_misses_the_beam_is_an_override_and_the_bodies_stop_the_bullet() 
 }
 
 #[test]
+fn an_override_mid_crash_hands_over_to_the_bodies_without_throwing_them_apart() {
+    // Lowered 15 cm the van's bar meets a quarter of the Tercel's bumper, crushes it about
+    // 9.5 cm, and the Tercel's bumper rides over at about 120 ms. The van's bar then already
+    // lies some 8 cm inside the Tercel's body box (crushed bumper): the bumper-to-body pairs
+    // that join the body contact start from there. Before they did, the stiff body law pushed
+    // with 1.6 MN at once and threw the Tercel off at 8.2 m/s, 3.4 times the most momentum
+    // allows.
+    let s = a2_raised(-0.15);
+    let c = case("A2");
+    let o = s.results.override_event.expect("override reported");
+    assert_eq!(o.rider, "target");
+    assert!(o.time_s > 0.05, "mid-crash: {}", o.time_s);
+    let (m_b, m_t) = (c.bullet.mass_kg, c.target_mass().unwrap());
+    let most = 2.0 * m_b / (m_b + m_t) * c.bullet.impact_speed_mps;
+    let dv = s.summary.delta_v_target_mps;
+    println!(
+        "override {o:?}; ΔV T {dv:.3} m/s (elastic bound {most:.3}); body penetration {:.1} mm; ledger {:.5}",
+        s.results.max_body_penetration_m * 1e3,
+        s.summary.energy_balance_error.unwrap()
+    );
+    assert!(dv > 0.0 && dv < most, "{dv} vs {most}");
+    assert!(s.summary.energy_balance_error.unwrap().abs() <= 0.005);
+    let last = c.law_with(None).unwrap().compression().last_deformation();
+    assert!(s.results.max_body_penetration_m <= last);
+}
+
+#[test]
 fn the_energy_ledger_closes_on_every_paper_case() {
     // Every force on the vehicles is either applied by fender (law, face friction, body
     // contact, brakes, rolling resistance, suspension springs and dampers) and metered, or is a
