@@ -9,7 +9,7 @@
 
 use crate::law::{BumperLaw, LawState};
 use crate::model::numeric::rk4_step;
-use crate::recording::cfc::{cfc_filter, Cfc};
+use crate::recording::cfc::{cfc_filter_many, Cfc};
 use crate::recording::quantities::integrate;
 use crate::trace::{names, Trace};
 
@@ -519,23 +519,40 @@ impl AugmentedModel {
             }
             chi.push(s[0] - s[4]);
         }
-        let filter = |x: Vec<f64>| {
-            filters
-                .iter()
-                .fold(x, |x, &class| cfc_filter(&x, dt_s, class))
-        };
-        let force_n = filter(force);
+        // Every channel through the filters in one sweep each; a channel that cannot move (no
+        // target, a rigid vehicle's other part) is not filtered.
         let [acc_b, acc_t, other_b, other_t] = readings;
-        let bullet_accel_mps2 = filter(acc_b);
-        let target_accel_mps2 = filter(acc_t);
-        // A rigid vehicle's other part is the vehicle itself: no second filtering.
-        let other = |b: Option<&Body>, raw: Vec<f64>, filtered: &[f64]| match b {
-            Some(b) if b.other_kg > 0.0 => filter(raw),
-            _ => filtered.to_vec(),
+        let has_other = |b: Option<&Body>| b.is_some_and(|b| b.other_kg > 0.0);
+        let mut channels = vec![force, acc_b, chi];
+        let with_target = target.is_some();
+        let (with_other_b, with_other_t) = (has_other(Some(&bullet)), has_other(target.as_ref()));
+        for (on, x) in [
+            (with_target, acc_t.clone()),
+            (with_other_b, other_b),
+            (with_other_t, other_t),
+        ] {
+            if on {
+                channels.push(x);
+            }
+        }
+        let mut filtered = filters
+            .iter()
+            .fold(channels, |xs, &class| cfc_filter_many(&xs, dt_s, class))
+            .into_iter();
+        let mut next = || filtered.next().expect("one filtered channel per input");
+        let (force_n, bullet_accel_mps2, deformation_m) = (next(), next(), next());
+        let target_accel_mps2 = if with_target { next() } else { acc_t };
+        // A rigid vehicle's other part is the vehicle itself.
+        let bullet_other_accel_mps2 = if with_other_b {
+            next()
+        } else {
+            bullet_accel_mps2.clone()
         };
-        let bullet_other_accel_mps2 = other(Some(&bullet), other_b, &bullet_accel_mps2);
-        let target_other_accel_mps2 = other(target.as_ref(), other_t, &target_accel_mps2);
-        let deformation_m = filter(chi);
+        let target_other_accel_mps2 = if with_other_t {
+            next()
+        } else {
+            target_accel_mps2.clone()
+        };
         let zero = contact_index(start_s, dt_s, n);
         let velocity = |a: &[f64], initial: f64| {
             let zero = zero.min(a.len());

@@ -122,6 +122,61 @@ pub fn cfc_filter(x: &[f64], dt_s: f64, cfc: Cfc) -> Vec<f64> {
     both[pad..pad + n].to_vec()
 }
 
+/// Filters each of `xs` (all of one length, sampled every `dt_s`) to `cfc`, as [`cfc_filter`]
+/// does each one (the results are identical to the last bit), but in one sweep over the
+/// samples: the channels' recursions are independent, so the processor overlaps them.
+///
+/// Panics when the channels differ in length or the sampling is too coarse for the class.
+pub fn cfc_filter_many(xs: &[Vec<f64>], dt_s: f64, cfc: Cfc) -> Vec<Vec<f64>> {
+    let Some(n) = xs.first().map(Vec::len) else {
+        return Vec::new();
+    };
+    assert!(xs.iter().all(|x| x.len() == n), "channels of one length");
+    if n < 3 {
+        return xs.to_vec();
+    }
+    assert!(
+        cfc.supports(dt_s),
+        "sampling interval {dt_s} s is too coarse for CFC {}",
+        cfc.class()
+    );
+    let c = coefficients(cfc, dt_s);
+    let pad = ((STARTUP_PAD_S / dt_s).round() as usize).min(n - 1);
+    let m = n + 2 * pad;
+    let k = xs.len();
+    // Sample-major: row i holds every channel's sample i.
+    let mut a = vec![0.0; m * k];
+    for (j, x) in xs.iter().enumerate() {
+        for i in 0..pad {
+            a[i * k + j] = 2.0 * x[0] - x[pad - i];
+            a[(pad + n + i) * k + j] = 2.0 * x[n - 1] - x[n - 2 - i];
+        }
+        for (i, v) in x.iter().enumerate() {
+            a[(pad + i) * k + j] = *v;
+        }
+    }
+    // Forward, then backward, each started in steady state on its first input.
+    let mut forward = vec![0.0; m * k];
+    let run = |input: &[f64], output: &mut [f64], order: &mut dyn Iterator<Item = usize>| {
+        let first = order.next().expect("samples");
+        let mut x1: Vec<f64> = input[first * k..(first + 1) * k].to_vec();
+        let (mut x2, mut y1, mut y2) = (x1.clone(), x1.clone(), x1.clone());
+        for i in std::iter::once(first).chain(order) {
+            for j in 0..k {
+                let x0 = input[i * k + j];
+                let y0 = c[0] * x0 + c[1] * x1[j] + c[2] * x2[j] + c[3] * y1[j] + c[4] * y2[j];
+                output[i * k + j] = y0;
+                (x2[j], x1[j], y2[j], y1[j]) = (x1[j], x0, y1[j], y0);
+            }
+        }
+    };
+    run(&a, &mut forward, &mut (0..m));
+    run(&forward, &mut a, &mut (0..m).rev());
+    (0..k)
+        .map(|j| (pad..pad + n).map(|i| a[i * k + j]).collect())
+        .collect()
+}
+
 /// The lower and upper limits, dB, of the SAE J211-1 frequency-response corridor (Figure 1 and
 /// Table 1) at frequency `f_hz`. Upper: +0.5 dB up to F_N, then −9 dB/octave down to the
 /// stop-band floor. Lower: −0.5 dB up to F_H = CFC, −1 dB at F_H falling (log-linearly) to −4 dB at
@@ -153,6 +208,28 @@ pub fn j211_corridor_db(cfc: Cfc, f_hz: f64) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn filtering_many_channels_at_once_gives_each_ones_result_to_the_bit() {
+        let n = 777;
+        let channels: Vec<Vec<f64>> = (0..4)
+            .map(|j| {
+                (0..n)
+                    .map(|i| {
+                        ((i * (j + 3)) as f64 * 0.013).sin() * (1.0 + j as f64) + (i % 7) as f64
+                    })
+                    .collect()
+            })
+            .collect();
+        for cfc in Cfc::ALL {
+            let dt = 2e-5;
+            let many = cfc_filter_many(&channels, dt, cfc);
+            for (x, y) in channels.iter().zip(&many) {
+                assert_eq!(&cfc_filter(x, dt, cfc), y, "CFC {}", cfc.class());
+            }
+        }
+        assert!(cfc_filter_many(&[], 1e-4, Cfc::C60).is_empty());
+    }
 
     #[test]
     fn passes_dc_and_removes_high_frequency() {

@@ -15,7 +15,7 @@ mod unmapped;
 
 use crate::error::{InputError, Result};
 use crate::trace::Trace;
-pub use cfc::{cfc_filter, j211_corridor_db, Cfc};
+pub use cfc::{cfc_filter, cfc_filter_many, j211_corridor_db, Cfc};
 pub use checks::{run_checks, Check, Status};
 pub use csv_reader::{parse_recording_csv, read_recording_csv, recording_csv_text};
 pub use derive_curve::{derive_curve, DerivedCurve};
