@@ -1,10 +1,54 @@
 //! Plain-text tables of results for the terminal.
 
 use crate::model::{MerDeltaV, Summary};
+use crate::world::Results3d;
 use std::fmt::Write;
 
 /// A readable table of a simulation summary.
 pub fn summary_table(title: &str, s: &Summary) -> String {
+    table(title, s, &[])
+}
+
+/// A readable table of a 3-D run: the summary with the signed orientation results (interchange
+/// version 2) before the warnings.
+pub fn summary_table_3d(title: &str, s: &Summary, r: &Results3d) -> String {
+    let mut rows = vec![
+        (
+            "vertical force on target at peak",
+            format!("{:+8.2} kN  (+ up)", r.vertical_force_target_n / 1e3),
+        ),
+        (
+            "pitch bullet / target (signed)",
+            format!(
+                "{:+8.3}° / {:+.3}°  (+ nose down, from first contact)",
+                r.pitch_bullet_deg, r.pitch_target_deg
+            ),
+        ),
+        (
+            "override",
+            match &r.override_event {
+                Some(o) => format!(
+                    "{:8.1} ms, the {} rides over ({:+.1} cm)",
+                    o.time_s * 1e3,
+                    o.rider,
+                    o.offset_m * 1e2
+                ),
+                None => "    none".to_string(),
+            },
+        ),
+        (
+            "max body interpenetration",
+            format!("{:8.1} mm", r.max_body_penetration_m * 1e3),
+        ),
+    ];
+    if let Some(t) = r.overlap_lost_s {
+        rows.push(("face overlap lost at", format!("{:8.1} ms", t * 1e3)));
+    }
+    table(title, s, &rows)
+}
+
+/// The summary's rows, then `extra`, then the warnings.
+fn table(title: &str, s: &Summary, extra: &[(&str, String)]) -> String {
     let mut out = String::new();
     let rule = match s.rebound_rule.as_str() {
         "qs" => "shifted QS rebound branch".to_string(),
@@ -95,6 +139,9 @@ pub fn summary_table(title: &str, s: &Summary) -> String {
     }
     if let Some(e) = s.energy_balance_error {
         row("energy balance error", format!("{:8.3} %", e * 100.0));
+    }
+    for (label, value) in extra {
+        row(label, value.clone());
     }
     for w in &s.warnings {
         let _ = writeln!(out, "  warning: {w}");

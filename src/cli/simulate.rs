@@ -5,7 +5,7 @@ use crate::error::Result;
 use crate::model::replay_1d::replay_1d;
 use crate::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
 use crate::recording::{self, quantities::PaperQuantities};
-use crate::text_report::summary_table;
+use crate::text_report::{summary_table, summary_table_3d};
 use crate::trace::Trace;
 use crate::viz::RunView;
 use crate::world::{simulate_3d, Crash3d, Options3d, OrientationRule, Suspension};
@@ -142,7 +142,7 @@ pub fn run(args: Args) -> Result<()> {
         summary.warnings.extend(rule_note.clone());
         super::vet_summary(&args.case, summary)
     };
-    let (summary, trace, replay, json) = match args.model {
+    let (trace, replay, json, table) = match args.model {
         Model::OneD => {
             let options = SimOptions {
                 sample_dt_s: args.dt,
@@ -154,7 +154,8 @@ pub fn run(args: Args) -> Result<()> {
             finish(&mut sim.summary)?;
             let replay = replay_1d(&sim, &collision);
             let json = sim.summary.to_json();
-            (sim.summary, sim.trace, replay, json)
+            let table = summary_table(&case.name, &sim.summary);
+            (sim.trace, replay, json, table)
         }
         Model::ThreeD => {
             let crash = Crash3d::from_case(&case)?;
@@ -162,10 +163,11 @@ pub fn run(args: Args) -> Result<()> {
             let mut sim = simulate_3d(&crash, &law, &rule, &args.suspension.options(args.dt))?;
             finish(&mut sim.summary)?;
             let json = sim.to_json();
-            (sim.summary, sim.trace, sim.replay, json)
+            let table = summary_table_3d(&case.name, &sim.summary, &sim.results);
+            (sim.trace, sim.replay, json, table)
         }
     };
-    print!("{}", summary_table(&case.name, &summary));
+    print!("{table}");
     if let Some(path) = &args.json {
         super::write_json(path, &json)?;
     }

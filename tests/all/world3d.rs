@@ -1086,3 +1086,49 @@ fn a_mesh_part_acts_as_the_box_it_describes() {
     let e = run_with("<geometry><mesh filename=\"flat.obj\"/></geometry>").unwrap_err();
     assert!(e.contains("flat.obj") && e.contains("convex hull"), "{e}");
 }
+
+/// The terminal table of a 3-D run shows the signed orientation figures the JSON carries.
+#[test]
+fn the_printed_3d_table_shows_the_signed_orientation_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("a2.json");
+    let case = crate::common::repo().join("models/cases/A2.toml");
+    let out = crate::common::run_ok(crate::common::fender().args([
+        "simulate",
+        case.to_str().unwrap(),
+        "--model",
+        "3d",
+        "--json",
+        json.to_str().unwrap(),
+    ]));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let number = |key: &str| j[key].as_f64().unwrap();
+    for (label, value) in [
+        (
+            "vertical force on target at peak",
+            format!("{:+.2} kN", number("vertical_force_target_n") / 1e3),
+        ),
+        (
+            "pitch bullet / target (signed)",
+            format!(
+                "{:+.3}° / {:+.3}°",
+                number("pitch_bullet_deg"),
+                number("pitch_target_deg")
+            ),
+        ),
+        ("override", "none".to_string()),
+        (
+            "max body interpenetration",
+            format!("{:.1} mm", number("max_body_penetration_m") * 1e3),
+        ),
+    ] {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .unwrap_or_else(|| panic!("no `{label}` line in:\n{text}"));
+        assert!(line.contains(&value), "`{line}` lacks {value}");
+    }
+    assert!(j["override"].is_null());
+}
