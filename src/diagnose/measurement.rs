@@ -19,8 +19,10 @@ pub const PRE_IMPACT_KEPT_S: f64 = 0.1;
 /// Record kept after separation, s (tire and brake forces show in the next half second).
 pub const AFTER_SEPARATION_KEPT_S: f64 = 0.5;
 /// Settling time of the comparison filter: samples this close to a sensor's discontinuity
-/// (a deformation sensor that stops reading at separation, a clipped sample) are not compared, s.
-pub const FILTER_GUARD_S: f64 = 5e-3;
+/// (a deformation sensor that drops to zero at separation, a clipped sample, the end of a
+/// validity window) are not compared, s. CFC 60 run forward and backward still deviates by 3 %
+/// of a step 5 ms before it and by 0.15 % 10 ms before it (measured on the filter itself).
+pub const FILTER_GUARD_S: f64 = 10e-3;
 
 /// What a deformation sensor reads outside contact, detected from the recording.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

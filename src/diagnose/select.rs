@@ -109,9 +109,11 @@ pub struct HeldOutChannel {
 }
 
 impl HeldOut {
-    /// True when the model predicts the held-out samples better and no channel is clearly worse.
+    /// True when the model predicts the held-out samples better by the margin it must improve
+    /// the fitted ones ([`MIN_IMPROVEMENT`]) and no channel is clearly worse.
     pub fn passes(&self) -> bool {
-        self.rms_after < self.rms_before && !self.channels.iter().any(|c| c.worse)
+        self.rms_after <= MIN_IMPROVEMENT * self.rms_before
+            && !self.channels.iter().any(|c| c.worse)
     }
 }
 
