@@ -1,4 +1,4 @@
-//! `simulate_3d`: runs one crash in the 3-D world by phase — the world is built (settled on
+//! `simulate_3d`: runs one crash in the 3-D world by phase — the world is built (at rest on
 //! the suspension and placed at first contact, [`CrashWorld::new`]), the law is fitted to the
 //! orientation, the step phase runs ([`run_steps`]), and the run is summarised into the same
 //! [`Summary`] and [`Trace`] channels as the 1-D model, the 3-D results ([`Results3d`]) and a
@@ -111,6 +111,18 @@ impl Crash3d {
             offsets,
             ..self.clone()
         }
+    }
+
+    /// The crash's world, at rest and placed at first contact ([`CrashWorld::new`]).
+    pub fn world(&self, options: &WorldOptions) -> CrashWorld {
+        CrashWorld::new(
+            &self.bullet,
+            self.target.as_ref(),
+            self.impact_speed_mps,
+            self.offsets,
+            options,
+            self.drivetrains,
+        )
     }
 
     fn collision(&self) -> Collision {
@@ -239,14 +251,7 @@ pub fn simulate_3d(
     rule: &OrientationRule,
     options: &Options3d,
 ) -> Result<Simulation3d> {
-    let mut world = CrashWorld::new(
-        &crash.bullet,
-        crash.target.as_ref(),
-        crash.impact_speed_mps,
-        crash.offsets,
-        &options.world,
-        crash.drivetrains,
-    );
+    let mut world = crash.world(&options.world);
     let (law, scale, area_fraction, mut warnings) = law_for_orientation(crash, law, rule, &world)?;
     let settings = StepSettings {
         scale,

@@ -7,7 +7,7 @@
 
 use super::bumper_contact::{BumperContact, PlacedPart};
 use super::urdf_geometry::{local_points, part_rotation};
-use super::vehicle::{BumperFace, PartShape, Vehicle, VehicleBox};
+use super::vehicle::{BumperFace, PartShape, Vehicle, VehicleBox, Wheel};
 use crate::units::STANDARD_GRAVITY_MPS2;
 use rapier3d_f64::glamx::EulerRot;
 use rapier3d_f64::parry::shape::{ConvexPolyhedron, Cuboid, SharedShape};
@@ -144,9 +144,11 @@ const BODY: Group = Group::GROUP_2;
 /// linearly), m/s: a vehicle at rest is held, not pushed back.
 const TYRE_REGULARISATION_MPS: f64 = 0.02;
 
-/// Settling before the crash: time step and duration, s.
+/// Settling before the crash: time step and duration, s. The vehicles are built at rest on
+/// their tyres ([`rest_on_tyres`]); the settle only lets rapier make the tyre contacts and
+/// their impulses before the crash.
 const SETTLE_STEP_S: f64 = 1e-3;
-const SETTLE_TIME_S: f64 = 0.15;
+const SETTLE_TIME_S: f64 = 0.01;
 /// Solver substeps per crash step.
 const CRASH_SUBSTEPS: usize = 1;
 /// Gap between the bumpers while the bullet brakes before contact, m.
@@ -178,7 +180,7 @@ pub struct CrashWorld {
 }
 
 impl CrashWorld {
-    /// Builds the world: vehicles on the ground, settled under gravity, bumper faces just
+    /// Builds the world: vehicles at rest on their tyres under gravity, bumper faces just
     /// touching, target at rest and the bullet at `impact_speed_mps`. A bullet braking before
     /// contact (`brake_onset_s` < 0) brakes for that long on its approach, so that its nose has
     /// dipped when the faces touch.
@@ -275,7 +277,8 @@ impl CrashWorld {
         crash
     }
 
-    /// Lets both vehicles come to rest on their wheels.
+    /// Steps both vehicles, built at rest, for `SETTLE_TIME_S` so that rapier's tyre contacts
+    /// carry their loads before the crash.
     fn settle(&mut self) {
         let dt = self.world.integration_parameters.dt;
         self.world.integration_parameters.dt = SETTLE_STEP_S;
@@ -780,25 +783,44 @@ fn add_vehicle(
     let mut wheel_bodies = Vec::new();
     let wheel_groups = InteractionGroups::new(BODY, GROUND, InteractionTestMode::And);
     let loads = static_wheel_loads(vehicle);
+    // The tyres are rapier's soft contacts with the fixed ground: each acts as a spring of
+    // stiffness m_eff·ω² (ω: the static contact softness' angular frequency, m_eff: the
+    // effective mass of the body the contact pushes).
+    let omega = world
+        .integration_parameters
+        .static_contact_softness
+        .angular_frequency();
+    // The chassis body's mass properties (with locked wheels, the wheels' too).
+    let mut rigid_mass = chassis_mass;
+    if options.suspension == Suspension::Locked {
+        for wheel in &vehicle.wheels {
+            let center = Vector::from(wheel.center_m);
+            rigid_mass += wheel_mass(wheel).transform_by(&Pose::from_translation(center));
+            world.insert_collider(
+                ColliderBuilder::ball(wheel.radius_m)
+                    .translation(center)
+                    .mass_properties(wheel_mass(wheel))
+                    .friction(0.0)
+                    .friction_combine_rule(CoefficientCombineRule::Min)
+                    .collision_groups(wheel_groups),
+                Some(chassis),
+            );
+        }
+    }
+    let rest = Pose::from_translation(origin)
+        * rest_on_tyres(
+            vehicle,
+            &loads,
+            rigid_mass,
+            options.suspension,
+            omega * omega,
+        );
+    world.bodies[chassis].set_position(rest, true);
     for (wheel, load_n) in vehicle.wheels.iter().zip(loads) {
         let center = Vector::from(wheel.center_m);
-        let mass = MassProperties::new(
-            Vector::ZERO,
-            wheel.mass_kg,
-            Vector::from(wheel.inertia_kgm2),
-        );
         let tyre_load = load_n + wheel.mass_kg * STANDARD_GRAVITY_MPS2;
         match options.suspension {
             Suspension::Locked => {
-                world.insert_collider(
-                    ColliderBuilder::ball(wheel.radius_m)
-                        .translation(center)
-                        .mass_properties(mass)
-                        .friction(0.0)
-                        .friction_combine_rule(CoefficientCombineRule::Min)
-                        .collision_groups(wheel_groups),
-                    Some(chassis),
-                );
                 wheel_bodies.push(WheelBody {
                     body: None,
                     center_m: center,
@@ -810,10 +832,10 @@ fn add_vehicle(
             Suspension::Sprung => {
                 let (handle, _) = world.insert(
                     RigidBodyBuilder::dynamic()
-                        .translation(origin + center)
+                        .pose(rest * Pose::from_translation(center))
                         .can_sleep(false),
                     ColliderBuilder::ball(wheel.radius_m)
-                        .mass_properties(mass)
+                        .mass_properties(wheel_mass(wheel))
                         .friction(options.tyre_friction)
                         .friction_combine_rule(CoefficientCombineRule::Min)
                         .collision_groups(wheel_groups),
@@ -856,6 +878,15 @@ fn add_vehicle(
     }
 }
 
+/// A wheel's mass properties about its centre.
+fn wheel_mass(wheel: &Wheel) -> MassProperties {
+    MassProperties::new(
+        Vector::ZERO,
+        wheel.mass_kg,
+        Vector::from(wheel.inertia_kgm2),
+    )
+}
+
 /// The static spring force at each wheel: the chassis weight shared between the axles by the
 /// lever rule on the centre of mass, and equally between the wheels of an axle, N.
 fn static_wheel_loads(vehicle: &Vehicle) -> Vec<f64> {
@@ -891,6 +922,73 @@ fn static_wheel_loads(vehicle: &Vehicle) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+/// The chassis pose relative to its design pose (vehicle origin at the ground, wheel centres at
+/// the design ride height) at rest on its tyres. The springs are preloaded to the design ride
+/// height, so what remains is the sink of rapier's soft tyre contacts, each a spring of
+/// stiffness m_eff·`omega_sq`:
+/// - sprung: each wheel, pushed by its static tyre load, sinks load / (m_wheel·ω²) (its
+///   contact passes through the wheel centre, so m_eff is the wheel's mass), and the chassis
+///   follows its wheels (the plane of heave, pitch and roll nearest to their sinks);
+/// - locked: the chassis (with its wheels) rests on the four contact springs, m_eff of each from
+///   the chassis' mass and inertia at the contact point.
+///
+/// Starting at rest there saves the settling a dropped vehicle would need (its suspension
+/// oscillates at 1–2 Hz, far longer than a crash).
+fn rest_on_tyres(
+    vehicle: &Vehicle,
+    loads: &[f64],
+    chassis: MassProperties,
+    suspension: Suspension,
+    omega_sq: f64,
+) -> Pose {
+    let com = chassis.local_com;
+    let arms: Vec<Vector> = vehicle
+        .wheels
+        .iter()
+        .map(|w| Vector::from(w.center_m) - Vector::Z * w.radius_m - com)
+        .collect();
+    // Down displacement of a point at arm r: h + θ·r_x − φ·r_y, for a sink h of the centre of
+    // mass, a pitch θ (nose down, about +y) and a roll φ (about +x).
+    let row = |r: &Vector| [1.0, r.x, -r.y];
+    let (weights, rhs): (Vec<f64>, [f64; 3]) = match suspension {
+        Suspension::Sprung => {
+            let sinks = vehicle.wheels.iter().zip(loads).map(|(w, load)| {
+                (load + w.mass_kg * STANDARD_GRAVITY_MPS2) / (w.mass_kg * omega_sq)
+            });
+            let mut rhs = [0.0; 3];
+            for (r, sink) in arms.iter().zip(sinks) {
+                for (b, a) in rhs.iter_mut().zip(row(r)) {
+                    *b += a * sink;
+                }
+            }
+            (vec![1.0; arms.len()], rhs)
+        }
+        Suspension::Locked => {
+            let inverse_inertia = chassis.reconstruct_inverse_inertia_matrix();
+            let stiffness = arms.iter().map(|r| {
+                let w = r.cross(Vector::Z);
+                omega_sq / (chassis.inv_mass + w.dot(inverse_inertia * w))
+            });
+            let weight = chassis.mass() * STANDARD_GRAVITY_MPS2;
+            (stiffness.collect(), [weight, 0.0, 0.0])
+        }
+    };
+    let mut normal = nalgebra::Matrix3::zeros();
+    for (r, w) in arms.iter().zip(&weights) {
+        let a = nalgebra::Vector3::from(row(r));
+        normal += a * a.transpose() * *w;
+    }
+    let rhs = nalgebra::Vector3::from(rhs);
+    let [h, pitch, roll] = match normal.try_inverse() {
+        Some(inverse) => (inverse * rhs).into(),
+        // Wheels on one line: heave only.
+        None => [rhs[0] / weights.iter().sum::<f64>(), 0.0, 0.0],
+    };
+    let rotation = Rotation::from_scaled_axis(Vector::new(roll, pitch, 0.0));
+    // The centre of mass moves down by h; the chassis turns about it.
+    Pose::from_parts(com - rotation * com - Vector::Z * h, rotation)
 }
 
 /// The barrier face: a box taller and wider than the bullet's bumper, its rear face at x = 0.

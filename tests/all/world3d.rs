@@ -6,7 +6,8 @@ use crate::common;
 use fender::case::Case;
 use fender::model::{simulate, Collision, SimOptions, Summary};
 use fender::world::{
-    parse_vehicle, simulate_3d, Crash3d, Offsets, Options3d, OrientationRule, Simulation3d,
+    parse_vehicle, simulate_3d, Crash3d, CrashWorld, Drivetrain, Offsets, Options3d,
+    OrientationRule, Simulation3d, Suspension, WorldOptions,
 };
 use std::path::{Path, PathBuf};
 
@@ -1058,4 +1059,68 @@ fn a_mesh_part_acts_as_the_box_it_describes() {
     }
     let e = run_with("<geometry><mesh filename=\"flat.obj\"/></geometry>").unwrap_err();
     assert!(e.contains("flat.obj") && e.contains("convex hull"), "{e}");
+}
+
+/// Largest displacement of any body, m, and largest body speed, m/s, of the world left alone
+/// (no contact forces) for `time_s` at its crash step.
+fn drift_at_rest(world: &mut CrashWorld, time_s: f64) -> (f64, f64) {
+    let poses = |w: &CrashWorld| {
+        let mut p = vec![w.chassis_pose(&w.bullet), w.chassis_pose(&w.target)];
+        p.extend(w.wheel_poses(&w.bullet));
+        p.extend(w.wheel_poses(&w.target));
+        p
+    };
+    let start = poses(world);
+    let (mut moved, mut speed) = (0.0f64, 0.0f64);
+    while world.time_s() < time_s {
+        world.apply_contact_forces(&[]);
+        world.step();
+        for (p, q) in poses(world).iter().zip(&start) {
+            moved = moved.max((p.translation - q.translation).length());
+        }
+        for v in [&world.bullet, &world.target] {
+            speed = speed.max(world.chassis_velocity(v).length());
+        }
+    }
+    (moved, speed)
+}
+
+#[test]
+fn every_shipped_vehicle_starts_the_crash_at_rest_on_its_tyres() {
+    // The vehicles are placed at the static equilibrium on their preloaded springs and rapier's
+    // soft tyre contacts; left alone for 0.3 s (a crash) no body may move by more than 1 µm
+    // or reach 0.1 mm/s (the old 0.15 s settle from the design height left the van's chassis
+    // 1.35 mm above its rest and sinking at 1 cm/s).
+    let load = |file: &str| fender::world::load_vehicle(&repo(&format!("models/vehicles/{file}")));
+    for suspension in [Suspension::Sprung, Suspension::Locked] {
+        let options = WorldOptions {
+            suspension,
+            ..WorldOptions::default()
+        };
+        for (bullet, target) in [
+            ("buck_express_2003.urdf", "tercel_1994.urdf"),
+            ("buck_escape_2007.urdf", "civic_2002.urdf"),
+            ("buck_sedona_2005.urdf", "civic_2008.urdf"),
+            ("express_2003.urdf", "escape_2007.urdf"),
+            ("sedona_2005.urdf", "express_2003.urdf"),
+        ] {
+            let (b, t) = (load(bullet).unwrap(), load(target).unwrap());
+            let mut world = CrashWorld::new(
+                &b,
+                Some(&t),
+                0.0,
+                Offsets::default(),
+                &options,
+                [Drivetrain::default(); 2],
+            );
+            let (moved, speed) = drift_at_rest(&mut world, 0.3);
+            println!(
+                "{suspension:?} {bullet} / {target}: moved {moved:.2e} m, speed {speed:.2e} m/s"
+            );
+            assert!(
+                moved < 1e-6 && speed < 1e-4,
+                "{suspension:?} {bullet} / {target}: moved {moved:.2e} m, speed {speed:.2e} m/s"
+            );
+        }
+    }
 }
