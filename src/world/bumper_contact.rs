@@ -66,25 +66,43 @@ impl BumperContact {
         second: &[PlacedPart],
         forward: Vector,
     ) -> Option<BumperContact> {
-        let mut pairs: Vec<BumperContact> = Vec::new();
+        // A pair's deformation is at most how far its extents interpenetrate along `forward`
+        // (see `surface_normal`), so a pair whose extents reach less deep than the deepest pair
+        // found, minus `SHARED_DEPTH_M`, can neither be nor share the contact: the pairs are
+        // measured from the deepest extents down until the rest are that shallow.
+        let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
         for (i, a) in first.iter().enumerate() {
             for (j, b) in second.iter().enumerate() {
-                let Some(n) = surface_normal(a, b, forward) else {
-                    continue;
-                };
-                let deformation = support(a, n) + support(b, -n);
-                pairs.push(Self::across(a, b, n, deformation, (i, j)));
+                candidates.push((extents_along(a, b, forward), i, j));
             }
         }
-        let deepest = pairs
-            .iter()
-            .copied()
-            .max_by(|x, y| x.deformation_m.total_cmp(&y.deformation_m))?;
+        candidates.sort_by(|x, y| y.0.total_cmp(&x.0));
+        let mut measured: Vec<((usize, usize), Vector, f64)> = Vec::new();
+        let mut deepest_so_far = f64::NEG_INFINITY;
+        for (along, i, j) in candidates {
+            if along < deepest_so_far - SHARED_DEPTH_M {
+                break;
+            }
+            let (a, b) = (&first[i], &second[j]);
+            let Some(n) = surface_normal(a, b, forward, along) else {
+                continue;
+            };
+            let deformation = support(a, n) + support(b, -n);
+            deepest_so_far = deepest_so_far.max(deformation);
+            measured.push(((i, j), n, deformation));
+        }
+        // In the pairs' own order, so that ties and sums do not depend on the search.
+        measured.sort_by_key(|m| m.0);
+        let contact = |&((i, j), n, deformation): &((usize, usize), Vector, f64)| {
+            Self::across(&first[i], &second[j], n, deformation, (i, j))
+        };
+        let deepest = contact(measured.iter().max_by(|x, y| x.2.total_cmp(&y.2))?);
         // Parts that meet equally deep (two brackets side by side) share the contact: its point
         // and normal are their mean, so a symmetric bumper gives a symmetric contact.
-        let sharing: Vec<&BumperContact> = pairs
+        let sharing: Vec<BumperContact> = measured
             .iter()
-            .filter(|c| c.deformation_m >= deepest.deformation_m - SHARED_DEPTH_M)
+            .filter(|m| m.2 >= deepest.deformation_m - SHARED_DEPTH_M)
+            .map(contact)
             .collect();
         let count = sharing.len() as f64;
         let point = sharing.iter().fold(Vector::ZERO, |p, c| p + c.point) / count;
@@ -129,11 +147,7 @@ impl BumperContact {
     pub fn along(first: &[PlacedPart], second: &[PlacedPart], forward: Vector) -> f64 {
         first
             .iter()
-            .flat_map(|a| {
-                second
-                    .iter()
-                    .map(move |b| support(a, forward) + support(b, -forward))
-            })
+            .flat_map(|a| second.iter().map(move |b| extents_along(a, b, forward)))
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
@@ -187,11 +201,20 @@ fn support(p: &PlacedPart, d: Vector) -> f64 {
         .map_or(0.0, |s| s.support_point(&p.pose, d).dot(d))
 }
 
+/// How far the extents of `a` reach into those of `b` along `forward` (negative: the gap), m.
+fn extents_along(a: &PlacedPart, b: &PlacedPart, forward: Vector) -> f64 {
+    support(a, forward) + support(b, -forward)
+}
+
 /// The normal from `a` into `b` where their undeformed surfaces meet: `a` moved back along
-/// `forward` until the parts are apart by about `SURFACE_GAP_M`, then the direction between
-/// their closest points.
-fn surface_normal(a: &PlacedPart, b: &PlacedPart, forward: Vector) -> Option<Vector> {
-    let along = support(a, forward) + support(b, -forward);
+/// `forward` until the parts are apart by about `SURFACE_GAP_M` (`along`: their
+/// [`extents_along`]), then the direction n between their closest points.
+///
+/// So a pair's deformation along n is at most `along`: at the moved-back pose the parts are
+/// `SURFACE_GAP_M` − min(`along`, 0) apart along `forward`, hence at least that far apart, and
+/// for the closest points' direction support(a, n) + support(b, −n) is minus that distance;
+/// moving `a` forward again by `SURFACE_GAP_M` + max(`along`, 0) adds at most as much.
+fn surface_normal(a: &PlacedPart, b: &PlacedPart, forward: Vector, along: f64) -> Option<Vector> {
     let mut back = a.pose;
     back.translation -= forward * (along.max(0.0) + SURFACE_GAP_M);
     query::contact(&back, a.shape, &b.pose, b.shape, PREDICTION_M)

@@ -170,7 +170,15 @@ impl Recorder {
             .fold(0.0, |m, f| if f.abs() > m.abs() { f } else { m })
     }
 
-    /// The samples resampled onto the grid 0, dt, 2dt, … up to the last sample.
+    /// The samples resampled onto the grid 0, dt, 2dt, … up to the last sample, for the trace
+    /// and the replay (resampled once for both).
+    pub fn resample(&self, dt: f64) -> Resampled {
+        Resampled {
+            dt,
+            samples: self.grid(dt),
+        }
+    }
+
     fn grid(&self, dt: f64) -> Vec<Sample> {
         let Some(last) = self.samples.last() else {
             return Vec::new();
@@ -193,10 +201,18 @@ impl Recorder {
         }
         out
     }
+}
 
-    /// The trace on a uniform grid of `dt`.
-    pub fn trace(&self, dt: f64) -> Trace {
-        let grid = self.grid(dt);
+/// The samples of a run on the uniform trace and replay grid.
+pub struct Resampled {
+    dt: f64,
+    samples: Vec<Sample>,
+}
+
+impl Resampled {
+    /// The trace.
+    pub fn trace(&self) -> Trace {
+        let (dt, grid) = (self.dt, &self.samples);
         let col = |f: &dyn Fn(&Sample) -> f64| grid.iter().map(f).collect::<Vec<f64>>();
         let mut trace = Trace::new(0.0, dt);
         trace.set_channel(names::BULLET_POSITION, "m", col(&|s| s.faces[0]));
@@ -220,16 +236,16 @@ impl Recorder {
         trace
     }
 
-    /// The replay on a uniform grid of `dt`.
+    /// The replay: the bodies' poses and the contact per sample; the bullet's bumper raised by
+    /// `raise_m`.
     pub fn replay(
         &self,
         bullet: &Vehicle,
         target: Option<&Vehicle>,
         raise_m: f64,
         world: &CrashWorld,
-        dt: f64,
     ) -> Replay {
-        let grid = self.grid(dt);
+        let (dt, grid) = (self.dt, &self.samples);
         let times_s = (0..grid.len()).map(|i| i as f64 * dt).collect();
         let to_replay = |p: &Pose| ReplayPose {
             translation_m: p.translation.to_array(),

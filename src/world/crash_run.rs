@@ -428,15 +428,14 @@ fn summarise(
         max_body_penetration_m: record.max_body_penetration_m,
         face_friction: settings.face_friction,
     };
-    let dt = settings.sample_dt_s;
-    let replay = record.recorder.replay(
+    let grid = record.recorder.resample(settings.sample_dt_s);
+    let replay = grid.replay(
         &crash.bullet,
         crash.target.as_ref(),
         crash.offsets.vertical_m,
         world,
-        dt,
     );
-    let trace = record.recorder.trace(dt);
+    let trace = grid.trace();
     Simulation3d {
         summary,
         results,

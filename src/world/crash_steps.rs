@@ -152,7 +152,7 @@ pub fn run_steps(
         let t = world.time_s();
         let dt = world.step_s();
         let contact = world.bumper_contact().unwrap_or(start);
-        let body = world.body_contact(override_event.is_some());
+        let body = world.body_contact(override_event.is_some(), APART_GAP_M);
         let chi = contact.deformation_m;
         let (width, height) = world.bumper_overlap_m();
         let overlap_m2 = width.max(0.0) * height.max(0.0);

@@ -421,18 +421,28 @@ impl CrashWorld {
     }
 
     /// The contact of the two body shapes at the current poses (`None` for a barrier). With
-    /// `with_bumpers` (after an override) each bumper's parts also meet the other body.
-    pub fn body_contact(&self, with_bumpers: bool) -> Option<BumperContact> {
+    /// `with_bumpers` (after an override) each bumper's parts also meet the other body. Shapes
+    /// whose extents are more than `within_m` apart along the bullet's forward axis are left
+    /// out (`None` when all are): their deformation is at most minus that gap
+    /// ([`BumperContact::between`]).
+    pub fn body_contact(&self, with_bumpers: bool, within_m: f64) -> Option<BumperContact> {
         let body = |v: &VehicleBodies| v.body_shape.iter().cloned().collect::<Vec<_>>();
         let (b, t) = (body(&self.bullet), body(&self.target));
         let (b, t) = (self.placed(&self.bullet, &b), self.placed(&self.target, &t));
         let forward = self.forward();
-        let mut pairs = vec![BumperContact::between(&b, &t, forward)];
+        let meet = |first: &[PlacedPart], second: &[PlacedPart]| {
+            if BumperContact::along(first, second, forward) < -within_m {
+                None
+            } else {
+                BumperContact::between(first, second, forward)
+            }
+        };
+        let mut pairs = vec![meet(&b, &t)];
         if with_bumpers {
             let bullet_bumper = self.placed(&self.bullet, &self.bullet.bumper_parts);
             let target_bumper = self.placed(&self.target, &self.target.bumper_parts);
-            pairs.push(BumperContact::between(&bullet_bumper, &t, forward));
-            pairs.push(BumperContact::between(&b, &target_bumper, forward));
+            pairs.push(meet(&bullet_bumper, &t));
+            pairs.push(meet(&b, &target_bumper));
         }
         pairs
             .into_iter()
