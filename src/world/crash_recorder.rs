@@ -293,7 +293,19 @@ impl Resampled {
     }
 }
 
-/// Linear interpolation between two samples at fraction `w` (poses by their own lerp; the
+/// A pose between `p` and `q` at fraction `w`: the translation interpolated linearly, the
+/// rotation by the normalised linear interpolation of the quaternions. Samples are at most one
+/// coarse step apart, over which a body turns by far less than a degree: there the normalised
+/// interpolation equals the spherical one to O(θ³) (below 10⁻¹² for θ = 10⁻⁴ rad), without the
+/// spherical one's trigonometry (glam's uses an approximate arc cosine).
+fn lerp_pose(p: &Pose, q: &Pose, w: f64) -> Pose {
+    Pose::from_parts(
+        p.translation.lerp(q.translation, w),
+        p.rotation.lerp(q.rotation, w),
+    )
+}
+
+/// Linear interpolation between two samples at fraction `w` (poses by [`lerp_pose`]; the
 /// contact of the nearer sample).
 fn lerp(a: &Sample, b: &Sample, w: f64) -> Sample {
     let f = |x: f64, y: f64| x + w * (y - x);
@@ -315,7 +327,7 @@ fn lerp(a: &Sample, b: &Sample, w: f64) -> Sample {
             .poses
             .iter()
             .zip(&b.poses)
-            .map(|(p, q)| p.lerp(q, w))
+            .map(|(p, q)| lerp_pose(p, q, w))
             .collect(),
         contact: if w < 0.5 { a.contact } else { b.contact },
     }
