@@ -426,9 +426,10 @@ impl CrashWorld {
     /// out (`None` when all are): their deformation is at most minus that gap
     /// ([`BumperContact::between`]).
     pub fn body_contact(&self, with_bumpers: bool, within_m: f64) -> Option<BumperContact> {
-        let body = |v: &VehicleBodies| v.body_shape.iter().cloned().collect::<Vec<_>>();
-        let (b, t) = (body(&self.bullet), body(&self.target));
-        let (b, t) = (self.placed(&self.bullet, &b), self.placed(&self.target, &t));
+        let (b, t) = (
+            self.placed(&self.bullet, self.bullet.body_shape.as_slice()),
+            self.placed(&self.target, self.target.body_shape.as_slice()),
+        );
         let forward = self.forward();
         let meet = |first: &[PlacedPart], second: &[PlacedPart]| {
             if BumperContact::along(first, second, forward) < -within_m {
@@ -467,14 +468,12 @@ impl CrashWorld {
     /// and torques are cleared (rapier keeps user forces until reset). Returns the power of the
     /// brake and rolling-resistance forces, W (≤ 0).
     pub fn apply_contact_forces(&mut self, forces: &[(Vector, Vector)]) -> f64 {
-        for handle in self
-            .all_bodies(&self.bullet)
-            .chain(self.all_bodies(&self.target))
-            .collect::<Vec<_>>()
-        {
-            let body = &mut self.world.bodies[handle];
-            body.reset_forces(true);
-            body.reset_torques(true);
+        for v in [&self.bullet, &self.target] {
+            for handle in std::iter::once(v.chassis).chain(v.wheels.iter().map(|w| w.0)) {
+                let body = &mut self.world.bodies[handle];
+                body.reset_forces(true);
+                body.reset_torques(true);
+            }
         }
         for &(point, on_target) in forces {
             for (handle, force) in [
@@ -573,13 +572,13 @@ impl CrashWorld {
             return 0.0;
         }
         let chassis_handle = v.chassis;
-        let wheel_bodies = v.wheel_bodies.clone();
+        let wheel_bodies = &v.wheel_bodies;
         let chassis_pose = *self.world.bodies[chassis_handle].position();
         let forward = chassis_pose.rotation * Vector::X;
         let axle = chassis_pose.rotation * Vector::Y;
         let regularised = |speed: f64| (speed / TYRE_REGULARISATION_MPS).clamp(-1.0, 1.0);
         let mut power = 0.0;
-        for wheel in &wheel_bodies {
+        for wheel in wheel_bodies {
             let brake = if braking {
                 d.brake_mu * wheel.load_n
             } else {
