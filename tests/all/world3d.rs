@@ -1089,8 +1089,8 @@ fn drift_at_rest(world: &mut CrashWorld, time_s: f64) -> (f64, f64) {
 fn every_shipped_vehicle_starts_the_crash_at_rest_on_its_tyres() {
     // The vehicles are placed at the static equilibrium on their preloaded springs and rapier's
     // soft tyre contacts; left alone for 0.3 s (a crash) no body may move by more than 1 µm
-    // or reach 0.1 mm/s (the old 0.15 s settle from the design height left the van's chassis
-    // 1.35 mm above its rest and sinking at 1 cm/s).
+    // and no chassis reach 0.1 mm/s (after the former 0.15 s of settling from the design
+    // height, a body of the Express buck moved 1.8 mm and its chassis reached 8.5 mm/s).
     let load = |file: &str| fender::world::load_vehicle(&repo(&format!("models/vehicles/{file}")));
     for suspension in [Suspension::Sprung, Suspension::Locked] {
         let options = WorldOptions {
