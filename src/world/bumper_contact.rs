@@ -70,10 +70,13 @@ impl BumperContact {
         // (see `surface_normal`), so a pair whose extents reach less deep than the deepest pair
         // found, minus `SHARED_DEPTH_M`, can neither be nor share the contact: the pairs are
         // measured from the deepest extents down until the rest are that shallow.
+        // The pairs' extents along `forward` ([`extents_along`]), from each part's support.
+        let ahead: Vec<f64> = first.iter().map(|a| support(a, forward)).collect();
+        let behind: Vec<f64> = second.iter().map(|b| support(b, -forward)).collect();
         let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
-        for (i, a) in first.iter().enumerate() {
-            for (j, b) in second.iter().enumerate() {
-                candidates.push((extents_along(a, b, forward), i, j));
+        for (i, a) in ahead.iter().enumerate() {
+            for (j, b) in behind.iter().enumerate() {
+                candidates.push((a + b, i, j));
             }
         }
         candidates.sort_by(|x, y| y.0.total_cmp(&x.0));
@@ -96,14 +99,20 @@ impl BumperContact {
         let contact = |&((i, j), n, deformation): &((usize, usize), Vector, f64)| {
             Self::across(&first[i], &second[j], n, deformation, (i, j))
         };
-        let deepest = contact(measured.iter().max_by(|x, y| x.2.total_cmp(&y.2))?);
+        let deepest_pair = measured.iter().max_by(|x, y| x.2.total_cmp(&y.2))?;
         // Parts that meet equally deep (two brackets side by side) share the contact: its point
         // and normal are their mean, so a symmetric bumper gives a symmetric contact.
         let sharing: Vec<BumperContact> = measured
             .iter()
-            .filter(|m| m.2 >= deepest.deformation_m - SHARED_DEPTH_M)
+            .filter(|m| m.2 >= deepest_pair.2 - SHARED_DEPTH_M)
             .map(contact)
             .collect();
+        // The deepest pair shares the contact (the last of equally deep ones, as `max_by`).
+        let deepest = sharing
+            .iter()
+            .copied()
+            .max_by(|x, y| x.deformation_m.total_cmp(&y.deformation_m))
+            .unwrap_or_else(|| contact(deepest_pair));
         let count = sharing.len() as f64;
         let point = sharing.iter().fold(Vector::ZERO, |p, c| p + c.point) / count;
         let normal = sharing
