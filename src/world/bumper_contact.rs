@@ -69,8 +69,8 @@ impl BumperContact {
         // A pair's deformation is at most how far its extents interpenetrate along `forward`
         // (see `surface_normal`), so a pair whose extents reach less deep than the deepest pair
         // found, minus `SHARED_DEPTH_M`, can neither be nor share the contact: the pairs are
-        // measured from the deepest extents down until the rest are that shallow.
-        // The pairs' extents along `forward` ([`extents_along`]), from each part's support.
+        // measured from the deepest extents down until the rest are that shallow. The extents
+        // ([`extents_along`]) are summed from each part's support, taken once.
         let ahead: Vec<f64> = first.iter().map(|a| support(a, forward)).collect();
         let behind: Vec<f64> = second.iter().map(|b| support(b, -forward)).collect();
         let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
