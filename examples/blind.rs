@@ -42,6 +42,9 @@ fn main() {
                     c.rms_after,
                     c.signal_to_noise
                 );
+                if let Some(why) = &c.refusal {
+                    println!("    refused: {why}");
+                }
             }
         }
         Err(e) => {

@@ -13,6 +13,7 @@
 
 mod augmented_model;
 mod collinearity;
+mod curve_floor;
 mod effect;
 pub mod effects;
 mod evidence;
@@ -68,7 +69,7 @@ impl Prepared {
     /// Prepares `trace`, read from the case's recording, for `case`; reads the recording's
     /// channels that no fit uses.
     pub fn new(case: &Case, trace: &Trace) -> Result<Self> {
-        let observation = Observation::new(case, trace)?;
+        let mut observation = Observation::new(case, trace)?;
         let (unfitted, unfitted_skipped) = prediction::unfitted_channels(case)?;
         let collinearity = Collinearity::assess(&observation, &unfitted);
         let law = case.law_with(observation.restitution)?;
@@ -92,6 +93,9 @@ impl Prepared {
                 case.name
             )));
         }
+        // The QS curve's own scatter is noise to every gate, not physics left out.
+        let floors = curve_floor::channel_floors(&observation, &baseline, &baseline_prediction);
+        observation.add_curve_floor(&floors, curve_floor::scatter_n(baseline.law.compression()));
         Ok(Prepared {
             observation,
             baseline,

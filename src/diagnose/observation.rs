@@ -123,6 +123,12 @@ pub struct Observation {
     pub restitution: Option<f64>,
     /// How the noise floor was estimated.
     pub noise_source: &'static str,
+    /// The scatter of the QS curve's points, N, whose effect on the model joins each channel's
+    /// `noise` ([`super::curve_floor`]); 0 for a curve of straight lines.
+    pub qs_curve_scatter_n: f64,
+    /// The part of [`Observation::noise_floor`] that the QS curve's scatter makes (combined like
+    /// it, normalised).
+    pub curve_floor: f64,
     /// The filters the model's channels pass through (the recording's class, the comparison band).
     pub model_filters: Vec<Cfc>,
     /// The measurement model, as reported.
@@ -405,12 +411,27 @@ impl Observation {
             max_deformation_s: time(peak_c),
             restitution: None,
             noise_source,
+            qs_curve_scatter_n: 0.0,
+            curve_floor: 0.0,
             model_filters: MeasurementModel::model_filters(recording_cfc, dt_c),
             measurement,
         };
         obs.max_deformation_s = obs.time_of_max_deformation().unwrap_or(obs.peak_force_s);
         obs.restitution = obs.restitution_at_separation();
         Ok(obs)
+    }
+
+    /// Adds the QS curve's imprecision to each channel's noise: `floors` in the channels' units
+    /// and order ([`super::curve_floor::channel_floors`]), from a curve scattering by
+    /// `scatter_n`.
+    pub fn add_curve_floor(&mut self, floors: &[f64], scatter_n: f64) {
+        let mut sum = 0.0;
+        for (c, f) in self.channels.iter_mut().zip(floors) {
+            c.noise = c.noise.hypot(*f);
+            sum += (f / c.scale).powi(2);
+        }
+        self.curve_floor = (sum / self.channels.len().max(1) as f64).sqrt();
+        self.qs_curve_scatter_n = scatter_n;
     }
 
     /// The channel of `kind`, if recorded.

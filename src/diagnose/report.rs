@@ -109,6 +109,9 @@ pub struct Diagnosis {
     pub noise_floor: f64,
     /// Extension: where the noise floor was estimated.
     pub noise_source: String,
+    /// Extension: the scatter of the QS curve's points, N, whose effect on the model is part of
+    /// every channel's `noise` (0 for a curve of straight lines).
+    pub qs_curve_scatter_n: f64,
     /// Extension: effects that fit about as well and cannot be told apart with these channels.
     pub indistinguishable_from: Vec<String>,
     /// Extension: restitution of the paper's model (the case's value, or Eq. 8 with the
@@ -412,6 +415,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         phase: phases(obs, window.0, window.1),
         noise_floor: obs.noise_floor(),
         noise_source: obs.noise_source.into(),
+        qs_curve_scatter_n: obs.qs_curve_scatter_n,
         indistinguishable_from: alike,
         restitution_eq8: match ctx.baseline.law.rule() {
             crate::law::ReboundRule::RestitutionLine { restitution } => restitution,

@@ -226,7 +226,16 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     }
     singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
     let best_rms = singles.first().map_or(none.rms, |s| s.fit.rms);
-    let floor = obs.noise_floor().min(best_rms).max(f64::MIN_POSITIVE);
+    // The sensors' part of the floor is capped by the best candidate's residual (a model that
+    // fits below it shows the estimate held signal); the QS curve's part is not, since a
+    // flexible effect can follow the curve's own scatter.
+    let sensor_floor = (obs.noise_floor().powi(2) - obs.curve_floor.powi(2))
+        .max(0.0)
+        .sqrt();
+    let floor = sensor_floor
+        .min(best_rms)
+        .hypot(obs.curve_floor)
+        .max(f64::MIN_POSITIVE);
     let mut structures = library.len();
     let mut margin_now = margin(structures);
     let baseline_fit = Fit {

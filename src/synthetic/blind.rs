@@ -35,11 +35,15 @@ pub struct CaseResult {
     pub rms_after: f64,
     /// Parameter errors (name, error) when the effect was found.
     pub parameter_errors: Vec<(String, f64)>,
+    /// Why the diagnosis refused the recording (`found_effect` is then `refused`, counted
+    /// wrong, and the figures are NaN).
+    pub refusal: Option<String>,
 }
 
 impl CaseResult {
-    /// True when the answer matches the truth: the effect name (both effects of a pair, in
-    /// any order, with their vehicles), or `unexplained` for out-of-vocabulary physics.
+    /// True when the answer matches the truth: the effect name and no second effect (both
+    /// effects of a pair, in any order, with their vehicles), or `unexplained` for
+    /// out-of-vocabulary physics.
     pub fn effect_correct(&self) -> bool {
         if self.kind == "pair" {
             let truth: Vec<(String, Option<String>)> = self
@@ -56,7 +60,7 @@ impl CaseResult {
             return self.found_effects.len() == truth.len()
                 && truth.iter().all(|t| self.found_effects.contains(t));
         }
-        self.found_effect == self.scenario.expected_name()
+        self.found_effects.len() <= 1 && self.found_effect == self.scenario.expected_name()
     }
 
     /// True when the case's effect is strong (the paper's model misfits by ≥ [`STRONG`]
@@ -212,7 +216,10 @@ pub fn evaluate_with(
             let case_seed = seed.wrapping_mul(1_000_003).wrapping_add(i as u64);
             let scenario = generator.scenario(case_seed, effect);
             let files = write_case(&scenario, case_seed, dir)?;
-            let d = diagnose_case(&Case::load(&files.case)?)?;
+            let d = match Case::load(&files.case).and_then(|c| diagnose_case(&c)) {
+                Ok(d) => d,
+                Err(e) => return Ok(refused(scenario, effect, e.to_string())),
+            };
             let none_rms = d
                 .candidates
                 .iter()
@@ -238,11 +245,30 @@ pub fn evaluate_with(
                 rms_before: d.fit.rms_before,
                 rms_after: d.fit.rms_after,
                 parameter_errors,
+                refusal: None,
                 scenario,
             })
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(BlindReport { cases })
+}
+
+/// The result of a case whose recording the diagnosis refused: scored wrong, the rest of the
+/// evaluation goes on.
+fn refused(scenario: Scenario, kind: &str, why: String) -> CaseResult {
+    CaseResult {
+        scenario,
+        found_effect: "refused".into(),
+        found_vehicle: None,
+        found_effects: Vec::new(),
+        kind: kind.to_string(),
+        signal_to_noise: f64::NAN,
+        held_out_ratio: f64::NAN,
+        rms_before: f64::NAN,
+        rms_after: f64::NAN,
+        parameter_errors: Vec::new(),
+        refusal: Some(why),
+    }
 }
 
 /// The kind of answer a case got: the effect, or `pair` when two were named.
@@ -254,7 +280,9 @@ fn found_kind(c: &CaseResult) -> &str {
     }
 }
 
+/// Median of the finite values of `x` (a refused case has none).
 fn median(mut x: Vec<f64>) -> f64 {
+    x.retain(|v| v.is_finite());
     if x.is_empty() {
         return f64::NAN;
     }
@@ -377,6 +405,11 @@ impl BlindReport {
             100.0 * self.vehicle_accuracy()
         );
         let _ = writeln!(s, "false positives on none: {fp} of {none}");
+        let refused = self.cases.iter().filter(|c| c.refusal.is_some()).count();
+        let _ = writeln!(
+            s,
+            "recordings the diagnosis refused (counted wrong): {refused}"
+        );
         let (strong, n_strong) = self.accuracy_by_strength(true);
         let (subtle, n_subtle) = self.accuracy_by_strength(false);
         let _ = writeln!(

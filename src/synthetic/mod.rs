@@ -11,7 +11,8 @@ mod truth_model;
 
 pub use blind::{evaluate, evaluate_with, BlindReport, CaseResult, Generator};
 pub use scenario::{
-    harder_scenario, random_scenario, DeformationOutside, OutOfVocabulary, Scenario, EFFECTS,
+    harder_scenario, random_scenario, DeformationOutside, OutOfVocabulary, Scenario, TrueEffect,
+    Who, EFFECTS,
 };
 
 use crate::error::Result;
@@ -22,7 +23,6 @@ use crate::trace::{names, Trace};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use scenario::{TrueEffect, Who};
 use std::path::{Path, PathBuf};
 
 /// Adds white noise of standard deviation `sigma` and filters to `cfc`.

@@ -518,3 +518,37 @@ fn nhtsa_10146_accelerometers_only_infer_the_barrier_force() {
     assert_contract(&d);
     assert!(!d.confounded_without_force.is_empty());
 }
+
+/// The blind scoring counts a single-effect recording named with a spurious second effect as
+/// wrong (it used to count as right, since the first effect matched).
+#[test]
+fn a_spurious_second_effect_is_scored_wrong() {
+    let s = random_scenario(4, "sensor_bias");
+    let vehicle = match s.effect.vehicle().expect("a per-vehicle effect") {
+        fender::synthetic::Who::Bullet => "bullet",
+        fender::synthetic::Who::Target => "target",
+    };
+    let named = |effects: &[(&str, Option<&str>)]| fender::synthetic::CaseResult {
+        scenario: s.clone(),
+        found_effect: effects[0].0.into(),
+        found_vehicle: effects[0].1.map(String::from),
+        found_effects: effects
+            .iter()
+            .map(|(e, v)| (e.to_string(), v.map(String::from)))
+            .collect(),
+        kind: "sensor_bias".into(),
+        signal_to_noise: 10.0,
+        held_out_ratio: 0.1,
+        rms_before: 0.1,
+        rms_after: 0.01,
+        parameter_errors: Vec::new(),
+        refusal: None,
+    };
+    let alone = named(&[("sensor_bias", Some(vehicle))]);
+    assert!(alone.effect_correct() && alone.vehicle_correct());
+    let with_tire = named(&[
+        ("sensor_bias", Some(vehicle)),
+        ("tire_forces", Some(vehicle)),
+    ]);
+    assert!(!with_tire.effect_correct());
+}
