@@ -46,6 +46,9 @@ pub fn diagnose_case(case: &Case) -> Result<Diagnosis> {
     diagnose(case, &trace)
 }
 
+/// The restitution the rebound line starts from when neither the case nor Eq. 8 gives one.
+pub const UNMEASURED_RESTITUTION_START: f64 = 0.5;
+
 /// Everything a diagnosis compares against: the prepared recording, the paper's model, its
 /// prediction and the recording's internal-consistency figures.
 pub struct Prepared {
@@ -72,7 +75,16 @@ impl Prepared {
         let mut observation = Observation::new(case, trace)?;
         let (unfitted, unfitted_skipped) = prediction::unfitted_channels(case)?;
         let collinearity = Collinearity::assess(&observation, &unfitted);
-        let law = case.law_with(observation.restitution)?;
+        // Eq. 8 gives no restitution when the recording's velocities at separation do not part
+        // (an accelerometer offset integrates into them): the rebound line then starts from
+        // a neutral value that every fit refines, rather than refusing the recording.
+        let law = case.law_with(observation.restitution).or_else(|e| {
+            if observation.restitution.is_some() {
+                return Err(e);
+            }
+            observation.restitution_unmeasured = true;
+            case.law_with(Some(UNMEASURED_RESTITUTION_START))
+        })?;
         let baseline = AugmentedModel {
             law,
             impact_speed_mps: case.bullet.impact_speed_mps,

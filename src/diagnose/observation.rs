@@ -121,6 +121,9 @@ pub struct Observation {
     pub max_deformation_s: f64,
     /// Restitution measured from the recording (Eq. 8) with the velocities at separation.
     pub restitution: Option<f64>,
+    /// True when Eq. 8 gave no restitution in (0, 1] and the case none, so the rebound line
+    /// started from [`super::UNMEASURED_RESTITUTION_START`].
+    pub restitution_unmeasured: bool,
     /// How the noise floor was estimated.
     pub noise_source: &'static str,
     /// The scatter of the QS curve's points, N, whose effect on the model joins each channel's
@@ -410,6 +413,7 @@ impl Observation {
             peak_force_s: time(peak_c),
             max_deformation_s: time(peak_c),
             restitution: None,
+            restitution_unmeasured: false,
             noise_source,
             qs_curve_scatter_n: 0.0,
             curve_floor: 0.0,

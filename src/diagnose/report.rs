@@ -11,7 +11,7 @@ use super::prediction::PredictionTest;
 use super::residual::{channel_rms, locate, phases, rms, Phase};
 use super::select::{
     bic, channels_left, effect_of, HeldOut, Scored, Selection, Verdict, ADEQUATE_FRACTION,
-    ADEQUATE_NOISE, INDISTINGUISHABLE,
+    ADEQUATE_NOISE, INDISTINGUISHABLE, MIN_IMPROVEMENT,
 };
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -392,7 +392,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         .map_or(&none.prediction, |s| &s.fit.prediction);
     let adequacy = Adequacy {
         test: format!(
-            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, and held out it predicts better than the paper's model with no channel clearly worse"
+            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
         ),
         rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
         channels_left: channels_left(obs, adequacy_of, &none.prediction),
@@ -481,6 +481,12 @@ fn measurement_words(ctx: &Context) -> String {
         s.push_str(&format!(
             " Clipped samples were left out of the comparison: {}.",
             c.join(", ")
+        ));
+    }
+    if ctx.observation.restitution_unmeasured {
+        s.push_str(&format!(
+            " Eq. 8 gives no restitution from this recording (its velocities at separation do not part) and the case states none: the rebound line started from {} and was refined with every fit.",
+            super::UNMEASURED_RESTITUTION_START
         ));
     }
     if !ctx.observation.force_measured {

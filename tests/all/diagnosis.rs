@@ -552,3 +552,22 @@ fn a_spurious_second_effect_is_scored_wrong() {
     ]);
     assert!(!with_tire.effect_correct());
 }
+
+/// A bullet accelerometer offset of 2.7 m/s² integrates into the velocities at separation, so
+/// that Eq. 8 gives no restitution; with none in the case and no rebound rows the diagnosis used
+/// to refuse the recording. It now starts the rebound line from a neutral value, refines it,
+/// and finds the offset (harder generator, case seed 10000064).
+#[test]
+fn a_recording_without_an_eq8_restitution_is_diagnosed_not_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = harder_scenario(10_000_064, "sensor_bias");
+    let files = write_case(&s, 10_000_064, dir.path()).unwrap();
+    let d = diagnose_case(&Case::load(&files.case).unwrap()).unwrap();
+    assert!(
+        d.explanation.contains("Eq. 8 gives no restitution"),
+        "{}",
+        d.explanation
+    );
+    assert_eq!(d.effect, "sensor_bias", "{}", d.explanation);
+    assert_eq!(d.vehicle.as_deref(), Some("bullet"));
+}
