@@ -131,13 +131,16 @@ impl VehicleBlocks {
     }
 }
 
-/// A failure of a bumper component: past `deformation_m` the force keeps only a fraction.
+/// A failure of a bumper component: past `deformation_m` the force keeps only a fraction of
+/// the law's, less the load the failed component carried.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Failure {
     /// Deformation at which the component fails, m.
     pub deformation_m: f64,
     /// Fraction of the law's force retained after the failure, 0..1.
     pub retained_fraction: f64,
+    /// Force the failed component carried and no longer does, N.
+    pub shed_force_n: f64,
 }
 
 /// Changes to the bumper law.
@@ -147,6 +150,12 @@ pub struct ContactBlocks {
     pub rate_coefficient_s_per_m: f64,
     /// Additive viscous term c of the rate law, N·s/m.
     pub damping_n_s_per_m: f64,
+    /// Power-law rate term: F_law·g·sign(χ̇)·|χ̇/v_ref|^p joins the multiplicative term; g.
+    pub rate_power_gain: f64,
+    /// Its exponent p.
+    pub rate_power_exponent: f64,
+    /// Its reference rate v_ref (the impact speed), m/s.
+    pub rate_reference_mps: f64,
     /// A component failure, if any.
     pub failure: Option<Failure>,
 }
@@ -170,7 +179,7 @@ pub struct AugmentedModel {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
     /// Time at which the model's bumpers stop touching (the contact force has returned to zero
-    /// after its peak), s; the end of the record when they never separate.
+    /// after its peak while the bumpers part), s; the end of the record when they never separate.
     pub contact_end_s: f64,
     /// Impact force at the contact, N.
     pub force_n: Vec<f64>,
@@ -189,6 +198,9 @@ pub struct Prediction {
     pub bullet_other_accel_mps2: Vec<f64>,
     /// The same for the target, m/s².
     pub target_other_accel_mps2: Vec<f64>,
+    /// The lag of each recorded channel the prediction was aligned by (`super::sensor_lag`), s;
+    /// empty before alignment.
+    pub sensor_lags_s: Vec<(&'static str, f64)>,
 }
 
 impl Prediction {
@@ -417,11 +429,19 @@ impl AugmentedModel {
             return 0.0;
         }
         let c = &self.contact;
-        let retained = match c.failure {
-            Some(f) if failed || chi > f.deformation_m => f.retained_fraction,
-            _ => 1.0,
+        let (retained, shed) = match c.failure {
+            Some(f) if failed || chi > f.deformation_m => (f.retained_fraction, f.shed_force_n),
+            _ => (1.0, 0.0),
         };
-        let f = base * retained * (1.0 + c.rate_coefficient_s_per_m * rate)
+        let power = if c.rate_power_gain > 0.0 {
+            c.rate_power_gain
+                * rate.signum()
+                * (rate.abs() / c.rate_reference_mps).powf(c.rate_power_exponent)
+        } else {
+            0.0
+        };
+        let f = (base * retained - shed).max(0.0)
+            * (1.0 + c.rate_coefficient_s_per_m * rate + power)
             + c.damping_n_s_per_m * rate;
         f.max(0.0)
     }
@@ -509,7 +529,10 @@ impl AugmentedModel {
             }
             let (_, f, r) = derivative(&s, &state, failed, &crushed);
             peak_force = peak_force.max(f);
-            if !separated && peak_force > 0.0 && f <= 0.0 {
+            // Separation is the force's return to zero while the bumpers part, not a zero of a
+            // curve's toe or dip during compression.
+            let parting = s[1] - s[5] < 0.0;
+            if !separated && peak_force > 0.0 && f <= 0.0 && parting {
                 separated = true;
                 contact_end_s = t;
             }
@@ -572,6 +595,7 @@ impl AugmentedModel {
             target_velocity_mps,
             bullet_other_accel_mps2,
             target_other_accel_mps2,
+            sensor_lags_s: Vec::new(),
         }
     }
 }

@@ -77,6 +77,12 @@ pub trait Effect: Send + Sync {
     fn caveats(&self, _ctx: &Context) -> Vec<String> {
         Vec::new()
     }
+    /// The figure this effect reports of itself for the materiality test
+    /// ([`super::materiality`]): its name, its relative size at `values` and its tolerance.
+    /// `None` when the figures every model reports say all there is.
+    fn own_size(&self, _ctx: &Context, _values: &[f64]) -> Option<super::materiality::OwnSize> {
+        None
+    }
     /// What this effect cannot be told apart from when the recording has no force channel and
     /// the impact force is inferred from an accelerometer (`None`: it still can).
     fn confounded_without_force(&self) -> Option<&'static str> {

@@ -5,6 +5,7 @@
 use super::augmented_model::{AugmentedModel, Prediction};
 use super::effect::{Context, Effect, Parameter};
 use super::residual::{fit_residuals, rms, Subset};
+use super::sensor_lag;
 use crate::law::ReboundRule;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -66,10 +67,17 @@ pub fn augmented(ctx: &Context, effect: &dyn Effect, x: &[f64]) -> AugmentedMode
     model
 }
 
-/// Runs `model` on the recording's time base.
+/// Runs `model` on the recording's time base, aligned with the recording's sensor lags.
 pub fn predict(ctx: &Context, model: &AugmentedModel) -> Prediction {
+    predict_on(ctx, model, None)
+}
+
+/// [`predict`], with the sensor lags fitted on `subset` only.
+fn predict_on(ctx: &Context, model: &AugmentedModel, subset: Subset) -> Prediction {
     let o = ctx.observation;
-    model.predict(o.start_s, o.dt_s, o.len, &o.model_filters)
+    let mut p = model.predict(o.start_s, o.dt_s, o.len, &o.model_filters);
+    sensor_lag::align(o, &mut p, subset);
+    p
 }
 
 /// Starting points descended from, after screening all of them by their initial residual.
@@ -141,7 +149,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 fn residuals_at_values(ctx: &Context, effect: &dyn Effect, x: &[f64], subset: Subset) -> Vec<f64> {
     let model = augmented(ctx, effect, x);
     let mut r = Vec::new();
-    fit_residuals(ctx.observation, &predict(ctx, &model), subset, &mut r);
+    fit_residuals(ctx.observation, &predict_on(ctx, &model, subset), subset, &mut r);
     r
 }
 
@@ -227,7 +235,7 @@ pub fn fit_from(
         }
     }
     let (mut values, _) = best.expect("every effect has a start");
-    let prediction = predict(ctx, &augmented(ctx, effect, &values));
+    let prediction = predict_on(ctx, &augmented(ctx, effect, &values), subset);
     let restitution = (values.len() > k).then(|| values[k]);
     values.truncate(k);
     Fit {

@@ -5,9 +5,10 @@
 //! (the paper's model plus optional blocks), [`residual`] (normalisation and location),
 //! [`evidence`] (the recording's internal consistency), [`effect`] and [`effects`] (the candidate
 //! library), [`fit`] (Levenberg-Marquardt, multi-start, parameter uncertainties), [`select`]
-//! (BIC, adequacy, held-out validation, pairs and the three verdicts), [`misfit`] (what an
+//! (BIC, adequacy, held-out validation, pairs and the three verdicts), [`materiality`] (whether
+//! an adequate effect changes what a reconstruction reports), [`misfit`] (what an
 //! unexplained residual looks like), [`measurement`] (the sensors' conventions), [`prediction`]
-//! (the channels no fit uses, predicted), [`collinearity`] (whether the crash was collinear) and
+//! (the channels no fit uses, predicted), [`collinearity`] (whether the crash was collinear), [`sensor_lag`] (each channel's lag) and
 //! [`report`]
 //! (the JSON and the explanation).
 
@@ -18,6 +19,7 @@ mod effect;
 pub mod effects;
 mod evidence;
 mod fit;
+mod materiality;
 mod measurement;
 mod misfit;
 mod observation;
@@ -25,6 +27,7 @@ mod prediction;
 mod report;
 mod residual;
 mod select;
+mod sensor_lag;
 
 pub use augmented_model::{AugmentedModel, Prediction, SecondMass, Stack, VehicleBlocks};
 pub use collinearity::{Collinearity, LateralMotion, OBLIQUE_LIMIT_DEG};
@@ -93,7 +96,7 @@ impl Prepared {
             contact: ContactBlocks::default(),
         };
         let evidence = evidence::gather(&observation, &baseline.law);
-        let baseline_prediction = baseline.predict(
+        let mut baseline_prediction = baseline.predict(
             observation.start_s,
             observation.dt_s,
             observation.len,
@@ -108,6 +111,9 @@ impl Prepared {
         // The QS curve's own scatter is noise to every gate, not physics left out.
         let floors = curve_floor::channel_floors(&observation, &baseline, &baseline_prediction);
         observation.add_curve_floor(&floors, curve_floor::scatter_n(baseline.law.compression()));
+        // The curve floor compares the model with itself; the recording is compared after the
+        // sensors' lags.
+        sensor_lag::align(&observation, &mut baseline_prediction, None);
         Ok(Prepared {
             observation,
             baseline,

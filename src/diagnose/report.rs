@@ -5,6 +5,7 @@ use super::collinearity::Collinearity;
 use super::effect::{Context, Effect};
 use super::evidence::Evidence;
 use super::fit::{parameter_sd, Fit};
+use super::materiality::Materiality;
 use super::measurement::MeasurementModel;
 use super::misfit::{describe, Misfit};
 use super::prediction::PredictionTest;
@@ -127,12 +128,18 @@ pub struct Diagnosis {
     pub verdict: Verdict,
     /// Extension: the adequacy test the named model passed (or the best candidate failed).
     pub adequacy: Adequacy,
+    /// Extension: how much the named effect (or, for verdict `immaterial`, the adequate
+    /// candidate that was not named) changes the reported figures; `null` otherwise.
+    pub materiality: Option<Materiality>,
     /// Extension: where and how the chosen (or best partial) model still misfits, when it does.
     pub misfit: Option<Misfit>,
     /// Extension: for `unexplained`, the best partial candidate, with its residual.
     pub best_partial: Option<Candidate>,
     /// Extension: the measurement model (filters, time base, conventions detected).
     pub measurement: MeasurementModel,
+    /// Extension: each recorded channel's lag behind the reported model (positive: the channel
+    /// runs late), s, fitted within the sensor-lag bound (`super::sensor_lag`).
+    pub sensor_lag_s: BTreeMap<String, f64>,
     /// Extension: when the recording has no force channel, what each candidate can no longer
     /// be told apart from.
     pub confounded_without_force: Vec<String>,
@@ -272,7 +279,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
     ) = match named {
         Some(s) => {
             let chosen = effect_of(ctx, library, s);
-            let e = chosen.effect();
+            let pair = chosen.effect();
             let window = locate(obs, &s.fit.prediction, Some(&none.prediction))
                 .or(mismatch)
                 .unwrap_or((0.0, obs.separation_s));
@@ -281,37 +288,61 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                 .iter()
                 .filter(|g| {
                     g.first != s.first
-                        && library[g.first].name() != e.name()
+                        && library[g.first].name() != pair.name()
                         && g.fit.rms <= s.fit.rms * (1.0 + INDISTINGUISHABLE)
                 })
                 .map(|g| scored_label(library, g))
                 .collect();
-            let sd = parameter_sd(ctx, e, &s.fit);
-            let names: Vec<&'static str> = e.parameters(ctx).iter().map(|p| p.name).collect();
-            let parameter_sd: BTreeMap<String, f64> = names
-                .iter()
-                .zip(&sd)
-                .map(|(k, v)| (k.to_string(), *v))
-                .collect();
-            let mut effects = Vec::new();
+            let sd = parameter_sd(ctx, pair, &s.fit);
+            // The members and their parameters' positions; a member that changes no reported
+            // figure is not named.
             let split = library[s.first].parameters(ctx).len();
-            effects.push(NamedEffect {
-                effect: library[s.first].name().into(),
-                vehicle: library[s.first].vehicle().map(|v| v.name().into()),
-                parameters: map(library[s.first].reported(ctx, &s.fit.values[..split])),
-            });
-            if let Some(j) = s.second {
-                effects.push(NamedEffect {
-                    effect: library[j].name().into(),
-                    vehicle: library[j].vehicle().map(|v| v.name().into()),
-                    parameters: map(library[j].reported(ctx, &s.fit.values[split..])),
-                });
-            }
-            let text = explain_effect(ctx, e, &s.fit, rms_before, window, &alike, &sel);
+            let members: Vec<(usize, std::ops::Range<usize>)> = std::iter::once((s.first, 0..split))
+                .chain(s.second.map(|j| (j, split..s.fit.values.len())))
+                .collect();
+            let (named, dropped): (Vec<_>, Vec<_>) = members
+                .into_iter()
+                .partition(|(i, _)| Some(*i) != sel.immaterial_member);
+            let parameter_sd: BTreeMap<String, f64> = named
+                .iter()
+                .flat_map(|(i, r)| {
+                    let names = library[*i].parameters(ctx);
+                    names.into_iter().map(|p| p.name.to_string()).zip(sd[r.clone()].to_vec())
+                })
+                .collect();
+            let effects: Vec<NamedEffect> = named
+                .iter()
+                .map(|(i, r)| NamedEffect {
+                    effect: library[*i].name().into(),
+                    vehicle: library[*i].vehicle().map(|v| v.name().into()),
+                    parameters: map(library[*i].reported(ctx, &s.fit.values[r.clone()])),
+                })
+                .collect();
+            let (text, e, values) = match (&dropped[..], &named[..]) {
+                ([(d, dr)], [(i, r)]) => {
+                    let e = library[*i].as_ref();
+                    let member = Fit {
+                        values: s.fit.values[r.clone()].to_vec(),
+                        ..s.fit.clone()
+                    };
+                    let mut text = explain_effect(ctx, e, &member, rms_before, window, &alike, &sel);
+                    text.push_str(&format!(
+                        " The fit that is adequate also holds a small {}: {} It changes no reported figure by more than its tolerance, so it is not named.",
+                        label(library[*d].name(), library[*d].vehicle()),
+                        library[*d].meaning(ctx, &s.fit.values[dr.clone()])
+                    ));
+                    (text, e, member.values)
+                }
+                _ => (
+                    explain_effect(ctx, pair, &s.fit, rms_before, window, &alike, &sel),
+                    pair,
+                    s.fit.values.clone(),
+                ),
+            };
             (
                 e.name().to_string(),
                 e.vehicle().map(|v| v.name().to_string()),
-                map(e.reported(ctx, &s.fit.values)),
+                map(e.reported(ctx, &values)),
                 parameter_sd,
                 effects,
                 s.fit.prediction.clone(),
@@ -340,7 +371,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             } else {
                 (
                     "none",
-                    explain_none(ctx, none.rms, sel.verdict, best, mismatch),
+                    explain_none(ctx, none.rms, &sel, best, mismatch),
                 )
             };
             (
@@ -426,6 +457,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         evidence: ctx.evidence.clone(),
         verdict: sel.verdict,
         adequacy,
+        materiality: sel.materiality.clone(),
         misfit,
         best_partial: sel
             .chosen
@@ -433,6 +465,11 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             .filter(|_| sel.verdict == Verdict::Unexplained)
             .map(|s| candidate(ctx, library, s)),
         measurement: obs.measurement.clone(),
+        sensor_lag_s: augmented
+            .sensor_lags_s
+            .iter()
+            .map(|(k, v)| (k.to_string(), *v))
+            .collect(),
         confounded_without_force: confounded,
         prediction_test: Vec::new(),
         prediction_skipped: Vec::new(),
@@ -584,11 +621,12 @@ fn explain_unexplained(
 fn explain_none(
     ctx: &Context,
     rms_before: f64,
-    why: Verdict,
+    sel: &Selection,
     best: Option<(String, f64)>,
     mismatch: Option<(f64, f64)>,
 ) -> String {
     let floor = ctx.observation.noise_floor();
+    let why = sel.verdict;
     let mut s = match why {
         Verdict::WithinNoise => format!(
             "The paper's model explains the recording: its normalised residual is {rms_before:.3} against a noise floor of {floor:.3}, within the noise, so no effect is named."
@@ -605,6 +643,10 @@ fn explain_none(
             match why {
                 Verdict::NotAdequate => "but does not make the fit adequate (every channel explained, the held-out blocks predicted better)".to_string(),
                 Verdict::NotSignificant => "but not by enough to pay its added parameters' BIC penalty".to_string(),
+                Verdict::Immaterial => format!(
+                    "and an effect makes the fit adequate, but {}: it changes nothing a reconstruction reports beyond what the inputs leave open, so the paper's model stands",
+                    sel.materiality.as_ref().map_or_else(String::new, Materiality::words)
+                ),
                 _ => format!(
                     "only (an effect must bring it below {:.0} % and beat its added parameters' BIC penalty)",
                     100.0 * super::select::MIN_IMPROVEMENT

@@ -7,7 +7,11 @@
 //!   and it is **adequate**: in every channel its residual is within [`ADEQUATE_NOISE`] of that
 //!   channel's noise floors or below [`ADEQUATE_FRACTION`] of the baseline's residual there, and
 //!   on the held-out blocks it predicts better than the paper's model with no channel clearly
-//!   worse ([`WORSE_CHANNEL`]).
+//!   worse ([`WORSE_CHANNEL`]);
+//! - and it is **material**: it changes a figure a reconstruction reports by more than that
+//!   figure's tolerance ([`super::materiality`]). An adequate effect that is not material leaves
+//!   `none` (verdict `immaterial`); a pair's member that is not material is not named beside the
+//!   other.
 //! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors (or one
 //!   channel by more than [`GROSS_MISFIT`] of its scale, or above [`NOISE_GATE`] in a crash that
 //!   was not collinear) and no candidate, alone or in a pair, is adequate. In a crash that was
@@ -19,6 +23,7 @@
 use super::augmented_model::Prediction;
 use super::effect::{Context, Effect, Pair};
 use super::fit::{self, Fit};
+use super::materiality::{self, Materiality};
 use super::observation::Observation;
 use super::residual::{channel_rms, channel_rms_on, rms_on, Fold};
 use rayon::prelude::*;
@@ -80,6 +85,9 @@ pub enum Verdict {
     NotAdequate,
     /// The baseline misfits well above the noise and nothing in the vocabulary is adequate.
     Unexplained,
+    /// The best candidate is adequate, but it changes no reported figure by more than that
+    /// figure's tolerance ([`super::materiality`]): the paper's model stands.
+    Immaterial,
 }
 
 /// The held-out residuals of one model (JSON `fit.held_out`).
@@ -201,6 +209,36 @@ pub struct Selection {
     pub verdict: Verdict,
     /// The paper's model with its restitution refined.
     pub none: Fit,
+    /// How much the chosen candidate (or, for [`Verdict::Immaterial`], the adequate one that was
+    /// not named) changes the reported figures.
+    pub materiality: Option<Materiality>,
+    /// The library index of a chosen pair's member that changes no reported figure: the other
+    /// member alone is named.
+    pub immaterial_member: Option<usize>,
+}
+
+/// How much each member of a pair changes the reported figures: the pair against the pair's
+/// fit with that member left out, or the member's own figure.
+fn member_materiality(ctx: &Context, library: &[Box<dyn Effect>], p: &Scored) -> [Materiality; 2] {
+    let second = p.second.expect("a pair");
+    let split = library[p.first].parameters(ctx).len();
+    let (first_values, second_values) = p.fit.values.split_at(split);
+    let alone = |i: usize, values: &[f64]| {
+        let x: Vec<f64> = values.iter().copied().chain(p.fit.restitution).collect();
+        fit::predict(ctx, &fit::augmented(ctx, library[i].as_ref(), &x))
+    };
+    let assess = |member: usize, values: &[f64], other: usize, other_values: &[f64]| {
+        materiality::assess(
+            ctx.observation,
+            &p.fit.prediction,
+            &alone(other, other_values),
+            library[member].own_size(ctx, values),
+        )
+    };
+    [
+        assess(p.first, first_values, second, second_values),
+        assess(second, second_values, p.first, first_values),
+    ]
 }
 
 /// Applies the gates to the candidates; `library[0]` and `fits[0]` are `none`.
@@ -247,7 +285,11 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     let none_effect = library[0].as_ref();
     // The selection, with the held-out figures of the chosen model (computed here unless the
     // gates already did).
-    let finish = |chosen: Option<Scored>, verdict: Verdict, held: Option<HeldOut>| {
+    let finish = |chosen: Option<Scored>,
+                  verdict: Verdict,
+                  held: Option<HeldOut>,
+                  material: Option<Materiality>,
+                  immaterial_member: Option<usize>| {
         let held_out = held.unwrap_or_else(|| match &chosen {
             Some(c) => held_out(
                 ctx,
@@ -263,10 +305,19 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             held_out,
             verdict,
             none: none.clone(),
+            materiality: material,
+            immaterial_member,
         }
     };
+    let against_none = |s: &Scored| {
+        let own = match s.second {
+            None => library[s.first].own_size(ctx, &s.fit.values),
+            Some(_) => None,
+        };
+        materiality::assess(obs, &s.fit.prediction, &none.prediction, own)
+    };
     if none.rms <= NOISE_GATE * floor {
-        return finish(None, Verdict::WithinNoise, None);
+        return finish(None, Verdict::WithinNoise, None, None, None);
     }
     let gates = |s: &Scored, reference_rms: f64, reference_bic: f64, margin: f64| {
         if s.fit.rms > MIN_IMPROVEMENT * reference_rms {
@@ -299,8 +350,13 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             Some(v) => first_failure = v,
             None => {
                 if let Some(h) = accepted(b) {
-                    let chosen = Some(b.clone());
-                    return finish(chosen, Verdict::Effect, Some(h));
+                    // An adequate effect that changes nothing reported leaves the paper's model.
+                    let m = against_none(b);
+                    return if m.material {
+                        finish(Some(b.clone()), Verdict::Effect, Some(h), Some(m), None)
+                    } else {
+                        finish(None, Verdict::Immaterial, None, Some(m), None)
+                    };
                 }
                 first_failure = Verdict::NotAdequate;
             }
@@ -345,8 +401,23 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         let beats_single = b.bic - p.bic >= margin_now;
         if gates(p, none.rms, none_bic, margin_now).is_none() && beats_single {
             if let Some(h) = accepted(p) {
+                let whole = against_none(p);
+                let [first, second] = member_materiality(ctx, library, p);
                 let chosen = Some(p.clone());
-                return finish(chosen, Verdict::Effect, Some(h));
+                // A member that changes nothing reported is not named beside the other.
+                return match (first.material, second.material) {
+                    (true, true) => finish(chosen, Verdict::Effect, Some(h), Some(whole), None),
+                    (true, false) => {
+                        finish(chosen, Verdict::Effect, Some(h), Some(first), p.second)
+                    }
+                    (false, true) => {
+                        finish(chosen, Verdict::Effect, Some(h), Some(second), Some(p.first))
+                    }
+                    (false, false) if whole.material => {
+                        finish(chosen, Verdict::Effect, Some(h), Some(whole), None)
+                    }
+                    (false, false) => finish(None, Verdict::Immaterial, None, Some(whole), None),
+                };
             }
         }
     }
@@ -364,9 +435,9 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             (Some(p), Some(b)) if p.bic < b.bic => Some(p.clone()),
             (_, b) => b.clone(),
         };
-        return finish(partial, Verdict::Unexplained, None);
+        return finish(partial, Verdict::Unexplained, None, None, None);
     }
-    finish(None, first_failure, None)
+    finish(None, first_failure, None, None, None)
 }
 
 /// The channels a model leaves unexplained: its residual there is above [`ADEQUATE_NOISE`] of

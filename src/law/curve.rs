@@ -11,6 +11,13 @@ pub struct PiecewiseLinear {
     force_n: Vec<f64>,
     /// Work from the first point up to each point, J.
     work_j: Vec<f64>,
+    /// Intercept and slope (a, b) of each segment, F = a + b·d.
+    lines: Vec<(f64, f64)>,
+    /// Segment lookup: for each of `len()` equal buckets of deformation, the last point lying in
+    /// an earlier bucket, where a search for a deformation in that bucket starts.
+    buckets: Vec<u32>,
+    /// Buckets per metre of deformation.
+    buckets_per_m: f64,
 }
 
 impl PiecewiseLinear {
@@ -45,10 +52,32 @@ impl PiecewiseLinear {
                 0.5 * (force_n[i] + force_n[i - 1]) * (deformation_m[i] - deformation_m[i - 1]);
             work_j.push(work_j[i - 1] + area);
         }
+        let lines = deformation_m
+            .windows(2)
+            .zip(force_n.windows(2))
+            .map(|(d, f)| {
+                let b = (f[1] - f[0]) / (d[1] - d[0]);
+                (f[0] - b * d[0], b)
+            })
+            .collect();
+        let n = deformation_m.len();
+        let buckets_per_m = n as f64 / (deformation_m[n - 1] - deformation_m[0]);
+        let bucket = |d: f64| ((d - deformation_m[0]) * buckets_per_m) as usize;
+        let mut buckets = Vec::with_capacity(n);
+        let mut i = 0;
+        for k in 0..n {
+            while i + 1 < n && bucket(deformation_m[i + 1]) < k {
+                i += 1;
+            }
+            buckets.push(i as u32);
+        }
         Ok(PiecewiseLinear {
             deformation_m,
             force_n,
             work_j,
+            lines,
+            buckets,
+            buckets_per_m,
         })
     }
 
@@ -96,22 +125,23 @@ impl PiecewiseLinear {
     /// Index `i` of the segment [d_i, d_{i+1}] containing `d`; the first or last segment outside.
     pub fn segment_index(&self, d: f64) -> usize {
         let n = self.len();
-        match self
-            .deformation_m
-            .binary_search_by(|x| x.partial_cmp(&d).unwrap_or(std::cmp::Ordering::Less))
-        {
-            Ok(i) => i.min(n - 2),
-            Err(0) => 0,
-            Err(i) => (i - 1).min(n - 2),
+        let d0 = self.deformation_m[0];
+        if d.is_nan() || d <= d0 {
+            return if d.is_nan() { n - 2 } else { 0 };
         }
+        // A point in an earlier bucket lies below d (the bucket index never decreases with d),
+        // so the walk from the bucket's start finds the last point at or below d.
+        let k = (((d - d0) * self.buckets_per_m) as usize).min(n - 1);
+        let mut i = self.buckets[k] as usize;
+        while i + 2 < n && self.deformation_m[i + 1] <= d {
+            i += 1;
+        }
+        i
     }
 
     /// Intercept and slope (a, b) with F = a + b·d on segment `i`; past the end, the extension.
     pub fn segment_line(&self, i: usize) -> (f64, f64) {
-        let (d0, d1) = (self.deformation_m[i], self.deformation_m[i + 1]);
-        let (f0, f1) = (self.force_n[i], self.force_n[i + 1]);
-        let b = (f1 - f0) / (d1 - d0);
-        (f0 - b * d0, b)
+        self.lines[i]
     }
 
     /// Slope of the extension beyond the last point, N/m (never negative).
@@ -233,5 +263,32 @@ mod tests {
     #[test]
     fn rejects_non_increasing_deformation() {
         assert!(PiecewiseLinear::new(&[(0.0, 0.0), (0.0, 1.0)]).is_err());
+    }
+
+    /// The bucketed segment lookup finds what a binary search finds: the last point at or below
+    /// the deformation (the first segment below the curve, the last beyond it), on unevenly
+    /// spaced points, at and between every breakpoint.
+    #[test]
+    fn segment_lookup_equals_a_binary_search() {
+        let mut d = 0.0;
+        let points: Vec<(f64, f64)> = (0..200u32)
+            .map(|i| {
+                d += 1e-4 * (1.0 + f64::from((i * 7919) % 13)).powi(2);
+                (d, f64::from(i))
+            })
+            .collect();
+        let c = PiecewiseLinear::new(&points).unwrap();
+        let searched = |x: f64| match points.binary_search_by(|p| p.0.total_cmp(&x)) {
+            Ok(i) => i.min(points.len() - 2),
+            Err(0) => 0,
+            Err(i) => (i - 1).min(points.len() - 2),
+        };
+        let mut queries = vec![-1.0, 0.0, 2.0 * d, f64::INFINITY];
+        for p in &points {
+            queries.extend([p.0, p.0 * (1.0 - 1e-12), p.0 * (1.0 + 1e-12), p.0 + 3e-5]);
+        }
+        for x in queries {
+            assert_eq!(c.segment_index(x), searched(x), "at {x}");
+        }
     }
 }

@@ -151,7 +151,11 @@ fn parameter_errors(truth: &TrueEffect, s: &Scenario, d: &Diagnosis) -> Vec<(Str
             let peak_truth = s.curve.iter().fold(0.0f64, |m, p| m.max(p.1));
             let truth_gain = coefficient * v.powf(exponent) + damping_n_s_per_m * v / peak_truth;
             let peak = d.channels.first().map_or(1.0, |c| c.scale);
-            let fit_gain = p("rate_coefficient_s_per_m") * v + p("damping_n_s_per_m") * v / peak;
+            let fit_gain = if d.parameters.contains_key("gain_at_impact_speed") {
+                p("gain_at_impact_speed")
+            } else {
+                p("rate_coefficient_s_per_m") * v + p("damping_n_s_per_m") * v / peak
+            };
             vec![(
                 "force gain at impact speed (abs)".into(),
                 fit_gain - truth_gain,
@@ -174,7 +178,12 @@ fn parameter_errors(truth: &TrueEffect, s: &Scenario, d: &Diagnosis) -> Vec<(Str
             ),
             (
                 "retained_fraction (abs)".into(),
-                p("retained_fraction") - retained_fraction,
+                // The shed form reports the fraction kept just after the failure.
+                if d.parameters.contains_key("retained_fraction") {
+                    p("retained_fraction")
+                } else {
+                    p("retained_fraction_at_failure")
+                } - retained_fraction,
             ),
         ],
         TrueEffect::MassError { true_mass_kg, .. } => {

@@ -571,3 +571,38 @@ fn a_recording_without_an_eq8_restitution_is_diagnosed_not_refused() {
     assert_eq!(d.effect, "sensor_bias", "{}", d.explanation);
     assert_eq!(d.vehicle.as_deref(), Some("bullet"));
 }
+
+/// A quiet recording makes a 0.6 % mass error statistically adequate, but it changes no figure a
+/// reconstruction reports beyond its tolerance: the answer is `none` (verdict `immaterial`), and
+/// the JSON says by how much it would have changed what. The same recording with a 15 % error
+/// names it, and its materiality is reported as material.
+#[test]
+fn an_adequate_but_immaterial_effect_is_not_named() {
+    use fender::synthetic::{TrueEffect, Who};
+    let quiet = |change: f64| {
+        let mut s = random_scenario(21, "none");
+        s.effect = TrueEffect::MassError {
+            vehicle: Who::Target,
+            true_mass_kg: s.target_mass_kg * (1.0 + change),
+        };
+        s.accel_noise_mps2 = 0.02;
+        s.force_noise_n = 2.0;
+        s.deformation_noise_m = 1e-5;
+        s.curve_noise = 0.0;
+        s
+    };
+    let tiny = diagnose_scenario(&quiet(0.006), 21);
+    let v: serde_json::Value = serde_json::from_str(&tiny.to_json()).unwrap();
+    assert_eq!(v["verdict"], "immaterial", "{}", tiny.explanation);
+    assert_eq!(tiny.effect, "none");
+    assert!(tiny.effects.is_empty());
+    let m = &v["materiality"];
+    assert_eq!(m["material"], false);
+    assert!(m["relative_change"].as_f64().unwrap() < m["tolerance"].as_f64().unwrap());
+    assert!(tiny.explanation.contains("paper's model stands"), "{}", tiny.explanation);
+
+    let large = diagnose_scenario(&quiet(0.15), 21);
+    let v: serde_json::Value = serde_json::from_str(&large.to_json()).unwrap();
+    assert_eq!(large.effect, "mass_error", "{}", large.explanation);
+    assert_eq!(v["materiality"]["material"], true);
+}

@@ -3,6 +3,7 @@
 
 use crate::diagnose::augmented_model::{AugmentedModel, Vehicle};
 use crate::diagnose::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::diagnose::materiality::{OwnSize, KINEMATIC_TOLERANCE};
 
 /// A wrong stated mass of `vehicle`.
 #[derive(Debug, Clone, Copy)]
@@ -50,6 +51,14 @@ impl Effect for MassError {
             ("true_mass_kg", v[0]),
             ("stated_mass_kg", ctx.mass_of(self.vehicle)),
         ]
+    }
+
+    fn own_size(&self, ctx: &Context, v: &[f64]) -> Option<OwnSize> {
+        Some((
+            "stated_mass",
+            v[0] / ctx.mass_of(self.vehicle) - 1.0,
+            KINEMATIC_TOLERANCE,
+        ))
     }
 
     fn observed(&self, ctx: &Context) -> String {

@@ -16,8 +16,10 @@ use super::observation::Observation;
 /// instrumented vehicle.
 pub fn catalogue(obs: &Observation) -> Vec<Box<dyn Effect>> {
     let mut all: Vec<Box<dyn Effect>> = vec![
-        Box::new(rate_dependence::RateDependence),
-        Box::new(fracture::Fracture),
+        Box::new(rate_dependence::RateDependence { power: false }),
+        Box::new(rate_dependence::RateDependence { power: true }),
+        Box::new(fracture::Fracture { shed: false }),
+        Box::new(fracture::Fracture { shed: true }),
     ];
     for vehicle in instrumented_vehicles(obs) {
         // (force on the instrumented part, crushing coupling, mount with free play)

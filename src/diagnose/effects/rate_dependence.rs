@@ -1,13 +1,21 @@
 //! `rate_dependence`: the bumper force grows with the deformation rate (viscoelastic), so the
 //! dynamic curve lies above the QS one while compressing fast and below it in rebound. A changed
-//! law: F = F_QS·(1 + k·χ̇) + c·χ̇.
+//! law, in one of two forms:
+//! - **linear**: F = F_QS·(1 + k·χ̇) + c·χ̇ (a viscoelastic absorber, a viscous damper);
+//! - **power**: F = F_QS·(1 + g·sign(χ̇)·|χ̇/v₀|^p), p < 1 (strain-rate-sensitive steel,
+//!   Cowper–Symonds: the gain rises steeply at low rates and flattens at high ones), v₀ the
+//!   impact speed.
 
 use crate::diagnose::augmented_model::{AugmentedModel, Vehicle};
 use crate::diagnose::effect::{deformation_integrated, Context, Effect, Parameter};
+use crate::diagnose::materiality::{OwnSize, PEAK_TOLERANCE};
 
 /// A rate term in the bumper law.
 #[derive(Debug, Clone, Copy)]
-pub struct RateDependence;
+pub struct RateDependence {
+    /// True for the power form, false for the linear one.
+    pub power: bool,
+}
 
 impl RateDependence {
     fn peak_force(ctx: &Context) -> f64 {
@@ -26,6 +34,20 @@ impl Effect for RateDependence {
 
     fn parameters(&self, ctx: &Context) -> Vec<Parameter> {
         let v = ctx.observation.impact_speed_mps;
+        if self.power {
+            return vec![
+                Parameter {
+                    name: "gain_at_impact_speed",
+                    lower: 0.0,
+                    upper: 2.0,
+                },
+                Parameter {
+                    name: "rate_exponent",
+                    lower: 0.1,
+                    upper: 1.0,
+                },
+            ];
+        }
         vec![
             Parameter {
                 name: "rate_coefficient_s_per_m",
@@ -44,6 +66,9 @@ impl Effect for RateDependence {
         let v = ctx.observation.impact_speed_mps;
         let f = Self::peak_force(ctx);
         let excess = (ctx.evidence.early_force_over_qs - 1.0).clamp(0.05, 1.0);
+        if self.power {
+            return vec![vec![excess, 0.3], vec![0.5 * excess, 0.6], vec![0.1, 0.25]];
+        }
         vec![
             vec![excess / v, 0.01 * f / v],
             vec![0.02 / v, 0.1 * excess * f / v],
@@ -51,8 +76,25 @@ impl Effect for RateDependence {
     }
 
     fn augment(&self, model: &mut AugmentedModel, v: &[f64]) {
-        model.contact.rate_coefficient_s_per_m = v[0];
-        model.contact.damping_n_s_per_m = v[1];
+        if self.power {
+            model.contact.rate_power_gain = v[0];
+            model.contact.rate_power_exponent = v[1];
+            model.contact.rate_reference_mps = model.impact_speed_mps;
+        } else {
+            model.contact.rate_coefficient_s_per_m = v[0];
+            model.contact.damping_n_s_per_m = v[1];
+        }
+    }
+
+    /// How far above the QS curve the force runs at the impact speed.
+    fn own_size(&self, ctx: &Context, v: &[f64]) -> Option<OwnSize> {
+        let speed = ctx.observation.impact_speed_mps;
+        let gain = if self.power {
+            v[0]
+        } else {
+            v[0] * speed + v[1] * speed / Self::peak_force(ctx).max(1.0)
+        };
+        Some(("force_gain_at_impact_speed", gain, PEAK_TOLERANCE))
     }
 
     fn observed(&self, ctx: &Context) -> String {
@@ -75,6 +117,16 @@ impl Effect for RateDependence {
 
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
         let speed = ctx.observation.impact_speed_mps;
+        if self.power {
+            return format!(
+                "The bumper system is rate dependent like strain-rate-sensitive steel: F = F_QS(χ)·(1 + {:.3}·(χ̇/{:.2} m/s)^{:.2}), i.e. {:.0} % above the QS curve at the impact speed and still {:.0} % at a tenth of it, and correspondingly less force in rebound.",
+                v[0],
+                speed,
+                v[1],
+                100.0 * v[0],
+                100.0 * v[0] * 0.1f64.powf(v[1])
+            );
+        }
         format!(
             "The bumper system is rate dependent (viscoelastic): F = F_QS(χ)·(1 + {:.3} s/m·χ̇) + {:.0} N·s/m·χ̇, i.e. {:.0} % above the QS curve at the impact speed of {:.2} m/s plus {:.1} kN of viscous force, and correspondingly less force (more hysteresis) in rebound.",
             v[0],
