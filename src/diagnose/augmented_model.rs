@@ -104,6 +104,39 @@ pub struct TireForce {
     pub kinetic_force_n: f64,
     /// Largest force the tires hold at rest, N (≥ kinetic).
     pub static_force_n: f64,
+    /// When the force starts to build, s from first contact (`f64::NEG_INFINITY`: it always
+    /// acts in full).
+    pub onset_s: f64,
+    /// How long it takes to build linearly to full, s (0: at once).
+    pub ramp_s: f64,
+}
+
+impl TireForce {
+    /// A force acting in full throughout (a vehicle held on its brakes, a tire drag).
+    pub fn constant(kinetic_force_n: f64, static_force_n: f64) -> Self {
+        TireForce {
+            kinetic_force_n,
+            static_force_n,
+            onset_s: f64::NEG_INFINITY,
+            ramp_s: 0.0,
+        }
+    }
+
+    /// The force at time `t`, s: both limits scaled by how far the build-up has come.
+    fn at(self, t: f64) -> Self {
+        let share = if t < self.onset_s {
+            0.0
+        } else if self.ramp_s > 0.0 {
+            ((t - self.onset_s) / self.ramp_s).min(1.0)
+        } else {
+            1.0
+        };
+        TireForce {
+            kinetic_force_n: share * self.kinetic_force_n,
+            static_force_n: share * self.static_force_n,
+            ..self
+        }
+    }
 }
 
 /// The blocks of one vehicle.
@@ -353,9 +386,16 @@ impl Body {
     /// Accelerations (loaded part, other part) for state (x, v, y, w) under contact force `f`
     /// along +x on the loaded part and `f_other` on the other part; `largest` as in
     /// [`Body::coupling`].
-    fn accelerations(&self, s: &[f64], f: f64, f_other: f64, largest: f64) -> (f64, f64) {
+    fn accelerations(
+        &self,
+        s: &[f64],
+        f: f64,
+        f_other: f64,
+        largest: f64,
+        time: f64,
+    ) -> (f64, f64) {
         let v = s[1];
-        let tire = self.tire.map_or(0.0, |t| friction(t, v, f + f_other));
+        let tire = self.tire.map_or(0.0, |t| friction(t.at(time), v, f + f_other));
         if self.other_kg <= 0.0 {
             return ((f + f_other + tire) / self.loaded_kg, 0.0);
         }
@@ -368,9 +408,9 @@ impl Body {
 
     /// The accelerometer's reading before impact, moving at `v`: the offset, plus the brake
     /// deceleration of a braked vehicle that is already moving.
-    fn pre_impact_reading(&self, v: f64) -> f64 {
+    fn pre_impact_reading(&self, v: f64, time: f64) -> f64 {
         let m = self.loaded_kg + self.other_kg;
-        let brake = match self.tire {
+        let brake = match self.tire.map(|t| t.at(time)) {
             Some(t) if v.abs() > FRICTION_SLIP_MPS => -t.kinetic_force_n * v.signum() / m,
             _ => 0.0,
         };
@@ -464,7 +504,8 @@ impl AugmentedModel {
         let derivative = |s: &[f64; 8],
                           state: &LawState,
                           failed: bool,
-                          crushed: &[f64; 4]|
+                          crushed: &[f64; 4],
+                          time: f64|
          -> ([f64; 8], f64, [f64; 4]) {
             let chi = s[0] - s[4];
             let rate = s[1] - s[5];
@@ -475,9 +516,10 @@ impl AugmentedModel {
                 t.stack_force(t.stack_penetration(&s[4..8], s[0]), crushed[3])
             });
             let f = (law - stack_b - stack_t).max(0.0);
-            let (ab, ab2) = bullet.accelerations(&s[0..4], -f - stack_t, -stack_b, crushed[0]);
+            let (ab, ab2) =
+                bullet.accelerations(&s[0..4], -f - stack_t, -stack_b, crushed[0], time);
             let (at, at2) = match &target {
-                Some(t) => t.accelerations(&s[4..8], f + stack_b, stack_t, crushed[1]),
+                Some(t) => t.accelerations(&s[4..8], f + stack_b, stack_t, crushed[1], time),
                 None => (0.0, 0.0),
             };
             let ds = [s[1], ab, s[3], ab2, s[5], at, s[7], at2];
@@ -490,9 +532,6 @@ impl AugmentedModel {
         let mut force = Vec::with_capacity(n);
         let mut readings: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
         let mut chi = Vec::with_capacity(n);
-        let rest_b = bullet.pre_impact_reading(v0);
-        let rest_t = target.as_ref().map_or(0.0, |t| t.pre_impact_reading(0.0));
-        let rest = [rest_b, rest_t, rest_b, rest_t];
         let mut stepped_to = 0.0;
         let mut peak_force = 0.0f64;
         let mut contact_end_s = start_s + (n.saturating_sub(1)) as f64 * dt_s;
@@ -500,6 +539,9 @@ impl AugmentedModel {
         for i in 0..n {
             let t = start_s + i as f64 * dt_s;
             if t < -0.5 * dt_s {
+                let rest_b = bullet.pre_impact_reading(v0, t);
+                let rest_t = target.as_ref().map_or(0.0, |b| b.pre_impact_reading(0.0, t));
+                let rest = [rest_b, rest_t, rest_b, rest_t];
                 force.push(0.0);
                 for (r, v) in readings.iter_mut().zip(rest) {
                     r.push(v);
@@ -510,7 +552,8 @@ impl AugmentedModel {
             while stepped_to < t - 0.5 * h {
                 let frozen = state.clone();
                 let held = crushed;
-                s = rk4_step(&s, h, |x| derivative(x, &frozen, failed, &held).0);
+                let mid = stepped_to + 0.5 * h;
+                s = rk4_step(&s, h, |x| derivative(x, &frozen, failed, &held, mid).0);
                 if target.is_none() {
                     s[4..8].fill(0.0);
                 }
@@ -527,7 +570,7 @@ impl AugmentedModel {
                 }
                 stepped_to += h;
             }
-            let (_, f, r) = derivative(&s, &state, failed, &crushed);
+            let (_, f, r) = derivative(&s, &state, failed, &crushed, stepped_to);
             peak_force = peak_force.max(f);
             // Separation is the force's return to zero while the bumpers part, not a zero of a
             // curve's toe or dip during compression.

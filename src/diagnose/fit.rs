@@ -4,6 +4,7 @@
 
 use super::augmented_model::{AugmentedModel, Prediction};
 use super::effect::{Context, Effect, Parameter};
+use super::observation::Observation;
 use super::residual::{fit_residuals, rms, Subset};
 use super::sensor_lag;
 use crate::law::ReboundRule;
@@ -76,8 +77,22 @@ pub fn predict(ctx: &Context, model: &AugmentedModel) -> Prediction {
 fn predict_on(ctx: &Context, model: &AugmentedModel, subset: Subset) -> Prediction {
     let o = ctx.observation;
     let mut p = model.predict(o.start_s, o.dt_s, o.len, &o.model_filters);
+    eq1_reads_accelerometer_offset(o, model, &mut p);
     sensor_lag::align(o, &mut p, subset);
     p
+}
+
+/// When IF comes from Eq. 1, F_LC − M_BP·A_B, an offset of the bullet's accelerometer enters
+/// the force channel too (before impact as well): the predicted force channel carries
+/// −M_BP·offset.
+fn eq1_reads_accelerometer_offset(o: &Observation, model: &AugmentedModel, p: &mut Prediction) {
+    let offset = model.bullet.accel_offset_mps2;
+    let Some(m_bp) = o.eq1_plate_mass_kg.filter(|_| offset != 0.0) else {
+        return;
+    };
+    for f in &mut p.force_n {
+        *f -= m_bp * offset;
+    }
 }
 
 /// Starting points descended from, after screening all of them by their initial residual.

@@ -107,6 +107,9 @@ pub struct Observation {
     pub force_n: Vec<f64>,
     /// True when `force_n` was measured (not inferred from an accelerometer).
     pub force_measured: bool,
+    /// M_BP, kg, when IF is Eq. 1 from the load cells and the bullet's accelerometer
+    /// (F_LC − M_BP·A_B, so that the accelerometer's own offset enters the force channel).
+    pub eq1_plate_mass_kg: Option<f64>,
     /// Stated bullet mass, kg.
     pub bullet_mass_kg: f64,
     /// Stated target mass, kg; `None` for a barrier.
@@ -232,14 +235,22 @@ impl Observation {
         };
         // Polarity: over the first 0.2 s of contact the force pushes the target forward
         // (+) and the bullet back (−); a channel whose integral has the other sign is flipped.
+        // The integral is taken from the channel's pre-impact level when there is one, so that
+        // a large zero offset does not pass for the opposite convention.
         let span = zero..(zero + (0.2 / dt) as usize).min(n);
+        let pre_impact = zero.saturating_sub((0.05 / dt) as usize)..zero;
         for c in raw.iter_mut() {
             let expected = match c.kind {
                 ChannelKind::BulletAccel => -1.0,
                 ChannelKind::ImpactForce | ChannelKind::TargetAccel => 1.0,
                 _ => continue,
             };
-            let sum: f64 = c.values[span.clone()].iter().sum();
+            let level = if pre_impact.len() >= MIN_PRE_IMPACT_SAMPLES {
+                median(&c.values[pre_impact.clone()])
+            } else {
+                0.0
+            };
+            let sum: f64 = c.values[span.clone()].iter().map(|v| v - level).sum();
             if sum * expected < 0.0 {
                 c.values.iter_mut().for_each(|v| *v = -*v);
                 flipped.push(c.kind.name().to_string());
@@ -406,6 +417,9 @@ impl Observation {
             channels,
             force_n,
             force_measured,
+            eq1_plate_mass_kg: (force_source == "loadcell_force_n with Eq. 1")
+                .then(|| case.instrumentation.as_ref().map_or(0.0, |i| i.plate_mass_kg))
+                .filter(|m| *m > 0.0 && trace.values(names::BULLET_ACCEL).is_some()),
             bullet_mass_kg: m_b,
             target_mass_kg: m_t,
             impact_speed_mps: v0,
@@ -605,6 +619,13 @@ fn correlation_samples(x: &[f64]) -> Option<f64> {
         tau += 2.0 * rho;
     }
     Some(tau)
+}
+
+/// Median of a non-empty slice.
+fn median(x: &[f64]) -> f64 {
+    let mut v = x.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 /// Standard deviation about the least-squares line.

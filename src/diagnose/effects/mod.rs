@@ -38,7 +38,17 @@ pub fn catalogue(obs: &Observation) -> Vec<Box<dyn Effect>> {
             }));
         }
         all.push(Box::new(engine_stack::EngineStack { vehicle }));
-        all.push(Box::new(tire_forces::TireForces { vehicle }));
+        all.push(Box::new(tire_forces::TireForces {
+            vehicle,
+            building: false,
+        }));
+        // Only the bullet's driver brakes into the crash.
+        if vehicle == super::augmented_model::Vehicle::Bullet {
+            all.push(Box::new(tire_forces::TireForces {
+                vehicle,
+                building: true,
+            }));
+        }
         all.push(Box::new(mass_error::MassError { vehicle }));
         all.push(Box::new(sensor_bias::SensorBias { vehicle }));
     }

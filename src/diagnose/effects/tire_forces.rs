@@ -1,6 +1,9 @@
 //! `tire_forces`: a longitudinal tire or brake force on a vehicle (for example a braked target):
 //! an extra force, static while the vehicle is at rest and kinetic while it slides, so the
-//! velocity keeps changing after separation.
+//! velocity keeps changing after separation. Two forms: **constant** (a vehicle held on its
+//! brakes, a dragging tire), and, on the bullet, **building** (its driver braking just before
+//! the impact: the brake force builds linearly from an onset over a ramp, as the brake pressure
+//! rises, and may still be building through the crash).
 
 use crate::diagnose::augmented_model::{weight_n, AugmentedModel, TireForce, Vehicle};
 use crate::diagnose::effect::{blocks_mut, without_pre_impact, Context, Effect, Parameter};
@@ -10,7 +13,12 @@ use crate::diagnose::effect::{blocks_mut, without_pre_impact, Context, Effect, P
 pub struct TireForces {
     /// The vehicle.
     pub vehicle: Vehicle,
+    /// True for the building form (onset and ramp fitted), false for the constant one.
+    pub building: bool,
 }
+
+/// Static-to-kinetic ratio of the building form (a moving vehicle hardly reaches static).
+const BUILDING_STATIC_RATIO: f64 = 1.2;
 
 impl Effect for TireForces {
     fn name(&self) -> &'static str {
@@ -23,12 +31,28 @@ impl Effect for TireForces {
 
     fn parameters(&self, ctx: &Context) -> Vec<Parameter> {
         let w = weight_n(ctx.mass_of(self.vehicle));
+        let kinetic = Parameter {
+            name: "kinetic_force_n",
+            lower: 0.0,
+            upper: 1.2 * w,
+        };
+        if self.building {
+            return vec![
+                kinetic,
+                Parameter {
+                    name: "brake_onset_s",
+                    lower: -0.5,
+                    upper: 0.05,
+                },
+                Parameter {
+                    name: "brake_ramp_s",
+                    lower: 0.005,
+                    upper: 0.4,
+                },
+            ];
+        }
         vec![
-            Parameter {
-                name: "kinetic_force_n",
-                lower: 0.0,
-                upper: 1.2 * w,
-            },
+            kinetic,
             Parameter {
                 name: "static_to_kinetic_ratio",
                 lower: 1.0,
@@ -45,27 +69,41 @@ impl Effect for TireForces {
             .vehicle(self.vehicle)
             .and_then(|e| e.post_separation_accel_mps2)
             .map_or(0.0, f64::abs);
-        vec![
-            vec![(m * post).clamp(0.05 * w, 1.1 * w), 1.2],
-            vec![0.5 * w, 1.2],
-        ]
+        let from_evidence = (m * post).clamp(0.05 * w, 1.1 * w);
+        if self.building {
+            return vec![
+                vec![from_evidence, -0.1, 0.15],
+                vec![from_evidence, -0.02, 0.1],
+                vec![0.5 * w, -0.2, 0.3],
+            ];
+        }
+        vec![vec![from_evidence, 1.2], vec![0.5 * w, 1.2]]
     }
 
     fn augment(&self, model: &mut AugmentedModel, v: &[f64]) {
-        blocks_mut(model, self.vehicle).tire = Some(TireForce {
-            kinetic_force_n: v[0],
-            static_force_n: v[0] * v[1],
+        blocks_mut(model, self.vehicle).tire = Some(if self.building {
+            TireForce {
+                onset_s: v[1],
+                ramp_s: v[2],
+                ..TireForce::constant(v[0], v[0] * BUILDING_STATIC_RATIO)
+            }
+        } else {
+            TireForce::constant(v[0], v[0] * v[1])
         });
     }
 
     fn reported(&self, ctx: &Context, v: &[f64]) -> Vec<(&'static str, f64)> {
         let w = weight_n(ctx.mass_of(self.vehicle));
-        vec![
+        let mut r = vec![
             ("kinetic_force_n", v[0]),
-            ("static_to_kinetic_ratio", v[1]),
-            ("static_force_n", v[0] * v[1]),
             ("kinetic_friction_coefficient", v[0] / w),
-        ]
+        ];
+        if self.building {
+            r.extend([("brake_onset_s", v[1]), ("brake_ramp_s", v[2])]);
+        } else {
+            r.extend([("static_to_kinetic_ratio", v[1]), ("static_force_n", v[0] * v[1])]);
+        }
+        r
     }
 
     fn observed(&self, ctx: &Context) -> String {
@@ -93,6 +131,16 @@ impl Effect for TireForces {
 
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
         let w = weight_n(ctx.mass_of(self.vehicle));
+        if self.building {
+            return format!(
+                "The {} was braking: its brake force built from {:.0} ms (relative to first contact) over {:.0} ms to {:.1} kN ({:.2} × its weight), so it decelerated before the impact and its velocity keeps changing after the bumpers separate.",
+                self.vehicle.name(),
+                v[1] * 1e3,
+                v[2] * 1e3,
+                v[0] / 1e3,
+                v[0] / w
+            );
+        }
         format!(
             "A longitudinal tire or brake force acts on the {}: {:.1} kN while sliding ({:.2} × its weight), up to {:.1} kN at rest, so its velocity keeps changing after the bumpers separate.",
             self.vehicle.name(),
