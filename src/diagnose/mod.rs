@@ -29,7 +29,9 @@ mod residual;
 mod select;
 mod sensor_lag;
 
-pub use augmented_model::{AugmentedModel, Prediction, SecondMass, Stack, VehicleBlocks};
+pub use augmented_model::{
+    AugmentedModel, Prediction, SecondMass, Stack, TireForce, VehicleBlocks,
+};
 pub use collinearity::{Collinearity, LateralMotion, OBLIQUE_LIMIT_DEG};
 pub use fit::predict;
 pub use prediction::{Measures, PredictionTest};

@@ -606,3 +606,101 @@ fn an_adequate_but_immaterial_effect_is_not_named() {
     assert_eq!(large.effect, "mass_error", "{}", large.explanation);
     assert_eq!(v["materiality"]["material"], true);
 }
+
+/// Delays column `column` of the recording CSV of `case` by `rows` samples (the first value held
+/// before it), as a sensor that runs late would.
+fn delay_column(case: &std::path::Path, column: &str, rows: usize) {
+    let name = case.file_stem().unwrap().to_string_lossy().to_string();
+    let rec = case.with_file_name(format!("{name}_rec.csv"));
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let mut lines: Vec<Vec<String>> = text
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let j = lines[0].iter().position(|h| h == column).expect("column present");
+    let original: Vec<String> = lines[1..].iter().map(|r| r[j].clone()).collect();
+    for (i, row) in lines[1..].iter_mut().enumerate() {
+        row[j] = original[i.saturating_sub(rows)].clone();
+    }
+    let out: Vec<String> = lines.iter().map(|r| r.join(",")).collect();
+    std::fs::write(&rec, out.join("\n") + "\n").unwrap();
+}
+
+/// A deformation sensor that runs 0.6 ms late is a sensor, not crash physics: a quiet recording
+/// without an effect stays `none`, and the lag is measured (JSON `sensor_lag_s`) to within a
+/// tenth of a millisecond.
+#[test]
+fn a_sensor_that_runs_late_is_aligned_not_explained() {
+    let mut s = random_scenario(33, "none");
+    s.has_deformation = true;
+    s.sample_dt_s = 2e-4;
+    s.deformation_noise_m = 2e-5;
+    let dir = tempfile::tempdir().unwrap();
+    let files = write_case(&s, 33, dir.path()).unwrap();
+    delay_column(&files.case, "deformation_m", 3);
+    let d = diagnose_case(&Case::load(&files.case).unwrap()).unwrap();
+    assert_eq!(d.effect, "none", "{}", d.explanation);
+    let lag = d.sensor_lag_s["deformation"];
+    assert!((lag - 6e-4).abs() < 1e-4, "deformation lag {lag} s");
+    for (channel, lag) in &d.sensor_lag_s {
+        if channel != "deformation" {
+            assert!(lag.abs() < 1e-4, "{channel} lag {lag} s");
+        }
+    }
+}
+
+/// A 1.5 g offset of the bullet's accelerometer, in a recording whose force comes from the load
+/// cells by Eq. 1 (so the offset enters the force channel as well, as −M_BP·offset): the channel
+/// is not flipped for the opposite sign convention, and the offset is found.
+#[test]
+fn a_large_offset_is_found_and_not_taken_for_the_opposite_sign() {
+    use fender::synthetic::{TrueEffect, Who};
+    let mut s = random_scenario(9, "none");
+    s.effect = TrueEffect::SensorBias {
+        vehicle: Who::Bullet,
+        offset_mps2: 15.0,
+    };
+    s.plate_mass_kg = Some(180.0);
+    s.pre_impact_s = 0.03;
+    let d = diagnose_scenario(&s, 9);
+    let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+    assert_eq!(v["measurement"]["flipped_channels"], serde_json::json!([]));
+    assert_eq!(v["measurement"]["force_source"], "loadcell_force_n with Eq. 1");
+    assert_eq!(
+        (d.effect.as_str(), d.vehicle.as_deref()),
+        ("sensor_bias", Some("bullet")),
+        "{}",
+        d.explanation
+    );
+    assert!((d.parameters["accel_offset_mps2"] - 15.0).abs() < 0.5);
+}
+
+/// A bullet braking into the crash: before the onset its accelerometer reads nothing, while the
+/// brake builds it reads the share built so far (μ·m·g·(t − onset)/ramp over the vehicle's mass),
+/// and the brake keeps building through the contact, so the bullet ends slower than with the
+/// brake held at its share at contact.
+#[test]
+fn a_brake_building_into_the_crash_decelerates_the_bullet_as_it_builds() {
+    use fender::diagnose::TireForce;
+    let dt = 2e-4;
+    let start = -0.2;
+    let n = 2500;
+    let building = TireForce {
+        onset_s: -0.1,
+        ramp_s: 0.2,
+        ..TireForce::constant(8000.0, 9600.0)
+    };
+    let mut m = model();
+    m.bullet.tire = Some(building);
+    let p = m.predict(start, dt, n, &[]);
+    let at = |t: f64| ((t - start) / dt).round() as usize;
+    assert!(p.bullet_accel_mps2[at(-0.15)].abs() < 1e-9);
+    let expected = -8000.0 * (-0.05 - -0.1) / 0.2 / 1800.0;
+    assert!((p.bullet_accel_mps2[at(-0.05)] - expected).abs() < 1e-6);
+    // Held at the share it had reached at contact, the brake takes less speed off.
+    let mut held = model();
+    held.bullet.tire = Some(TireForce::constant(4000.0, 4800.0));
+    let q = held.predict(start, dt, n, &[]);
+    let end = n - 1;
+    assert!(p.bullet_velocity_mps[end] < q.bullet_velocity_mps[end] - 0.01);
+}
