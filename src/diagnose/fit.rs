@@ -74,7 +74,7 @@ pub fn predict(ctx: &Context, model: &AugmentedModel) -> Prediction {
 }
 
 /// [`predict`], with the sensor lags fitted on `subset` only.
-fn predict_on(ctx: &Context, model: &AugmentedModel, subset: Subset) -> Prediction {
+pub fn predict_on(ctx: &Context, model: &AugmentedModel, subset: Subset) -> Prediction {
     let o = ctx.observation;
     let mut p = model.predict(o.start_s, o.dt_s, o.len, &o.model_filters);
     eq1_reads_accelerometer_offset(o, model, &mut p);

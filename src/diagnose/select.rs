@@ -135,14 +135,23 @@ fn folds(ctx: &Context) -> [Fold; 2] {
 }
 
 /// Blocked cross-validation of `effect` (fitted as `fit` on the whole record): refitted on each
-/// fold, it predicts the other; the residuals over the predicted samples are combined.
-pub fn held_out(ctx: &Context, effect: &dyn Effect, fit: &Fit, baseline: &fit::Fit) -> HeldOut {
+/// fold, it predicts the other; the residuals over the predicted samples are combined. The paper's
+/// model it is measured against has nothing fitted but its sensor lags, and those too only on the
+/// fold that predicts.
+pub fn held_out(ctx: &Context, effect: &dyn Effect, fit: &Fit) -> HeldOut {
     let obs = ctx.observation;
     let [a, b] = folds(ctx);
     let (fa, fb) = rayon::join(
         || fit::refit_on(ctx, effect, fit, Some(a)),
         || fit::refit_on(ctx, effect, fit, Some(b)),
     );
+    let baseline_on = |f: Fold| Fit {
+        values: Vec::new(),
+        restitution: None,
+        rms: f64::NAN,
+        prediction: fit::predict_on(ctx, ctx.baseline, Some(f)),
+    };
+    let (base_a, base_b) = (baseline_on(a), baseline_on(b));
     // Each fold's fit predicts the other fold.
     let combine = |x: f64, y: f64| ((x * x + y * y) / 2.0).sqrt();
     let after = combine(
@@ -150,12 +159,12 @@ pub fn held_out(ctx: &Context, effect: &dyn Effect, fit: &Fit, baseline: &fit::F
         rms_on(obs, &fb.prediction, Some(a)),
     );
     let before = combine(
-        rms_on(obs, &baseline.prediction, Some(b)),
-        rms_on(obs, &baseline.prediction, Some(a)),
+        rms_on(obs, &base_a.prediction, Some(b)),
+        rms_on(obs, &base_b.prediction, Some(a)),
     );
     let per = |p: &Fit, f: Fold| channel_rms_on(obs, &p.prediction, Some(f));
     let (ab, ba) = (per(&fa, b), per(&fb, a));
-    let (bb, baa) = (per(baseline, b), per(baseline, a));
+    let (bb, baa) = (per(&base_a, b), per(&base_b, a));
     let channels = obs
         .channels
         .iter()
@@ -276,12 +285,6 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         .max(f64::MIN_POSITIVE);
     let mut structures = library.len();
     let mut margin_now = margin(structures);
-    let baseline_fit = Fit {
-        values: Vec::new(),
-        restitution: None,
-        rms: super::residual::rms(obs, ctx.baseline_prediction),
-        prediction: ctx.baseline_prediction.clone(),
-    };
     let none_effect = library[0].as_ref();
     // The selection, with the held-out figures of the chosen model (computed here unless the
     // gates already did).
@@ -291,13 +294,8 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
                   material: Option<Materiality>,
                   immaterial_member: Option<usize>| {
         let held_out = held.unwrap_or_else(|| match &chosen {
-            Some(c) => held_out(
-                ctx,
-                effect_of(ctx, library, c).effect(),
-                &c.fit,
-                &baseline_fit,
-            ),
-            None => held_out(ctx, none_effect, &none, &baseline_fit),
+            Some(c) => held_out(ctx, effect_of(ctx, library, c).effect(), &c.fit),
+            None => held_out(ctx, none_effect, &none),
         });
         Selection {
             singles: singles.clone(),
@@ -335,12 +333,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         if !collinear || !channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
             return None;
         }
-        let h = held_out(
-            ctx,
-            effect_of(ctx, library, s).effect(),
-            &s.fit,
-            &baseline_fit,
-        );
+        let h = held_out(ctx, effect_of(ctx, library, s).effect(), &s.fit);
         h.passes().then_some(h)
     };
     let best = singles.first().cloned();
