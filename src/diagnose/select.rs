@@ -314,7 +314,11 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         };
         materiality::assess(obs, &s.fit.prediction, &none.prediction, own)
     };
-    if none.rms <= NOISE_GATE * floor {
+    // Within the noise means in every channel too: the paper's model passes the per-channel
+    // test any candidate must pass.
+    if none.rms <= NOISE_GATE * floor
+        && channels_left(obs, &none.prediction, &none.prediction).is_empty()
+    {
         return finish(None, Verdict::WithinNoise, None, None, None);
     }
     let gates = |s: &Scored, reference_rms: f64, reference_bic: f64, margin: f64| {
