@@ -28,16 +28,18 @@ const MAX_LAG_SAMPLES: usize = 600;
 /// `x` delayed by `lag` samples (fractional, either sign), held at its ends.
 fn shifted(x: &[f64], lag: f64) -> Vec<f64> {
     let n = x.len();
-    (0..n)
-        .map(|i| {
-            let t = (i as f64 - lag).clamp(0.0, (n - 1) as f64);
-            let j = (t.floor() as usize).min(n.saturating_sub(2));
+    if n < 2 {
+        return x.to_vec();
+    }
+    let last = (n - 1) as f64;
+    x.iter()
+        .enumerate()
+        .map(|(i, _)| {
+            // t ≥ 0, so truncation is its floor (without a call to floor per sample).
+            let t = (i as f64 - lag).clamp(0.0, last);
+            let j = (t as usize).min(n - 2);
             let f = t - j as f64;
-            if n < 2 {
-                x[0]
-            } else {
-                x[j] * (1.0 - f) + x[j + 1] * f
-            }
+            x[j] * (1.0 - f) + x[j + 1] * f
         })
         .collect()
 }
