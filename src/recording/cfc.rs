@@ -157,11 +157,12 @@ pub fn cfc_filter_many(xs: &[Vec<f64>], dt_s: f64, cfc: Cfc) -> Vec<Vec<f64>> {
     }
     // Forward, then backward, each started in steady state on its first input.
     let mut forward = vec![0.0; m * k];
-    let run = |input: &[f64], output: &mut [f64], order: &mut dyn Iterator<Item = usize>| {
-        let first = order.next().expect("samples");
+    let run = |input: &[f64], output: &mut [f64], reverse: bool| {
+        let first = if reverse { m - 1 } else { 0 };
         let mut x1: Vec<f64> = input[first * k..(first + 1) * k].to_vec();
         let (mut x2, mut y1, mut y2) = (x1.clone(), x1.clone(), x1.clone());
-        for i in std::iter::once(first).chain(order) {
+        for step in 0..m {
+            let i = if reverse { m - 1 - step } else { step };
             for j in 0..k {
                 let x0 = input[i * k + j];
                 let y0 = c[0] * x0 + c[1] * x1[j] + c[2] * x2[j] + c[3] * y1[j] + c[4] * y2[j];
@@ -170,8 +171,8 @@ pub fn cfc_filter_many(xs: &[Vec<f64>], dt_s: f64, cfc: Cfc) -> Vec<Vec<f64>> {
             }
         }
     };
-    run(&a, &mut forward, &mut (0..m));
-    run(&forward, &mut a, &mut (0..m).rev());
+    run(&a, &mut forward, false);
+    run(&forward, &mut a, true);
     (0..k)
         .map(|j| (pad..pad + n).map(|i| a[i * k + j]).collect())
         .collect()
