@@ -18,14 +18,17 @@ fn bench(c: &mut Criterion) {
     group.bench_function("0.4 s at 5 kHz, all candidates", |b| {
         b.iter(|| diagnose_case(&case).expect("diagnosis"))
     });
-    let nhtsa = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/cases/nhtsa-10146.toml");
+    let nhtsa =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/cases/nhtsa-10146.toml");
     match Case::load(&nhtsa) {
         Ok(case) if case.recording.as_ref().is_some_and(|r| r.file.exists()) => {
             group.bench_function("NHTSA 10146, whole diagnosis", |b| {
                 b.iter(|| diagnose_case(&case).expect("diagnosis"))
             });
         }
-        _ => eprintln!("NHTSA 10146 bench skipped: ../shared/data/nhtsa-10146 is not beside the repository"),
+        _ => eprintln!(
+            "NHTSA 10146 bench skipped: ../shared/data/nhtsa-10146 is not beside the repository"
+        ),
     }
     group.finish();
 }

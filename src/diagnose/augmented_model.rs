@@ -395,7 +395,9 @@ impl Body {
         time: f64,
     ) -> (f64, f64) {
         let v = s[1];
-        let tire = self.tire.map_or(0.0, |t| friction(t.at(time), v, f + f_other));
+        let tire = self
+            .tire
+            .map_or(0.0, |t| friction(t.at(time), v, f + f_other));
         if self.other_kg <= 0.0 {
             return ((f + f_other + tire) / self.loaded_kg, 0.0);
         }
@@ -540,7 +542,9 @@ impl AugmentedModel {
             let t = start_s + i as f64 * dt_s;
             if t < -0.5 * dt_s {
                 let rest_b = bullet.pre_impact_reading(v0, t);
-                let rest_t = target.as_ref().map_or(0.0, |b| b.pre_impact_reading(0.0, t));
+                let rest_t = target
+                    .as_ref()
+                    .map_or(0.0, |b| b.pre_impact_reading(0.0, t));
                 let rest = [rest_b, rest_t, rest_b, rest_t];
                 force.push(0.0);
                 for (r, v) in readings.iter_mut().zip(rest) {

@@ -164,7 +164,12 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 fn residuals_at_values(ctx: &Context, effect: &dyn Effect, x: &[f64], subset: Subset) -> Vec<f64> {
     let model = augmented(ctx, effect, x);
     let mut r = Vec::new();
-    fit_residuals(ctx.observation, &predict_on(ctx, &model, subset), subset, &mut r);
+    fit_residuals(
+        ctx.observation,
+        &predict_on(ctx, &model, subset),
+        subset,
+        &mut r,
+    );
     r
 }
 

@@ -62,12 +62,32 @@ impl Figures {
         let v0 = obs.impact_speed_mps;
         let mut values = vec![
             ("peak_force", pulse(&p.force_n), PEAK_TOLERANCE, 0.0),
-            ("max_deformation", pulse(&p.deformation_m), PEAK_TOLERANCE, 0.0),
-            ("peak_accel_bullet", pulse(&p.bullet_accel_mps2), PEAK_TOLERANCE, 0.0),
-            ("delta_v_bullet", change(&p.bullet_velocity_mps), KINEMATIC_TOLERANCE, 0.0),
+            (
+                "max_deformation",
+                pulse(&p.deformation_m),
+                PEAK_TOLERANCE,
+                0.0,
+            ),
+            (
+                "peak_accel_bullet",
+                pulse(&p.bullet_accel_mps2),
+                PEAK_TOLERANCE,
+                0.0,
+            ),
+            (
+                "delta_v_bullet",
+                change(&p.bullet_velocity_mps),
+                KINEMATIC_TOLERANCE,
+                0.0,
+            ),
         ];
         let target_v = if obs.target_mass_kg.is_some() {
-            values.push(("peak_accel_target", pulse(&p.target_accel_mps2), PEAK_TOLERANCE, 0.0));
+            values.push((
+                "peak_accel_target",
+                pulse(&p.target_accel_mps2),
+                PEAK_TOLERANCE,
+                0.0,
+            ));
             values.push((
                 "delta_v_target",
                 change(&p.target_velocity_mps),
@@ -130,10 +150,18 @@ pub fn assess(
     let start = obs.contact_index.min(end);
     let mut pulses = vec![
         ("force_pulse", &model.force_n, &reference.force_n),
-        ("bullet_accel_pulse", &model.bullet_accel_mps2, &reference.bullet_accel_mps2),
+        (
+            "bullet_accel_pulse",
+            &model.bullet_accel_mps2,
+            &reference.bullet_accel_mps2,
+        ),
     ];
     if obs.target_mass_kg.is_some() {
-        pulses.push(("target_accel_pulse", &model.target_accel_mps2, &reference.target_accel_mps2));
+        pulses.push((
+            "target_accel_pulse",
+            &model.target_accel_mps2,
+            &reference.target_accel_mps2,
+        ));
     }
     for (name, a, b) in pulses {
         let (a, b) = (&a[start..=end], &b[start..=end]);

@@ -418,7 +418,11 @@ impl Observation {
             force_n,
             force_measured,
             eq1_plate_mass_kg: (force_source == "loadcell_force_n with Eq. 1")
-                .then(|| case.instrumentation.as_ref().map_or(0.0, |i| i.plate_mass_kg))
+                .then(|| {
+                    case.instrumentation
+                        .as_ref()
+                        .map_or(0.0, |i| i.plate_mass_kg)
+                })
                 .filter(|m| *m > 0.0 && trace.values(names::BULLET_ACCEL).is_some()),
             bullet_mass_kg: m_b,
             target_mass_kg: m_t,

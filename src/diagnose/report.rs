@@ -297,9 +297,10 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             // The members and their parameters' positions; a member that changes no reported
             // figure is not named.
             let split = library[s.first].parameters(ctx).len();
-            let members: Vec<(usize, std::ops::Range<usize>)> = std::iter::once((s.first, 0..split))
-                .chain(s.second.map(|j| (j, split..s.fit.values.len())))
-                .collect();
+            let members: Vec<(usize, std::ops::Range<usize>)> =
+                std::iter::once((s.first, 0..split))
+                    .chain(s.second.map(|j| (j, split..s.fit.values.len())))
+                    .collect();
             let (named, dropped): (Vec<_>, Vec<_>) = members
                 .into_iter()
                 .partition(|(i, _)| Some(*i) != sel.immaterial_member);
@@ -307,7 +308,10 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                 .iter()
                 .flat_map(|(i, r)| {
                     let names = library[*i].parameters(ctx);
-                    names.into_iter().map(|p| p.name.to_string()).zip(sd[r.clone()].to_vec())
+                    names
+                        .into_iter()
+                        .map(|p| p.name.to_string())
+                        .zip(sd[r.clone()].to_vec())
                 })
                 .collect();
             let effects: Vec<NamedEffect> = named
@@ -325,7 +329,8 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                         values: s.fit.values[r.clone()].to_vec(),
                         ..s.fit.clone()
                     };
-                    let mut text = explain_effect(ctx, e, &member, rms_before, window, &alike, &sel);
+                    let mut text =
+                        explain_effect(ctx, e, &member, rms_before, window, &alike, &sel);
                     text.push_str(&format!(
                         " The fit that is adequate also holds a small {}: {} It changes no reported figure by more than its tolerance, so it is not named.",
                         label(library[*d].name(), library[*d].vehicle()),
@@ -369,10 +374,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                     explain_unexplained(ctx, none.rms, partial, &sel),
                 )
             } else {
-                (
-                    "none",
-                    explain_none(ctx, none.rms, &sel, best, mismatch),
-                )
+                ("none", explain_none(ctx, none.rms, &sel, best, mismatch))
             };
             (
                 name.to_string(),

@@ -407,9 +407,13 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
                     (true, false) => {
                         finish(chosen, Verdict::Effect, Some(h), Some(first), p.second)
                     }
-                    (false, true) => {
-                        finish(chosen, Verdict::Effect, Some(h), Some(second), Some(p.first))
-                    }
+                    (false, true) => finish(
+                        chosen,
+                        Verdict::Effect,
+                        Some(h),
+                        Some(second),
+                        Some(p.first),
+                    ),
                     (false, false) if whole.material => {
                         finish(chosen, Verdict::Effect, Some(h), Some(whole), None)
                     }

@@ -599,7 +599,11 @@ fn an_adequate_but_immaterial_effect_is_not_named() {
     let m = &v["materiality"];
     assert_eq!(m["material"], false);
     assert!(m["relative_change"].as_f64().unwrap() < m["tolerance"].as_f64().unwrap());
-    assert!(tiny.explanation.contains("paper's model stands"), "{}", tiny.explanation);
+    assert!(
+        tiny.explanation.contains("paper's model stands"),
+        "{}",
+        tiny.explanation
+    );
 
     let large = diagnose_scenario(&quiet(0.15), 21);
     let v: serde_json::Value = serde_json::from_str(&large.to_json()).unwrap();
@@ -617,7 +621,10 @@ fn delay_column(case: &std::path::Path, column: &str, rows: usize) {
         .lines()
         .map(|l| l.split(',').map(String::from).collect())
         .collect();
-    let j = lines[0].iter().position(|h| h == column).expect("column present");
+    let j = lines[0]
+        .iter()
+        .position(|h| h == column)
+        .expect("column present");
     let original: Vec<String> = lines[1..].iter().map(|r| r[j].clone()).collect();
     for (i, row) in lines[1..].iter_mut().enumerate() {
         row[j] = original[i.saturating_sub(rows)].clone();
@@ -665,7 +672,10 @@ fn a_large_offset_is_found_and_not_taken_for_the_opposite_sign() {
     let d = diagnose_scenario(&s, 9);
     let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
     assert_eq!(v["measurement"]["flipped_channels"], serde_json::json!([]));
-    assert_eq!(v["measurement"]["force_source"], "loadcell_force_n with Eq. 1");
+    assert_eq!(
+        v["measurement"]["force_source"],
+        "loadcell_force_n with Eq. 1"
+    );
     assert_eq!(
         (d.effect.as_str(), d.vehicle.as_deref()),
         ("sensor_bias", Some("bullet")),

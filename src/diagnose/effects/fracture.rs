@@ -111,7 +111,10 @@ impl Effect for Fracture {
         let mut r = vec![("failure_deformation_m", v[0])];
         if self.shed {
             r.push(("shed_force_n", v[1]));
-            r.push(("retained_fraction_at_failure", 1.0 - self.shed_fraction(ctx, v)));
+            r.push((
+                "retained_fraction_at_failure",
+                1.0 - self.shed_fraction(ctx, v),
+            ));
         } else {
             r.push(("retained_fraction", v[1]));
         }
@@ -124,7 +127,11 @@ impl Effect for Fracture {
         let broke = v[0] < ctx.observation.max_deformation_m();
         Some((
             "force_shed_at_failure",
-            if broke { self.shed_fraction(ctx, v) } else { 0.0 },
+            if broke {
+                self.shed_fraction(ctx, v)
+            } else {
+                0.0
+            },
             PEAK_TOLERANCE,
         ))
     }

@@ -101,7 +101,10 @@ impl Effect for TireForces {
         if self.building {
             r.extend([("brake_onset_s", v[1]), ("brake_ramp_s", v[2])]);
         } else {
-            r.extend([("static_to_kinetic_ratio", v[1]), ("static_force_n", v[0] * v[1])]);
+            r.extend([
+                ("static_to_kinetic_ratio", v[1]),
+                ("static_force_n", v[0] * v[1]),
+            ]);
         }
         r
     }
