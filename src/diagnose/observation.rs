@@ -417,7 +417,7 @@ impl Observation {
             channels,
             force_n,
             force_measured,
-            eq1_plate_mass_kg: (force_source == "loadcell_force_n with Eq. 1")
+            eq1_plate_mass_kg: (force_source == EQ1_FORCE_SOURCE)
                 .then(|| {
                     case.instrumentation
                         .as_ref()
@@ -585,9 +585,12 @@ pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static s
         Some(crate::recording::quantities::impact_force_from_load_cells(
             lc, a_b, m_bp,
         )),
-        "loadcell_force_n with Eq. 1",
+        EQ1_FORCE_SOURCE,
     )
 }
+
+/// The force source of an IF from the load cells by Eq. 1 (as `measurement.force_source` says).
+const EQ1_FORCE_SOURCE: &str = "loadcell_force_n with Eq. 1";
 
 /// The samples a channel's noise is estimated from: the pre-impact segment when it is long
 /// enough, otherwise the last two thirds of the record after separation.

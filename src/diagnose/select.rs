@@ -134,37 +134,42 @@ fn folds(ctx: &Context) -> [Fold; 2] {
     })
 }
 
+/// The paper's model with its sensor lags fitted on each fold in turn (nothing else fitted): what
+/// the held-out figures measure every model against.
+fn fold_baselines(ctx: &Context) -> [Prediction; 2] {
+    folds(ctx).map(|f| fit::predict_on(ctx, ctx.baseline, Some(f)))
+}
+
 /// Blocked cross-validation of `effect` (fitted as `fit` on the whole record): refitted on each
 /// fold, it predicts the other; the residuals over the predicted samples are combined. The paper's
-/// model it is measured against has nothing fitted but its sensor lags, and those too only on the
-/// fold that predicts.
-pub fn held_out(ctx: &Context, effect: &dyn Effect, fit: &Fit) -> HeldOut {
+/// model it is measured against (`baselines`, from [`fold_baselines`]) has nothing fitted but its
+/// sensor lags, and those too only on the fold that predicts.
+pub fn held_out(
+    ctx: &Context,
+    effect: &dyn Effect,
+    fit: &Fit,
+    baselines: &[Prediction; 2],
+) -> HeldOut {
     let obs = ctx.observation;
     let [a, b] = folds(ctx);
     let (fa, fb) = rayon::join(
         || fit::refit_on(ctx, effect, fit, Some(a)),
         || fit::refit_on(ctx, effect, fit, Some(b)),
     );
-    let baseline_on = |f: Fold| Fit {
-        values: Vec::new(),
-        restitution: None,
-        rms: f64::NAN,
-        prediction: fit::predict_on(ctx, ctx.baseline, Some(f)),
-    };
-    let (base_a, base_b) = (baseline_on(a), baseline_on(b));
+    let [base_a, base_b] = baselines;
     // Each fold's fit predicts the other fold.
     let combine = |x: f64, y: f64| ((x * x + y * y) / 2.0).sqrt();
     let after = combine(
         rms_on(obs, &fa.prediction, Some(b)),
         rms_on(obs, &fb.prediction, Some(a)),
     );
-    let before = combine(
-        rms_on(obs, &base_a.prediction, Some(b)),
-        rms_on(obs, &base_b.prediction, Some(a)),
-    );
+    let before = combine(rms_on(obs, base_a, Some(b)), rms_on(obs, base_b, Some(a)));
     let per = |p: &Fit, f: Fold| channel_rms_on(obs, &p.prediction, Some(f));
     let (ab, ba) = (per(&fa, b), per(&fb, a));
-    let (bb, baa) = (per(&base_a, b), per(&base_b, a));
+    let (bb, baa) = (
+        channel_rms_on(obs, base_a, Some(b)),
+        channel_rms_on(obs, base_b, Some(a)),
+    );
     let channels = obs
         .channels
         .iter()
@@ -286,6 +291,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     let mut structures = library.len();
     let mut margin_now = margin(structures);
     let none_effect = library[0].as_ref();
+    let baselines = fold_baselines(ctx);
     // The selection, with the held-out figures of the chosen model (computed here unless the
     // gates already did).
     let finish = |chosen: Option<Scored>,
@@ -294,8 +300,8 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
                   material: Option<Materiality>,
                   immaterial_member: Option<usize>| {
         let held_out = held.unwrap_or_else(|| match &chosen {
-            Some(c) => held_out(ctx, effect_of(ctx, library, c).effect(), &c.fit),
-            None => held_out(ctx, none_effect, &none),
+            Some(c) => held_out(ctx, effect_of(ctx, library, c).effect(), &c.fit, &baselines),
+            None => held_out(ctx, none_effect, &none, &baselines),
         });
         Selection {
             singles: singles.clone(),
@@ -337,7 +343,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         if !collinear || !channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
             return None;
         }
-        let h = held_out(ctx, effect_of(ctx, library, s).effect(), &s.fit);
+        let h = held_out(ctx, effect_of(ctx, library, s).effect(), &s.fit, &baselines);
         h.passes().then_some(h)
     };
     let best = singles.first().cloned();
