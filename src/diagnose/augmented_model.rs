@@ -554,10 +554,9 @@ impl AugmentedModel {
                 continue;
             }
             while stepped_to < t - 0.5 * h {
-                let frozen = state.clone();
                 let held = crushed;
                 let mid = stepped_to + 0.5 * h;
-                s = rk4_step(&s, h, |x| derivative(x, &frozen, failed, &held, mid).0);
+                s = rk4_step(&s, h, |x| derivative(x, &state, failed, &held, mid).0);
                 if target.is_none() {
                     s[4..8].fill(0.0);
                 }

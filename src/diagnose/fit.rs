@@ -10,6 +10,7 @@ use super::sensor_lag;
 use crate::law::ReboundRule;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use rayon::prelude::*;
 
 /// The best fit of one effect.
 #[derive(Debug, Clone)]
@@ -27,6 +28,11 @@ pub struct Fit {
 /// Maps unbounded `u` into `[lower, upper]`.
 fn to_bounded(p: &Parameter, u: f64) -> f64 {
     p.lower + (p.upper - p.lower) * 0.5 * (1.0 + u.sin())
+}
+
+/// The parameter values at unbounded `u`.
+fn bounded_values(bounds: &[Parameter], u: &DVector<f64>) -> Vec<f64> {
+    bounds.iter().zip(u.iter()).map(|(p, &u)| to_bounded(p, u)).collect()
 }
 
 /// Inverse of [`to_bounded`].
@@ -98,30 +104,41 @@ fn eq1_reads_accelerometer_offset(o: &Observation, model: &AugmentedModel, p: &m
 /// Starting points descended from, after screening all of them by their initial residual.
 const DESCENTS: usize = 2;
 
+/// The model run at one point of the fit: the (unbounded) parameters, its prediction and the
+/// fit's residuals.
+struct Evaluated {
+    u: DVector<f64>,
+    prediction: Prediction,
+    residuals: Vec<f64>,
+}
+
 struct Problem<'a> {
     ctx: &'a Context<'a>,
     effect: &'a dyn Effect,
     bounds: Vec<Parameter>,
     subset: Subset,
-    u: DVector<f64>,
-    residuals: Vec<f64>,
+    /// The point the minimiser last set, and the one before: a rejected step returns to it.
+    current: Evaluated,
+    previous: Option<Evaluated>,
 }
 
 impl Problem<'_> {
     fn values(&self, u: &DVector<f64>) -> Vec<f64> {
-        self.bounds
-            .iter()
-            .zip(u.iter())
-            .map(|(p, &u)| to_bounded(p, u))
-            .collect()
+        bounded_values(&self.bounds, u)
     }
 
     fn cost(&self) -> f64 {
-        self.residuals.iter().map(|r| r * r).sum()
+        self.current.residuals.iter().map(|r| r * r).sum()
     }
 
-    fn residuals_at(&self, u: &DVector<f64>) -> Vec<f64> {
-        residuals_at_values(self.ctx, self.effect, &self.values(u), self.subset)
+    fn evaluate(&self, u: &DVector<f64>) -> Evaluated {
+        let (prediction, residuals) =
+            evaluate_at_values(self.ctx, self.effect, &self.values(u), self.subset);
+        Evaluated {
+            u: u.clone(),
+            prediction,
+            residuals,
+        }
     }
 }
 
@@ -131,46 +148,59 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     type ParameterStorage = Owned<f64, Dyn>;
 
     fn set_params(&mut self, u: &DVector<f64>) {
-        self.u = u.clone();
-        self.residuals = self.residuals_at(u);
+        if self.current.u == *u {
+            return;
+        }
+        let next = match self.previous.take() {
+            Some(p) if p.u == *u => p,
+            _ => self.evaluate(u),
+        };
+        self.previous = Some(std::mem::replace(&mut self.current, next));
     }
 
     fn params(&self) -> DVector<f64> {
-        self.u.clone()
+        self.current.u.clone()
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
-        let r = DVector::from_vec(self.residuals.clone());
+        let r = DVector::from_vec(self.current.residuals.clone());
         r.iter().all(|x| x.is_finite()).then_some(r)
     }
 
     fn jacobian(&self) -> Option<DMatrix<f64>> {
         const STEP: f64 = 1e-3;
-        let m = self.residuals.len();
-        let mut j = DMatrix::zeros(m, self.u.len());
-        for k in 0..self.u.len() {
-            let mut u = self.u.clone();
-            u[k] += STEP;
-            let r = self.residuals_at(&u);
-            for i in 0..m {
-                j[(i, k)] = (r[i] - self.residuals[i]) / STEP;
+        let (u0, r0) = (&self.current.u, &self.current.residuals);
+        // The columns are independent predictions: they run in parallel.
+        let columns: Vec<Vec<f64>> = (0..u0.len())
+            .into_par_iter()
+            .map(|k| {
+                let mut u = u0.clone();
+                u[k] += STEP;
+                evaluate_at_values(self.ctx, self.effect, &self.values(&u), self.subset).1
+            })
+            .collect();
+        let mut j = DMatrix::zeros(r0.len(), u0.len());
+        for (k, r) in columns.iter().enumerate() {
+            for (i, (ri, r0i)) in r.iter().zip(r0).enumerate() {
+                j[(i, k)] = (ri - r0i) / STEP;
             }
         }
         j.iter().all(|x| x.is_finite()).then_some(j)
     }
 }
 
-/// The fit's residual vector at parameter values `x` (the effect's, then the restitution).
-fn residuals_at_values(ctx: &Context, effect: &dyn Effect, x: &[f64], subset: Subset) -> Vec<f64> {
-    let model = augmented(ctx, effect, x);
+/// The prediction and the fit's residual vector at parameter values `x` (the effect's, then
+/// the restitution).
+fn evaluate_at_values(
+    ctx: &Context,
+    effect: &dyn Effect,
+    x: &[f64],
+    subset: Subset,
+) -> (Prediction, Vec<f64>) {
+    let prediction = predict_on(ctx, &augmented(ctx, effect, x), subset);
     let mut r = Vec::new();
-    fit_residuals(
-        ctx.observation,
-        &predict_on(ctx, &model, subset),
-        subset,
-        &mut r,
-    );
-    r
+    fit_residuals(ctx.observation, &prediction, subset, &mut r);
+    (prediction, r)
 }
 
 /// The bounds fitted for `effect`: its own, then the restitution when the rebound uses one.
@@ -216,21 +246,26 @@ pub fn fit_from(
     let bounds = fitted_bounds(ctx, effect);
     let k = effect.parameters(ctx).len();
     let mut problems: Vec<(Problem, f64)> = starts
-        .iter()
+        .par_iter()
         .map(|start| {
             let u0 = DVector::from_iterator(
                 bounds.len(),
                 bounds.iter().zip(start).map(|(p, &x)| to_unbounded(p, x)),
             );
-            let mut problem = Problem {
+            let (prediction, residuals) =
+                evaluate_at_values(ctx, effect, &bounded_values(&bounds, &u0), subset);
+            let problem = Problem {
                 ctx,
                 effect,
                 bounds: bounds.clone(),
                 subset,
-                u: u0.clone(),
-                residuals: Vec::new(),
+                current: Evaluated {
+                    u: u0,
+                    prediction,
+                    residuals,
+                },
+                previous: None,
             };
-            problem.set_params(&u0);
             let cost = problem.cost();
             (problem, cost)
         })
@@ -238,24 +273,31 @@ pub fn fit_from(
     // Multi-start, screened: descend from the most promising starting points only.
     problems.sort_by(|a, b| a.1.total_cmp(&b.1));
     problems.truncate(descents.max(1));
-    let mut best: Option<(Vec<f64>, f64)> = None;
-    for (problem, cost) in problems {
-        let (values, cost) = if bounds.is_empty() {
-            (Vec::new(), cost)
-        } else {
+    let descended: Vec<(Problem, f64)> = problems
+        .into_par_iter()
+        .map(|(problem, cost)| {
+            if bounds.is_empty() {
+                return (problem, cost);
+            }
             let (solved, _report) = LevenbergMarquardt::new()
                 .with_patience(15)
                 .with_ftol(1e-5)
                 .with_xtol(1e-5)
                 .minimize(problem);
-            (solved.values(&solved.u), solved.cost())
-        };
+            let cost = solved.cost();
+            (solved, cost)
+        })
+        .collect();
+    // The first of the lowest cost, as the descents were ordered.
+    let mut best: Option<(Problem, f64)> = None;
+    for (problem, cost) in descended {
         if best.as_ref().is_none_or(|b| cost < b.1) {
-            best = Some((values, cost));
+            best = Some((problem, cost));
         }
     }
-    let (mut values, _) = best.expect("every effect has a start");
-    let prediction = predict_on(ctx, &augmented(ctx, effect, &values), subset);
+    let (solved, _) = best.expect("every effect has a start");
+    let mut values = solved.values(&solved.current.u);
+    let prediction = solved.current.prediction;
     let restitution = (values.len() > k).then(|| values[k]);
     values.truncate(k);
     Fit {
@@ -277,14 +319,14 @@ pub fn parameter_sd(ctx: &Context, effect: &dyn Effect, fit: &Fit) -> Vec<f64> {
     if x.len() != bounds.len() || k == 0 {
         return vec![f64::NAN; k];
     }
-    let r0 = residuals_at_values(ctx, effect, &x, None);
+    let r0 = evaluate_at_values(ctx, effect, &x, None).1;
     let mut j = DMatrix::zeros(r0.len(), x.len());
     for (col, p) in bounds.iter().enumerate() {
         let h = 1e-4 * (p.upper - p.lower);
         let mut xh = x.clone();
         let step = if xh[col] + h <= p.upper { h } else { -h };
         xh[col] += step;
-        let r = residuals_at_values(ctx, effect, &xh, None);
+        let r = evaluate_at_values(ctx, effect, &xh, None).1;
         for i in 0..r0.len() {
             j[(i, col)] = (r[i] - r0[i]) / step;
         }
