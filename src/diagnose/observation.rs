@@ -146,6 +146,8 @@ const MIN_PRE_IMPACT_SAMPLES: usize = 20;
 /// Correlation time of CFC60-filtered noise, s (about 1/(2·100 Hz)); the fallback when no noise
 /// segment gives an autocorrelation.
 pub const NOISE_CORRELATION_S: f64 = 5e-3;
+/// Length of the blocks whose median spread is the noise of a tail after separation, s.
+const TAIL_NOISE_BLOCK_S: f64 = 0.02;
 /// Fewest samples of a recording worth diagnosing.
 const MIN_SAMPLES: usize = 10;
 
@@ -233,27 +235,46 @@ impl Observation {
                 false,
             ))
         };
-        // Polarity: over the first 0.2 s of contact the force pushes the target forward
-        // (+) and the bullet back (−); a channel whose integral has the other sign is flipped.
-        // The integral is taken from the channel's pre-impact level when there is one, so that
-        // a large zero offset does not pass for the opposite convention.
+        // Polarity: in the crash pulse the force pushes the target forward (+) and the bullet
+        // back (−). The pulse is the largest excursion from the channel's resting level in the
+        // first 0.2 s of contact (the force's, when there is a force channel, for every
+        // channel); a channel whose excursion over it has the other sign is flipped. Judging
+        // the excursion from the resting level, rather than the integral over a fixed span,
+        // keeps a zero offset, or a bullet braking before the impact and coming to rest after
+        // it, from passing for the opposite convention.
         let span = zero..(zero + (0.2 / dt) as usize).min(n);
         let pre_impact = zero.saturating_sub((0.05 / dt) as usize)..zero;
-        for c in raw.iter_mut() {
+        let after_span = span.end..n;
+        let level_of = |values: &[f64]| {
+            if pre_impact.len() >= MIN_PRE_IMPACT_SAMPLES {
+                median(&values[pre_impact.clone()])
+            } else if after_span.len() >= MIN_PRE_IMPACT_SAMPLES {
+                median(&values[after_span.clone()])
+            } else {
+                0.0
+            }
+        };
+        let mut force_pulse: Option<std::ops::Range<usize>> = None;
+        let mut order: Vec<usize> = (0..raw.len()).collect();
+        order.sort_by_key(|&i| raw[i].kind != ChannelKind::ImpactForce);
+        for i in order {
+            let c = &mut raw[i];
             let expected = match c.kind {
                 ChannelKind::BulletAccel => -1.0,
                 ChannelKind::ImpactForce | ChannelKind::TargetAccel => 1.0,
                 _ => continue,
             };
-            let level = if pre_impact.len() >= MIN_PRE_IMPACT_SAMPLES {
-                median(&c.values[pre_impact.clone()])
-            } else {
-                0.0
-            };
-            let sum: f64 = c.values[span.clone()].iter().map(|v| v - level).sum();
+            let level = level_of(&c.values);
+            let pulse = force_pulse
+                .clone()
+                .unwrap_or_else(|| largest_excursion(&c.values, level, span.clone()));
+            let sum: f64 = c.values[pulse.clone()].iter().map(|v| v - level).sum();
             if sum * expected < 0.0 {
                 c.values.iter_mut().for_each(|v| *v = -*v);
                 flipped.push(c.kind.name().to_string());
+            }
+            if c.kind == ChannelKind::ImpactForce {
+                force_pulse = Some(pulse);
             }
         }
         let Some((force_full, force_label, force_measured)) = reference(&raw) else {
@@ -274,6 +295,12 @@ impl Observation {
         let sep_full = (peak_i..n)
             .find(|&i| force_full[i] < 0.02 * peak)
             .unwrap_or(n - 1);
+        // The last contact: a later impact loads above a tenth of the peak, which noise does
+        // not reach.
+        let last_contact_full = (sep_full..n)
+            .rev()
+            .find(|&i| force_full[i] >= 0.1 * peak)
+            .unwrap_or(sep_full);
         // Window to the crash and decimate, keeping the contact sample on the new time base.
         let q = ((COMPARISON_DT_S / dt).floor() as usize).max(1);
         let pre_keep = ((PRE_IMPACT_KEPT_S / dt) as usize).min(zero);
@@ -328,17 +355,32 @@ impl Observation {
         }
         columns.extend(derived);
         let duration_s = (len - 1 - zero_c) as f64 * dt_c;
-        let segment_of =
-            |values: &[f64]| -> Vec<f64> { noise_segment(values, zero_c, sep_c).to_vec() };
+        let last_contact_c = ((last_contact_full.saturating_sub(i0)) / q).min(len - 1);
+        let quiet_from = last_contact_c + guard_c;
+        let segment_of = |values: &[f64]| -> Vec<f64> {
+            noise_segment(values, zero_c, sep_c, quiet_from).to_vec()
+        };
+        // After separation a vehicle may still brake, stop or ring: the tail's noise is the
+        // median over short blocks, each detrended, so that one step or a slow swing does not
+        // pass for noise.
+        let from_tail = zero_c < MIN_PRE_IMPACT_SAMPLES;
+        let tail_block = ((TAIL_NOISE_BLOCK_S / dt_c).round() as usize).max(MIN_SAMPLES);
+        let noise_of = |segment: &[f64]| {
+            if from_tail {
+                blockwise_detrended_std(segment, tail_block)
+            } else {
+                detrended_std(segment)
+            }
+        };
         let accel_noise: Vec<(ChannelKind, f64)> = columns
             .iter()
             .filter(|(k, _, _)| matches!(k, ChannelKind::BulletAccel | ChannelKind::TargetAccel))
-            .map(|(k, v, _)| (*k, detrended_std(&segment_of(v))))
+            .map(|(k, v, _)| (*k, noise_of(&segment_of(v))))
             .collect();
-        let noise_source = if zero_c >= MIN_PRE_IMPACT_SAMPLES {
-            "pre-impact segment"
+        let noise_source = if from_tail {
+            "tail after separation: median of 20 ms blocks, each detrended"
         } else {
-            "detrended tail after separation"
+            "pre-impact segment"
         };
         let fallback_correlation = (NOISE_CORRELATION_S / dt_c).max(1.0);
         let channels: Vec<ObservedChannel> = columns
@@ -364,7 +406,7 @@ impl Observation {
                     _ => {
                         let segment = segment_of(&values);
                         (
-                            detrended_std(&segment),
+                            noise_of(&segment),
                             correlation_samples(&segment).unwrap_or(fallback_correlation),
                         )
                     }
@@ -593,12 +635,13 @@ pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static s
 const EQ1_FORCE_SOURCE: &str = "loadcell_force_n with Eq. 1";
 
 /// The samples a channel's noise is estimated from: the pre-impact segment when it is long
-/// enough, otherwise the last two thirds of the record after separation.
-fn noise_segment(values: &[f64], zero: usize, separation: usize) -> &[f64] {
+/// enough, otherwise the last two thirds of the record after separation, and after the last
+/// contact (`quiet_from`: a second impact, once a braked vehicle has stopped, is no noise).
+fn noise_segment(values: &[f64], zero: usize, separation: usize, quiet_from: usize) -> &[f64] {
     if zero >= MIN_PRE_IMPACT_SAMPLES {
         &values[..zero]
     } else {
-        let tail_start = separation + (values.len() - separation) / 3;
+        let tail_start = (separation + (values.len() - separation) / 3).max(quiet_from);
         &values[tail_start.min(values.len().saturating_sub(MIN_PRE_IMPACT_SAMPLES))..]
     }
 }
@@ -626,6 +669,39 @@ fn correlation_samples(x: &[f64]) -> Option<f64> {
         tau += 2.0 * rho;
     }
     Some(tau)
+}
+
+/// The samples of the largest excursion of `values` from `level` within `span`: from its peak
+/// outwards while the excursion keeps its sign and stays above a tenth of the peak's.
+fn largest_excursion(
+    values: &[f64],
+    level: f64,
+    span: std::ops::Range<usize>,
+) -> std::ops::Range<usize> {
+    let Some(peak) = span
+        .clone()
+        .max_by(|&a, &b| (values[a] - level).abs().total_cmp(&(values[b] - level).abs()))
+    else {
+        return span;
+    };
+    let height = values[peak] - level;
+    let inside = |i: usize| (values[i] - level) * height >= 0.1 * height * height;
+    let start = (span.start..peak)
+        .rev()
+        .find(|&i| !inside(i))
+        .map_or(span.start, |i| i + 1);
+    let end = (peak..span.end).find(|&i| !inside(i)).unwrap_or(span.end);
+    start..end
+}
+
+/// The median of [`detrended_std`] over consecutive blocks of `block` samples of `x`; the
+/// whole of `x` when it holds fewer than three blocks.
+fn blockwise_detrended_std(x: &[f64], block: usize) -> f64 {
+    if x.len() < 3 * block {
+        return detrended_std(x);
+    }
+    let stds: Vec<f64> = x.chunks_exact(block).map(detrended_std).collect();
+    median(&stds)
 }
 
 /// Median of a non-empty slice.

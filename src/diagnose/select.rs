@@ -182,7 +182,7 @@ pub fn held_out(
                 channel: c.kind.name().into(),
                 rms_before: before,
                 rms_after: after,
-                worse: after > WORSE_CHANNEL * before + 2.0 * c.noise / c.scale,
+                worse: clearly_worse(after, before, c.noise / c.scale),
             }
         })
         .collect();
@@ -447,6 +447,12 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     finish(None, first_failure, None, None, None)
 }
 
+/// True when a channel's residual `after` is clearly worse than `before`, both normalised, the
+/// channel's normalised noise floor `noise`: beyond [`WORSE_CHANNEL`] of it plus two floors.
+fn clearly_worse(after: f64, before: f64, noise: f64) -> bool {
+    after > WORSE_CHANNEL * before + 2.0 * noise
+}
+
 /// The channels a model leaves unexplained: its residual there is above [`ADEQUATE_NOISE`] of
 /// the channel's noise floors and above [`ADEQUATE_FRACTION`] of the refined paper's model's
 /// (`none`). Adequate models leave none.
@@ -454,7 +460,8 @@ pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -
     let after = channel_rms(obs, model);
     let before = channel_rms(obs, none);
     // A bystander channel carries little of the paper's model's misfit (below ADEQUATE_FRACTION
-    // of the worst channel's): it need only not get worse. The worst channel always counts.
+    // of the worst channel's): it need only not get clearly worse. The worst channel always
+    // counts.
     let worst = before
         .iter()
         .map(|b| b.1)
@@ -464,7 +471,8 @@ pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -
         .iter()
         .zip(after.iter().zip(&before))
         .filter(|(c, (a, b))| {
-            let bystander = b.1 <= ADEQUATE_FRACTION * worst && a.1 <= b.1;
+            let bystander =
+                b.1 <= ADEQUATE_FRACTION * worst && !clearly_worse(a.1, b.1, c.noise / c.scale);
             a.1.is_finite()
                 && a.1 > ADEQUATE_NOISE * c.noise / c.scale
                 && a.1 > ADEQUATE_FRACTION * b.1
