@@ -183,7 +183,8 @@ pub struct ContactBlocks {
     pub rate_coefficient_s_per_m: f64,
     /// Additive viscous term c of the rate law, N·s/m.
     pub damping_n_s_per_m: f64,
-    /// Power-law rate term: F_law·g·sign(χ̇)·|χ̇/v_ref|^p joins the multiplicative term; g.
+    /// Power-law rate term while compressing: F_law·g·(χ̇/v_ref)^p joins the multiplicative
+    /// term for χ̇ > 0 (a plastic flow stress; the elastic unloading has none); g.
     pub rate_power_gain: f64,
     /// Its exponent p.
     pub rate_power_exponent: f64,
@@ -475,10 +476,8 @@ impl AugmentedModel {
             Some(f) if failed || chi > f.deformation_m => (f.retained_fraction, f.shed_force_n),
             _ => (1.0, 0.0),
         };
-        let power = if c.rate_power_gain > 0.0 {
-            c.rate_power_gain
-                * rate.signum()
-                * (rate.abs() / c.rate_reference_mps).powf(c.rate_power_exponent)
+        let power = if c.rate_power_gain > 0.0 && rate > 0.0 {
+            c.rate_power_gain * (rate / c.rate_reference_mps).powf(c.rate_power_exponent)
         } else {
             0.0
         };

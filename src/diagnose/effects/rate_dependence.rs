@@ -2,9 +2,10 @@
 //! dynamic curve lies above the QS one while compressing fast and below it in rebound. A changed
 //! law, in one of two forms:
 //! - **linear**: F = F_QS·(1 + k·χ̇) + c·χ̇ (a viscoelastic absorber, a viscous damper);
-//! - **power**: F = F_QS·(1 + g·sign(χ̇)·|χ̇/v₀|^p), p < 1 (strain-rate-sensitive steel,
-//!   Cowper–Symonds: the gain rises steeply at low rates and flattens at high ones), v₀ the
-//!   impact speed.
+//! - **power**: F = F_QS·(1 + g·(χ̇/v₀)^p) while compressing, p < 1 (strain-rate-sensitive
+//!   steel, Cowper–Symonds: the gain rises steeply at low rates and flattens at high ones), v₀
+//!   the impact speed. It raises the plastic flow stress only: the elastic unloading along the
+//!   rebound line has no rate term.
 
 use crate::diagnose::augmented_model::{AugmentedModel, Vehicle};
 use crate::diagnose::effect::{deformation_integrated, Context, Effect, Parameter};
@@ -119,7 +120,7 @@ impl Effect for RateDependence {
         let speed = ctx.observation.impact_speed_mps;
         if self.power {
             return format!(
-                "The bumper system is rate dependent like strain-rate-sensitive steel: F = F_QS(χ)·(1 + {:.3}·(χ̇/{:.2} m/s)^{:.2}), i.e. {:.0} % above the QS curve at the impact speed and still {:.0} % at a tenth of it, and correspondingly less force in rebound.",
+                "The bumper system is rate dependent like strain-rate-sensitive steel: F = F_QS(χ)·(1 + {:.3}·(χ̇/{:.2} m/s)^{:.2}), i.e. {:.0} % above the QS curve at the impact speed and still {:.0} % at a tenth of it, while compressing only (the elastic rebound has no rate term).",
                 v[0],
                 speed,
                 v[1],
