@@ -146,8 +146,6 @@ const MIN_PRE_IMPACT_SAMPLES: usize = 20;
 /// Correlation time of CFC60-filtered noise, s (about 1/(2·100 Hz)); the fallback when no noise
 /// segment gives an autocorrelation.
 pub const NOISE_CORRELATION_S: f64 = 5e-3;
-/// Length of the blocks whose median spread is the noise of a tail after separation, s.
-const TAIL_NOISE_BLOCK_S: f64 = 0.02;
 /// Fewest samples of a recording worth diagnosing.
 const MIN_SAMPLES: usize = 10;
 
@@ -360,27 +358,15 @@ impl Observation {
         let segment_of = |values: &[f64]| -> Vec<f64> {
             noise_segment(values, zero_c, sep_c, quiet_from).to_vec()
         };
-        // After separation a vehicle may still brake, stop or ring: the tail's noise is the
-        // median over short blocks, each detrended, so that one step or a slow swing does not
-        // pass for noise.
-        let from_tail = zero_c < MIN_PRE_IMPACT_SAMPLES;
-        let tail_block = ((TAIL_NOISE_BLOCK_S / dt_c).round() as usize).max(MIN_SAMPLES);
-        let noise_of = |segment: &[f64]| {
-            if from_tail {
-                blockwise_detrended_std(segment, tail_block)
-            } else {
-                detrended_std(segment)
-            }
-        };
         let accel_noise: Vec<(ChannelKind, f64)> = columns
             .iter()
             .filter(|(k, _, _)| matches!(k, ChannelKind::BulletAccel | ChannelKind::TargetAccel))
-            .map(|(k, v, _)| (*k, noise_of(&segment_of(v))))
+            .map(|(k, v, _)| (*k, detrended_std(&segment_of(v))))
             .collect();
-        let noise_source = if from_tail {
-            "tail after separation: median of 20 ms blocks, each detrended"
-        } else {
+        let noise_source = if zero_c >= MIN_PRE_IMPACT_SAMPLES {
             "pre-impact segment"
+        } else {
+            "detrended tail after separation (and after the last contact)"
         };
         let fallback_correlation = (NOISE_CORRELATION_S / dt_c).max(1.0);
         let channels: Vec<ObservedChannel> = columns
@@ -406,7 +392,7 @@ impl Observation {
                     _ => {
                         let segment = segment_of(&values);
                         (
-                            noise_of(&segment),
+                            detrended_std(&segment),
                             correlation_samples(&segment).unwrap_or(fallback_correlation),
                         )
                     }
@@ -567,10 +553,25 @@ impl Observation {
     /// Eq. 8 with the velocities at the end of the recorded force pulse.
     fn restitution_at_separation(&self) -> Option<f64> {
         let i = self.separation_index();
-        let vb = self.channel(ChannelKind::BulletVelocity)?.values[i];
+        // A vehicle without an accelerometer: its velocity from the impulse of IF on its stated
+        // mass (Eqs. 2-3).
+        let impulse_ns = || -> f64 {
+            self.force_n[self.contact_index..=i.max(self.contact_index)]
+                .iter()
+                .sum::<f64>()
+                * self.dt_s
+        };
+        let from_force = |mass_kg: f64| (mass_kg > 0.0).then_some(mass_kg);
+        let vb = match self.channel(ChannelKind::BulletVelocity) {
+            Some(c) => c.values[i],
+            None => self.impact_speed_mps - impulse_ns() / from_force(self.bullet_mass_kg)?,
+        };
         let vt = match self.target_mass_kg {
             None => 0.0,
-            Some(_) => self.channel(ChannelKind::TargetVelocity)?.values[i],
+            Some(m) => match self.channel(ChannelKind::TargetVelocity) {
+                Some(c) => c.values[i],
+                None => impulse_ns() / from_force(m)?,
+            },
         };
         let e = (vt - vb) / self.impact_speed_mps;
         (e > 0.0).then_some(e.min(1.0))
@@ -692,16 +693,6 @@ fn largest_excursion(
         .map_or(span.start, |i| i + 1);
     let end = (peak..span.end).find(|&i| !inside(i)).unwrap_or(span.end);
     start..end
-}
-
-/// The median of [`detrended_std`] over consecutive blocks of `block` samples of `x`; the
-/// whole of `x` when it holds fewer than three blocks.
-fn blockwise_detrended_std(x: &[f64], block: usize) -> f64 {
-    if x.len() < 3 * block {
-        return detrended_std(x);
-    }
-    let stds: Vec<f64> = x.chunks_exact(block).map(detrended_std).collect();
-    median(&stds)
 }
 
 /// Median of a non-empty slice.
