@@ -714,3 +714,133 @@ fn a_brake_building_into_the_crash_decelerates_the_bullet_as_it_builds() {
     let end = n - 1;
     assert!(p.bullet_velocity_mps[end] < q.bullet_velocity_mps[end] - 0.01);
 }
+
+/// A bullet braking hard at a low impact speed decelerates before the impact and comes to rest
+/// soon after it: its accelerometer then rises from the braking level back to zero, which a
+/// polarity test over a fixed span reads as the opposite convention. Judged on the crash pulse,
+/// the channel keeps its sign and the brake is found.
+#[test]
+fn a_braking_bullet_that_stops_after_the_crash_keeps_its_sign() {
+    use fender::synthetic::{TrueEffect, Who};
+    let mut s = random_scenario(41, "none");
+    let weight = s.bullet_mass_kg * 9.81;
+    s.effect = TrueEffect::TireForces {
+        vehicle: Who::Bullet,
+        kinetic_n: 0.75 * weight,
+        static_n: 0.9 * weight,
+    };
+    s.impact_speed_mps = 1.2;
+    s.pre_impact_s = 0.03;
+    s.duration_s = 0.35;
+    let d = diagnose_scenario(&s, 41);
+    let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+    assert_eq!(v["measurement"]["flipped_channels"], serde_json::json!([]));
+    assert_eq!(
+        (d.effect.as_str(), d.vehicle.as_deref()),
+        ("tire_forces", Some("bullet")),
+        "{}",
+        d.explanation
+    );
+}
+
+/// A power-law (Cowper–Symonds) rate term raises the plastic flow stress while the bumpers
+/// compress; the elastic unloading has none: after the maximum deformation the force is the
+/// rebound line's from that maximum, at every sample.
+#[test]
+fn a_power_law_rate_term_acts_while_compressing_only() {
+    let dt = 1e-5;
+    let mut m = model();
+    m.contact.rate_power_gain = 0.4;
+    m.contact.rate_power_exponent = 0.3;
+    m.contact.rate_reference_mps = m.impact_speed_mps;
+    let p = m.predict(0.0, dt, 30_000, &[]);
+    let plain = model().predict(0.0, dt, 30_000, &[]);
+    let peak = |x: &[f64]| x.iter().fold(0.0f64, |a, &b| a.max(b));
+    assert!(peak(&p.force_n) > 1.05 * peak(&plain.force_n));
+    let (i_max, chi_max) = p
+        .deformation_m
+        .iter()
+        .enumerate()
+        .fold((0, 0.0f64), |b, (i, &x)| if x > b.1 { (i, x) } else { b });
+    let rebound = m.law.rebound_branch(chi_max);
+    let mut compared = 0;
+    for i in i_max + 1..p.force_n.len() {
+        if p.force_n[i] <= 0.0 {
+            break;
+        }
+        let line = rebound.force(p.deformation_m[i]).max(0.0);
+        assert!(
+            (p.force_n[i] - line).abs() < 2e-3 * peak(&p.force_n),
+            "sample {i}: {} N against the rebound line's {line} N",
+            p.force_n[i]
+        );
+        compared += 1;
+    }
+    assert!(compared > 100, "only {compared} rebound samples");
+}
+
+/// Removes column `column` from the recording CSV of `case`, as a test without that sensor.
+fn drop_column(case: &std::path::Path, column: &str) {
+    let name = case.file_stem().unwrap().to_string_lossy().to_string();
+    let rec = case.with_file_name(format!("{name}_rec.csv"));
+    let text = std::fs::read_to_string(&rec).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let j = header.iter().position(|h| *h == column).expect("column present");
+    let out: Vec<String> = text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(j);
+            cells.join(",")
+        })
+        .collect();
+    std::fs::write(&rec, out.join("\n") + "\n").unwrap();
+}
+
+/// Without a bullet accelerometer, Eq. 8 still comes from the recording: the bullet's velocity
+/// at separation is the impact speed less the impulse of the measured force on its mass (Eq. 3).
+#[test]
+fn eq8_without_a_bullet_accelerometer_comes_from_the_force_impulse() {
+    let s = random_scenario(17, "none");
+    let dir = tempfile::tempdir().unwrap();
+    let files = write_case(&s, 17, dir.path()).unwrap();
+    drop_column(&files.case, names::BULLET_ACCEL);
+    let d = diagnose_case(&Case::load(&files.case).unwrap()).unwrap();
+    assert!(
+        !d.explanation.contains("Eq. 8 gives no restitution"),
+        "{}",
+        d.explanation
+    );
+    assert!(
+        (d.restitution_eq8 - s.restitution).abs() < 0.05,
+        "Eq. 8 {} against the true {}",
+        d.restitution_eq8,
+        s.restitution
+    );
+    assert_eq!(d.effect, "none", "{}", d.explanation);
+}
+
+/// A target held hard on its brakes, in a record without a pre-impact segment: it stops soon
+/// after the first contact and the bullet hits it again. The second impact is crash physics,
+/// not noise: the noise comes from the tail after the last contact, and the brake is named.
+#[test]
+fn a_second_impact_is_not_taken_for_noise() {
+    use fender::synthetic::{TrueEffect, Who};
+    let mut s = random_scenario(52, "none");
+    let weight = s.target_mass_kg * 9.81;
+    s.effect = TrueEffect::TireForces {
+        vehicle: Who::Target,
+        kinetic_n: 0.8 * weight,
+        static_n: 0.9 * weight,
+    };
+    s.pre_impact_s = 0.0;
+    s.duration_s = 0.4;
+    let d = diagnose_scenario(&s, 52);
+    assert!(d.noise_source.contains("last contact"), "{}", d.noise_source);
+    assert_eq!(
+        (d.effect.as_str(), d.vehicle.as_deref()),
+        ("tire_forces", Some("target")),
+        "{}",
+        d.explanation
+    );
+}
