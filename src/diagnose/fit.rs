@@ -32,7 +32,11 @@ fn to_bounded(p: &Parameter, u: f64) -> f64 {
 
 /// The parameter values at unbounded `u`.
 fn bounded_values(bounds: &[Parameter], u: &DVector<f64>) -> Vec<f64> {
-    bounds.iter().zip(u.iter()).map(|(p, &u)| to_bounded(p, u)).collect()
+    bounds
+        .iter()
+        .zip(u.iter())
+        .map(|(p, &u)| to_bounded(p, u))
+        .collect()
 }
 
 /// Inverse of [`to_bounded`].

@@ -679,10 +679,11 @@ fn largest_excursion(
     level: f64,
     span: std::ops::Range<usize>,
 ) -> std::ops::Range<usize> {
-    let Some(peak) = span
-        .clone()
-        .max_by(|&a, &b| (values[a] - level).abs().total_cmp(&(values[b] - level).abs()))
-    else {
+    let Some(peak) = span.clone().max_by(|&a, &b| {
+        (values[a] - level)
+            .abs()
+            .total_cmp(&(values[b] - level).abs())
+    }) else {
         return span;
     };
     let height = values[peak] - level;

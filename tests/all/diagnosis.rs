@@ -754,9 +754,15 @@ fn a_power_law_rate_term_acts_while_compressing_only() {
     m.contact.rate_power_exponent = 0.3;
     m.contact.rate_reference_mps = m.impact_speed_mps;
     let p = m.predict(0.0, dt, 30_000, &[]);
-    let plain = model().predict(0.0, dt, 30_000, &[]);
     let peak = |x: &[f64]| x.iter().fold(0.0f64, |a, &b| a.max(b));
-    assert!(peak(&p.force_n) > 1.05 * peak(&plain.force_n));
+    // Early in compression, near the impact speed, the force is well above the QS curve.
+    let early = p.deformation_m.iter().position(|&x| x >= 0.01).unwrap();
+    let qs = m.law.compression().force(p.deformation_m[early]);
+    assert!(
+        p.force_n[early] > 1.2 * qs,
+        "{} N against QS {qs} N",
+        p.force_n[early]
+    );
     let (i_max, chi_max) = p
         .deformation_m
         .iter()
@@ -785,7 +791,10 @@ fn drop_column(case: &std::path::Path, column: &str) {
     let rec = case.with_file_name(format!("{name}_rec.csv"));
     let text = std::fs::read_to_string(&rec).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let j = header.iter().position(|h| *h == column).expect("column present");
+    let j = header
+        .iter()
+        .position(|h| *h == column)
+        .expect("column present");
     let out: Vec<String> = text
         .lines()
         .map(|l| {
@@ -798,10 +807,12 @@ fn drop_column(case: &std::path::Path, column: &str) {
 }
 
 /// Without a bullet accelerometer, Eq. 8 still comes from the recording: the bullet's velocity
-/// at separation is the impact speed less the impulse of the measured force on its mass (Eq. 3).
+/// at separation is the impact speed less the impulse of the measured contact force on its mass
+/// (Eq. 3).
 #[test]
 fn eq8_without_a_bullet_accelerometer_comes_from_the_force_impulse() {
-    let s = random_scenario(17, "none");
+    let mut s = random_scenario(17, "none");
+    s.plate_mass_kg = None;
     let dir = tempfile::tempdir().unwrap();
     let files = write_case(&s, 17, dir.path()).unwrap();
     drop_column(&files.case, names::BULLET_ACCEL);
@@ -836,7 +847,11 @@ fn a_second_impact_is_not_taken_for_noise() {
     s.pre_impact_s = 0.0;
     s.duration_s = 0.4;
     let d = diagnose_scenario(&s, 52);
-    assert!(d.noise_source.contains("last contact"), "{}", d.noise_source);
+    assert!(
+        d.noise_source.contains("last contact"),
+        "{}",
+        d.noise_source
+    );
     assert_eq!(
         (d.effect.as_str(), d.vehicle.as_deref()),
         ("tire_forces", Some("target")),
