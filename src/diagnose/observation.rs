@@ -611,7 +611,7 @@ impl Observation {
 
 /// IF: `contact_force_n` when present; otherwise Eq. 1 from the load cells, F_LC + M_BP·|A_B|
 /// (`recording::quantities::impact_force_from_load_cells`; M_BP from `[instrumentation]`, zero
-/// when absent); `None` without a force channel.
+/// when absent; A_B = −IF/M_B without a bullet accelerometer); `None` without a force channel.
 pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static str) {
     if let Some(f) = trace.values(names::CONTACT_FORCE) {
         return (Some(f.to_vec()), "contact_force_n");
@@ -626,7 +626,10 @@ pub fn impact_force(case: &Case, trace: &Trace) -> (Option<Vec<f64>>, &'static s
     let a_b = trace.values(names::BULLET_ACCEL);
     (
         Some(crate::recording::quantities::impact_force_from_load_cells(
-            lc, a_b, m_bp,
+            lc,
+            a_b,
+            m_bp,
+            case.bullet.mass_kg,
         )),
         EQ1_FORCE_SOURCE,
     )

@@ -134,9 +134,9 @@ impl PaperQuantities {
             (Some(a), Some(m)) => Some(a.iter().map(|v| v * m).collect::<Vec<_>>()),
             _ => None,
         };
-        let if_lc_n = trace
-            .values(names::LOADCELL_FORCE)
-            .map(|f| impact_force_from_load_cells(f, a_b, inputs.plate_mass_kg));
+        let if_lc_n = trace.values(names::LOADCELL_FORCE).map(|f| {
+            impact_force_from_load_cells(f, a_b, inputs.plate_mass_kg, inputs.bullet_mass_kg)
+        });
         let (impact_force_n, impact_force_source) = match trace.values(names::CONTACT_FORCE) {
             Some(f) => (Some(f.to_vec()), names::CONTACT_FORCE),
             None if if_lc_n.is_some() => (if_lc_n.clone(), IF_LC_SOURCE),
@@ -290,22 +290,40 @@ fn contact_end(force: &[f64], start: usize) -> usize {
 /// Newton gives IF = F_LC − M_BP·A_B. The paper writes −A_B as |A_B| because A_B < 0 through the
 /// crash; the signed form is used here, so that where A_B changes sign (noise before contact,
 /// the end of rebound) the plate's inertia keeps its true sign. Without a bullet accelerometer
-/// the correction is zero.
+/// the plate decelerates with the bullet of mass M_B as a whole, A_B = −IF/M_B, so
+/// IF = F_LC/(1 − M_BP/M_B).
 pub fn impact_force_from_load_cells(
     load_cells_n: &[f64],
     bullet_accel_mps2: Option<&[f64]>,
     plate_mass_kg: f64,
+    bullet_mass_kg: f64,
 ) -> Vec<f64> {
-    load_cells_n
-        .iter()
-        .enumerate()
-        .map(|(i, f)| f - plate_mass_kg * bullet_accel_mps2.map_or(0.0, |a| a[i]))
-        .collect()
+    match bullet_accel_mps2 {
+        Some(a) => load_cells_n
+            .iter()
+            .zip(a)
+            .map(|(f, a)| f - plate_mass_kg * a)
+            .collect(),
+        None => {
+            let share = 1.0 - plate_mass_kg / bullet_mass_kg;
+            load_cells_n.iter().map(|f| f / share).collect()
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn eq1_without_a_bullet_accelerometer_moves_the_plate_with_the_bullet() {
+        // IF 20 kN on a 1500 kg bullet: its 150 kg plate needs 2 kN of it, the cells read 18 kN.
+        let f = impact_force_from_load_cells(&[18e3], None, 150.0, 1500.0);
+        assert!((f[0] - 20e3).abs() < 1e-9, "{}", f[0]);
+        let measured =
+            impact_force_from_load_cells(&[18e3], Some(&[-20e3 / 1500.0]), 150.0, 1500.0);
+        assert!((measured[0] - 20e3).abs() < 1e-9, "{}", measured[0]);
+    }
 
     #[test]
     fn eq6_matches_the_paper_a1_figure() {

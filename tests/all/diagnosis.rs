@@ -859,3 +859,19 @@ fn a_second_impact_is_not_taken_for_noise() {
         d.explanation
     );
 }
+
+/// Load cells behind a bumper plate, and no bullet accelerometer for Eq. 1: the plate decelerates
+/// with the bullet as a whole, so IF = F_LC/(1 − M_BP/M_B). A recording without an effect stays
+/// `none` (with the plate's inertia left out, IF ran 8 % low and a mass error and a fracture were
+/// named together).
+#[test]
+fn load_cells_without_a_bullet_accelerometer_carry_the_plate_with_the_bullet() {
+    let s = random_scenario(17, "none");
+    assert!(s.plate_mass_kg.is_some(), "the scenario has load cells");
+    let dir = tempfile::tempdir().unwrap();
+    let files = write_case(&s, 17, dir.path()).unwrap();
+    drop_column(&files.case, names::BULLET_ACCEL);
+    let d = diagnose_case(&Case::load(&files.case).unwrap()).unwrap();
+    assert_eq!(d.effect, "none", "{}", d.explanation);
+    assert!(d.effects.is_empty(), "{}", d.explanation);
+}
