@@ -721,23 +721,38 @@ fn a_brake_building_into_the_crash_decelerates_the_bullet_as_it_builds() {
 /// the channel keeps its sign and the brake is found.
 #[test]
 fn a_braking_bullet_that_stops_after_the_crash_keeps_its_sign() {
-    use fender::synthetic::{TrueEffect, Who};
-    let mut s = random_scenario(41, "none");
-    let weight = s.bullet_mass_kg * 9.81;
-    s.effect = TrueEffect::TireForces {
-        vehicle: Who::Bullet,
-        kinetic_n: 0.75 * weight,
-        static_n: 0.9 * weight,
-    };
+    let mut s = braked(41, fender::synthetic::Who::Bullet, 0.75);
     s.impact_speed_mps = 1.2;
     s.pre_impact_s = 0.03;
     s.duration_s = 0.35;
     let d = diagnose_scenario(&s, 41);
     let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
     assert_eq!(v["measurement"]["flipped_channels"], serde_json::json!([]));
+    assert_named(&d, "tire_forces", Some("bullet"));
+}
+
+/// A standard scenario whose `who` is braked with a kinetic friction coefficient `mu` (static
+/// 0.9), and nothing else.
+fn braked(seed: u64, who: fender::synthetic::Who, mu: f64) -> fender::synthetic::Scenario {
+    use fender::synthetic::{TrueEffect, Who};
+    let mut s = random_scenario(seed, "none");
+    let mass = match who {
+        Who::Bullet => s.bullet_mass_kg,
+        Who::Target => s.target_mass_kg,
+    };
+    s.effect = TrueEffect::TireForces {
+        vehicle: who,
+        kinetic_n: mu * mass * 9.81,
+        static_n: 0.9 * mass * 9.81,
+    };
+    s
+}
+
+/// Asserts that `d` names `effect` on `vehicle`.
+fn assert_named(d: &Diagnosis, effect: &str, vehicle: Option<&str>) {
     assert_eq!(
         (d.effect.as_str(), d.vehicle.as_deref()),
-        ("tire_forces", Some("bullet")),
+        (effect, vehicle),
         "{}",
         d.explanation
     );
@@ -836,14 +851,7 @@ fn eq8_without_a_bullet_accelerometer_comes_from_the_force_impulse() {
 /// not noise: the noise comes from the tail after the last contact, and the brake is named.
 #[test]
 fn a_second_impact_is_not_taken_for_noise() {
-    use fender::synthetic::{TrueEffect, Who};
-    let mut s = random_scenario(52, "none");
-    let weight = s.target_mass_kg * 9.81;
-    s.effect = TrueEffect::TireForces {
-        vehicle: Who::Target,
-        kinetic_n: 0.8 * weight,
-        static_n: 0.9 * weight,
-    };
+    let mut s = braked(52, fender::synthetic::Who::Target, 0.8);
     s.pre_impact_s = 0.0;
     s.duration_s = 0.4;
     let d = diagnose_scenario(&s, 52);
@@ -852,12 +860,7 @@ fn a_second_impact_is_not_taken_for_noise() {
         "{}",
         d.noise_source
     );
-    assert_eq!(
-        (d.effect.as_str(), d.vehicle.as_deref()),
-        ("tire_forces", Some("target")),
-        "{}",
-        d.explanation
-    );
+    assert_named(&d, "tire_forces", Some("target"));
 }
 
 /// Load cells behind a bumper plate, and no bullet accelerometer for Eq. 1: the plate decelerates
