@@ -11,7 +11,7 @@ use super::misfit::{describe, Misfit};
 use super::prediction::PredictionTest;
 use super::residual::{channel_rms, locate, phases, rms, Phase};
 use super::select::{
-    bic, channels_left, effect_of, HeldOut, Scored, Selection, Verdict, ADEQUATE_FRACTION,
+    bic, channels_left, effect_of, HeldOut, Scored, Selection, Unnamed, Verdict, ADEQUATE_FRACTION,
     ADEQUATE_NOISE, INDISTINGUISHABLE, MIN_IMPROVEMENT,
 };
 use serde::Serialize;
@@ -303,7 +303,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                     .collect();
             let (named, dropped): (Vec<_>, Vec<_>) = members
                 .into_iter()
-                .partition(|(i, _)| Some(*i) != sel.immaterial_member);
+                .partition(|(i, _)| sel.unnamed_member.is_none_or(|u| u.index != *i));
             let parameter_sd: BTreeMap<String, f64> = named
                 .iter()
                 .flat_map(|(i, r)| {
@@ -331,8 +331,14 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                     };
                     let mut text =
                         explain_effect(ctx, e, &member, rms_before, window, &alike, &sel);
+                    let why = match sel.unnamed_member.map(|u| u.why) {
+                        Some(Unnamed::NotSignificant { bic_gain, margin }) => format!(
+                            "Only with it is every channel adequate, but it lowers the BIC by {bic_gain:.1} against the {margin:.1} a second effect must clear, so it is not named."
+                        ),
+                        _ => "It changes no reported figure by more than its tolerance, so it is not named.".into(),
+                    };
                     text.push_str(&format!(
-                        " The fit that is adequate also holds a small {}: {} It changes no reported figure by more than its tolerance, so it is not named.",
+                        " The fit that is adequate also holds a small {}: {} {why}",
                         label(library[*d].name(), library[*d].vehicle()),
                         library[*d].meaning(ctx, &s.fit.values[dr.clone()])
                     ));

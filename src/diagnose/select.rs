@@ -226,9 +226,32 @@ pub struct Selection {
     /// How much the chosen candidate (or, for [`Verdict::Immaterial`], the adequate one that was
     /// not named) changes the reported figures.
     pub materiality: Option<Materiality>,
-    /// The library index of a chosen pair's member that changes no reported figure: the other
-    /// member alone is named.
-    pub immaterial_member: Option<usize>,
+    /// A chosen pair's member that is not named beside the other, and why.
+    pub unnamed_member: Option<UnnamedMember>,
+}
+
+/// A member of a chosen pair that is not named: the other member alone is.
+#[derive(Debug, Clone, Copy)]
+pub struct UnnamedMember {
+    /// Its library index.
+    pub index: usize,
+    /// Why it is not named.
+    pub why: Unnamed,
+}
+
+/// Why a member of an adequate pair is not named.
+#[derive(Debug, Clone, Copy)]
+pub enum Unnamed {
+    /// It changes no reported figure by more than that figure's tolerance.
+    Immaterial,
+    /// The pair is adequate where the other member alone is not, but the pair beats that
+    /// member's single fit by only `bic_gain`, under the selection's `margin`.
+    NotSignificant {
+        /// BIC of the other member's single fit less the pair's.
+        bic_gain: f64,
+        /// The BIC margin a second effect must clear.
+        margin: f64,
+    },
 }
 
 /// How much each member of a pair changes the reported figures: the pair against the pair's
@@ -298,7 +321,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
                   verdict: Verdict,
                   held: Option<HeldOut>,
                   material: Option<Materiality>,
-                  immaterial_member: Option<usize>| {
+                  unnamed_member: Option<UnnamedMember>| {
         let held_out = held.unwrap_or_else(|| match &chosen {
             Some(c) => held_out(ctx, effect_of(ctx, library, c).effect(), &c.fit, &baselines),
             None => held_out(ctx, none_effect, &none, &baselines),
@@ -310,7 +333,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             verdict,
             none: none.clone(),
             materiality: material,
-            immaterial_member,
+            unnamed_member,
         }
     };
     let against_none = |s: &Scored| {
@@ -401,24 +424,56 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         .collect();
     pairs.sort_by(|a, b| a.bic.total_cmp(&b.bic));
     if let (Some(p), Some(b)) = (pairs.first(), &best) {
-        let beats_single = b.bic - p.bic >= margin_now;
-        if gates(p, none.rms, none_bic, margin_now).is_none() && beats_single {
+        let bic_gain = b.bic - p.bic;
+        let beats_single = bic_gain >= margin_now;
+        // The best single's effect is a member: without a significant gain the other member is
+        // only what adequacy needed beside it.
+        let with_best = p.first == b.first || p.second == Some(b.first);
+        if gates(p, none.rms, none_bic, margin_now).is_none() && (beats_single || with_best) {
             if let Some(h) = accepted(p) {
                 let whole = against_none(p);
                 let [first, second] = member_materiality(ctx, library, p);
                 let chosen = Some(p.clone());
+                let unnamed = |index: usize, why: Unnamed| Some(UnnamedMember { index, why });
+                if !beats_single {
+                    let (named, other) = if p.first == b.first {
+                        (first, p.second.expect("a pair has two members"))
+                    } else {
+                        (second, p.first)
+                    };
+                    let why = Unnamed::NotSignificant {
+                        bic_gain,
+                        margin: margin_now,
+                    };
+                    return if named.material {
+                        finish(
+                            chosen,
+                            Verdict::Effect,
+                            Some(h),
+                            Some(named),
+                            unnamed(other, why),
+                        )
+                    } else {
+                        finish(None, Verdict::Immaterial, None, Some(named), None)
+                    };
+                }
                 // A member that changes nothing reported is not named beside the other.
+                let immaterial = |index: usize| unnamed(index, Unnamed::Immaterial);
                 return match (first.material, second.material) {
                     (true, true) => finish(chosen, Verdict::Effect, Some(h), Some(whole), None),
-                    (true, false) => {
-                        finish(chosen, Verdict::Effect, Some(h), Some(first), p.second)
-                    }
+                    (true, false) => finish(
+                        chosen,
+                        Verdict::Effect,
+                        Some(h),
+                        Some(first),
+                        p.second.and_then(immaterial),
+                    ),
                     (false, true) => finish(
                         chosen,
                         Verdict::Effect,
                         Some(h),
                         Some(second),
-                        Some(p.first),
+                        immaterial(p.first),
                     ),
                     (false, false) if whole.material => {
                         finish(chosen, Verdict::Effect, Some(h), Some(whole), None)

@@ -878,3 +878,26 @@ fn load_cells_without_a_bullet_accelerometer_carry_the_plate_with_the_bullet() {
     assert_eq!(d.effect, "none", "{}", d.explanation);
     assert!(d.effects.is_empty(), "{}", d.explanation);
 }
+
+/// A recording of the independent generator (`tests/independent/gen.py --seed 8 --deformation
+/// without`, case c16: the bullet is 8 % lighter than stated, accelerometers only, 22 ms after
+/// separation). The mass error alone leaves one channel above its floors; with a small target
+/// accelerometer offset every channel is adequate, but the offset's BIC gain over the mass error
+/// alone is far below the margin. The mass error is named, the offset is not, and the
+/// explanation says why (before, nothing was named: `unexplained`).
+#[test]
+fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/independent/cases/s8-without-c16/case.toml");
+    let d = diagnose_case(&Case::load(&case).unwrap()).unwrap();
+    assert_named(&d, "mass_error", Some("bullet"));
+    assert_eq!(d.effects.len(), 1, "{}", d.explanation);
+    assert!(
+        d.explanation
+            .contains("Only with it is every channel adequate"),
+        "{}",
+        d.explanation
+    );
+    let true_mass = 1423.107;
+    assert!((d.parameters["true_mass_kg"] / true_mass - 1.0).abs() < 0.02);
+}
