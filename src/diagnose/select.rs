@@ -11,7 +11,8 @@
 //! - and it is **material**: it changes a figure a reconstruction reports by more than that
 //!   figure's tolerance ([`super::materiality`]). An adequate effect that is not material leaves
 //!   `none` (verdict `immaterial`); a pair's member that is not material is not named beside the
-//!   other.
+//!   other, nor is one that adequacy needs but the evidence does not: a pair that beats the best
+//!   single, its other member, by less than the BIC margin names that single's effect alone.
 //! - `unexplained`: the baseline misfits by more than [`UNEXPLAINED_GATE`] noise floors (or one
 //!   channel by more than [`GROSS_MISFIT`] of its scale, or above [`NOISE_GATE`] in a crash that
 //!   was not collinear) and no candidate, alone or in a pair, is adequate. In a crash that was
