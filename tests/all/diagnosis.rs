@@ -847,8 +847,11 @@ fn eq8_without_a_bullet_accelerometer_comes_from_the_force_impulse() {
 }
 
 /// A target held hard on its brakes, in a record without a pre-impact segment: it stops soon
-/// after the first contact and the bullet hits it again. The second impact is crash physics,
-/// not noise: the noise comes from the tail after the last contact, and the brake is named.
+/// after the first contact and the bullet hits it again (at about 0.18 s). The second impact is
+/// crash physics, not noise: the noise comes from the tail after the last contact, so the force
+/// channel's noise stays below the white noise the generator added before the CFC 60 filter
+/// (with the second impact in the tail it read 818 N against at most 339 N), and the brake is
+/// named.
 #[test]
 fn a_second_impact_is_not_taken_for_noise() {
     let mut s = braked(52, fender::synthetic::Who::Target, 0.8);
@@ -859,6 +862,19 @@ fn a_second_impact_is_not_taken_for_noise() {
         d.noise_source.contains("last contact"),
         "{}",
         d.noise_source
+    );
+    let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+    let force_noise = v["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["channel"] == "impact_force")
+        .and_then(|c| c["noise"].as_f64())
+        .expect("a force channel with its noise");
+    assert!(
+        force_noise < s.force_noise_n,
+        "force noise {force_noise} N against the {} N added",
+        s.force_noise_n
     );
     assert_named(&d, "tire_forces", Some("target"));
 }
