@@ -917,3 +917,18 @@ fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
     let true_mass = 1423.107;
     assert!((d.parameters["true_mass_kg"] / true_mass - 1.0).abs() < 0.02);
 }
+
+/// A recording of the independent generator (`--seed 2 --deformation with`, case c35): the
+/// target's accelerometer reads 1.2 g too much (−11.74 m/s²). The offset fits every channel it
+/// touches to its noise floors; the deformation channel, which an offset cannot touch, comes out
+/// 2 % above the paper's model's there. A bystander channel like that need only not get clearly
+/// worse: the offset is named (before, the deformation channel was left, and it was
+/// `unexplained`).
+#[test]
+fn a_bystander_channel_need_only_not_get_clearly_worse() {
+    let case =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/independent/cases/s2-with-c35/case.toml");
+    let d = diagnose_case(&Case::load(&case).unwrap()).unwrap();
+    assert_named(&d, "sensor_bias", Some("target"));
+    assert!((d.parameters["accel_offset_mps2"] + 11.74).abs() < 0.3);
+}
