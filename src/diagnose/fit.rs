@@ -116,6 +116,25 @@ struct Evaluated {
     residuals: Vec<f64>,
 }
 
+impl Evaluated {
+    /// `effect` within `bounds` run at unbounded `u`, its residuals on `subset`.
+    fn at(
+        ctx: &Context,
+        effect: &dyn Effect,
+        bounds: &[Parameter],
+        subset: Subset,
+        u: DVector<f64>,
+    ) -> Self {
+        let (prediction, residuals) =
+            evaluate_at_values(ctx, effect, &bounded_values(bounds, &u), subset);
+        Evaluated {
+            u,
+            prediction,
+            residuals,
+        }
+    }
+}
+
 struct Problem<'a> {
     ctx: &'a Context<'a>,
     effect: &'a dyn Effect,
@@ -126,23 +145,32 @@ struct Problem<'a> {
     previous: Option<Evaluated>,
 }
 
-impl Problem<'_> {
+impl<'a> Problem<'a> {
+    /// The problem of fitting `effect` within `bounds` to the samples of `subset`, evaluated at
+    /// its start `u0`.
+    fn at_start(
+        ctx: &'a Context<'a>,
+        effect: &'a dyn Effect,
+        bounds: Vec<Parameter>,
+        subset: Subset,
+        u0: DVector<f64>,
+    ) -> Self {
+        Problem {
+            current: Evaluated::at(ctx, effect, &bounds, subset, u0),
+            ctx,
+            effect,
+            bounds,
+            subset,
+            previous: None,
+        }
+    }
+
     fn values(&self, u: &DVector<f64>) -> Vec<f64> {
         bounded_values(&self.bounds, u)
     }
 
     fn cost(&self) -> f64 {
         self.current.residuals.iter().map(|r| r * r).sum()
-    }
-
-    fn evaluate(&self, u: &DVector<f64>) -> Evaluated {
-        let (prediction, residuals) =
-            evaluate_at_values(self.ctx, self.effect, &self.values(u), self.subset);
-        Evaluated {
-            u: u.clone(),
-            prediction,
-            residuals,
-        }
     }
 }
 
@@ -157,7 +185,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
         }
         let next = match self.previous.take() {
             Some(p) if p.u == *u => p,
-            _ => self.evaluate(u),
+            _ => Evaluated::at(self.ctx, self.effect, &self.bounds, self.subset, u.clone()),
         };
         self.previous = Some(std::mem::replace(&mut self.current, next));
     }
@@ -256,20 +284,7 @@ pub fn fit_from(
                 bounds.len(),
                 bounds.iter().zip(start).map(|(p, &x)| to_unbounded(p, x)),
             );
-            let (prediction, residuals) =
-                evaluate_at_values(ctx, effect, &bounded_values(&bounds, &u0), subset);
-            let problem = Problem {
-                ctx,
-                effect,
-                bounds: bounds.clone(),
-                subset,
-                current: Evaluated {
-                    u: u0,
-                    prediction,
-                    residuals,
-                },
-                previous: None,
-            };
+            let problem = Problem::at_start(ctx, effect, bounds.clone(), subset, u0);
             let cost = problem.cost();
             (problem, cost)
         })

@@ -554,23 +554,24 @@ impl Observation {
     fn restitution_at_separation(&self) -> Option<f64> {
         let i = self.separation_index();
         // A vehicle without an accelerometer: its velocity from the impulse of IF on its stated
-        // mass (Eqs. 2-3).
-        let impulse_ns = || -> f64 {
-            self.force_n[self.contact_index..=i.max(self.contact_index)]
-                .iter()
-                .sum::<f64>()
-                * self.dt_s
-        };
-        let from_force = |mass_kg: f64| (mass_kg > 0.0).then_some(mass_kg);
+        // mass (Eqs. 2-3), integrated like the accelerations of Eqs. 4-5.
+        let impulse_ns = integrate(
+            &self.force_n[self.contact_index..=i.max(self.contact_index)],
+            self.dt_s,
+            0.0,
+        )
+        .last()
+        .copied()
+        .unwrap_or(0.0);
         let vb = match self.channel(ChannelKind::BulletVelocity) {
             Some(c) => c.values[i],
-            None => self.impact_speed_mps - impulse_ns() / from_force(self.bullet_mass_kg)?,
+            None => self.impact_speed_mps - impulse_ns / self.bullet_mass_kg,
         };
         let vt = match self.target_mass_kg {
             None => 0.0,
             Some(m) => match self.channel(ChannelKind::TargetVelocity) {
                 Some(c) => c.values[i],
-                None => impulse_ns() / from_force(m)?,
+                None => impulse_ns / m,
             },
         };
         let e = (vt - vb) / self.impact_speed_mps;

@@ -32,9 +32,8 @@ fn shifted(x: &[f64], lag: f64) -> Vec<f64> {
         return x.to_vec();
     }
     let last = (n - 1) as f64;
-    x.iter()
-        .enumerate()
-        .map(|(i, _)| {
+    (0..n)
+        .map(|i| {
             // t ≥ 0, so truncation is its floor (without a call to floor per sample).
             let t = (i as f64 - lag).clamp(0.0, last);
             let j = (t as usize).min(n - 2);
