@@ -3,12 +3,12 @@
 //! force (extra force), a rate term and a failure in the bumper law (changed law), and an
 //! accelerometer offset (changed sensor reading). With every block off it is the paper's model.
 //!
-//! The model is integrated with [`crate::model::numeric::rk4_step`] on the comparison time base
+//! The model is integrated with [`crate::model::numeric::rk4_step_from`] (each step starting from the derivative the last sample evaluated) on the comparison time base
 //! and its channels pass through the same filters as the recording (the recording's own class,
 //! then the comparison band; see [`super::observation`]) before comparison.
 
 use crate::law::{BumperLaw, LawState};
-use crate::model::numeric::rk4_step;
+use crate::model::numeric::rk4_step_from;
 use crate::recording::cfc::{cfc_filter_many, Cfc};
 use crate::recording::quantities::integrate;
 use crate::trace::{names, Trace};
@@ -537,6 +537,8 @@ impl AugmentedModel {
         let mut peak_force = 0.0f64;
         let mut contact_end_s = start_s + (n.saturating_sub(1)) as f64 * dt_s;
         let mut separated = false;
+        // The derivative at the current state, when the last sample evaluated it there.
+        let mut at_sample: Option<[f64; 8]> = None;
         for i in 0..n {
             let t = start_s + i as f64 * dt_s;
             if t < -0.5 * dt_s {
@@ -554,8 +556,13 @@ impl AugmentedModel {
             }
             while stepped_to < t - 0.5 * h {
                 let held = crushed;
-                let mid = stepped_to + 0.5 * h;
-                s = rk4_step(&s, h, |x| derivative(x, &state, failed, &held, mid).0);
+                let first = match at_sample.take() {
+                    Some(k1) => k1,
+                    None => derivative(&s, &state, failed, &held, stepped_to).0,
+                };
+                s = rk4_step_from(&s, &first, stepped_to, h, |x, time| {
+                    derivative(x, &state, failed, &held, time).0
+                });
                 if target.is_none() {
                     s[4..8].fill(0.0);
                 }
@@ -572,7 +579,9 @@ impl AugmentedModel {
                 }
                 stepped_to += h;
             }
-            let (_, f, r) = derivative(&s, &state, failed, &crushed, stepped_to);
+            let (ds, f, r) = derivative(&s, &state, failed, &crushed, stepped_to);
+            // The next step starts from this state at this time: its first stage is `ds`.
+            at_sample = Some(ds);
             peak_force = peak_force.max(f);
             // Separation is the force's return to zero while the bumpers part, not a zero of a
             // curve's toe or dip during compression.

@@ -12,13 +12,25 @@ pub fn rk4_step<const N: usize>(
     dt: f64,
     f: impl Fn(&[f64; N]) -> [f64; N],
 ) -> [f64; N] {
+    rk4_step_from(x, &f(x), 0.0, dt, |s, _| f(s))
+}
+
+/// One classical Runge-Kutta step of dx/dt = f(x, t) from time `t`, given the first stage
+/// `k1` = f(x, t) (a caller that has just evaluated the derivative at `x` passes it on instead
+/// of evaluating it again). The middle stages are taken at t + dt/2, the last at t + dt.
+pub fn rk4_step_from<const N: usize>(
+    x: &[f64; N],
+    k1: &[f64; N],
+    t: f64,
+    dt: f64,
+    f: impl Fn(&[f64; N], f64) -> [f64; N],
+) -> [f64; N] {
     let add = |a: &[f64; N], k: &[f64; N], h: f64| -> [f64; N] {
         std::array::from_fn(|i| a[i] + h * k[i])
     };
-    let k1 = f(x);
-    let k2 = f(&add(x, &k1, 0.5 * dt));
-    let k3 = f(&add(x, &k2, 0.5 * dt));
-    let k4 = f(&add(x, &k3, dt));
+    let k2 = f(&add(x, k1, 0.5 * dt), t + 0.5 * dt);
+    let k3 = f(&add(x, &k2, 0.5 * dt), t + 0.5 * dt);
+    let k4 = f(&add(x, &k3, dt), t + dt);
     std::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
 }
 
@@ -134,5 +146,33 @@ fn coulomb(v: f64, push: f64, limit: f64) -> f64 {
         -push.signum() * limit
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_step_with_time_integrates_a_cubic_in_time_exactly() {
+        // RK4's stages at t, t + h/2, t + h are Simpson's rule for dx/dt = f(t): exact for a
+        // cubic. A step that held the time at its midpoint would give 0.5·h³·t-terms wrong.
+        let f = |_: &[f64; 1], t: f64| [4.0 * t * t * t - 3.0 * t * t + 1.0];
+        let (t0, h) = (0.3, 0.25);
+        let x = rk4_step_from(&[2.0], &f(&[2.0], t0), t0, h, f);
+        let exact = |t: f64| t.powi(4) - t.powi(3) + t;
+        assert!(
+            (x[0] - (2.0 + exact(t0 + h) - exact(t0))).abs() < 1e-14,
+            "{}",
+            x[0]
+        );
+    }
+
+    #[test]
+    fn an_autonomous_step_is_fourth_order() {
+        // dx/dt = −x: one step of h has a local error ~h⁵/120; halving h cuts it 32-fold.
+        let error = |h: f64| (rk4_step(&[1.0], h, |x| [-x[0]])[0] - (-h).exp()).abs();
+        let ratio = error(0.2) / error(0.1);
+        assert!((28.0..36.0).contains(&ratio), "error ratio {ratio}");
     }
 }

@@ -142,40 +142,58 @@ pub fn cfc_filter_many(xs: &[Vec<f64>], dt_s: f64, cfc: Cfc) -> Vec<Vec<f64>> {
     );
     let c = coefficients(cfc, dt_s);
     let pad = ((STARTUP_PAD_S / dt_s).round() as usize).min(n - 1);
-    let m = n + 2 * pad;
-    let k = xs.len();
-    // Sample-major: row i holds every channel's sample i.
-    let mut a = vec![0.0; m * k];
-    for (j, x) in xs.iter().enumerate() {
-        for i in 0..pad {
-            a[i * k + j] = 2.0 * x[0] - x[pad - i];
-            a[(pad + n + i) * k + j] = 2.0 * x[n - 1] - x[n - 2 - i];
-        }
-        for (i, v) in x.iter().enumerate() {
-            a[(pad + i) * k + j] = *v;
+    let mut out = Vec::with_capacity(xs.len());
+    for group in xs.chunks(SWEEP_LANES) {
+        match group.len() {
+            1 => out.extend(sweep::<1>(group, pad, &c)),
+            2 => out.extend(sweep::<2>(group, pad, &c)),
+            3 => out.extend(sweep::<3>(group, pad, &c)),
+            _ => out.extend(sweep::<SWEEP_LANES>(group, pad, &c)),
         }
     }
-    // Forward, then backward, each started in steady state on its first input.
-    let mut forward = vec![0.0; m * k];
-    let run = |input: &[f64], output: &mut [f64], reverse: bool| {
-        let first = if reverse { m - 1 } else { 0 };
-        let mut x1: Vec<f64> = input[first * k..(first + 1) * k].to_vec();
-        let (mut x2, mut y1, mut y2) = (x1.clone(), x1.clone(), x1.clone());
-        for step in 0..m {
-            let i = if reverse { m - 1 - step } else { step };
-            for j in 0..k {
-                let x0 = input[i * k + j];
-                let y0 = c[0] * x0 + c[1] * x1[j] + c[2] * x2[j] + c[3] * y1[j] + c[4] * y2[j];
-                output[i * k + j] = y0;
-                (x2[j], x1[j], y2[j], y1[j]) = (x1[j], x0, y1[j], y0);
-            }
+    out
+}
+
+/// How many channels one sweep filters side by side.
+const SWEEP_LANES: usize = 4;
+
+/// Filters the `L` channels of `xs` (each padded by `pad` samples at both ends) in one forward
+/// and one backward sweep over the samples, each channel's recursion state held in registers.
+fn sweep<const L: usize>(xs: &[Vec<f64>], pad: usize, c: &[f64; 5]) -> [Vec<f64>; L] {
+    let n = xs[0].len();
+    let m = n + 2 * pad;
+    // Sample-major: entry i holds every channel's sample i of the padded record.
+    let mut a = vec![[0.0; L]; m];
+    for (j, x) in xs.iter().enumerate() {
+        for i in 0..pad {
+            a[i][j] = 2.0 * x[0] - x[pad - i];
+            a[pad + n + i][j] = 2.0 * x[n - 1] - x[n - 2 - i];
         }
+        for (i, v) in x.iter().enumerate() {
+            a[pad + i][j] = *v;
+        }
+    }
+    pass_lanes(a.iter_mut(), c);
+    pass_lanes(a.iter_mut().rev(), c);
+    std::array::from_fn(|j| a[pad..pad + n].iter().map(|s| s[j]).collect())
+}
+
+/// One pass of the recursion over `samples` in the order given, in place, each of the `L`
+/// channels started in steady state on its first value.
+fn pass_lanes<'a, const L: usize>(samples: impl Iterator<Item = &'a mut [f64; L]>, c: &[f64; 5]) {
+    let mut samples = samples.peekable();
+    let Some(&mut start) = samples.peek_mut().map(|s| &mut **s) else {
+        return;
     };
-    run(&a, &mut forward, false);
-    run(&forward, &mut a, true);
-    (0..k)
-        .map(|j| (pad..pad + n).map(|i| a[i * k + j]).collect())
-        .collect()
+    let (mut x1, mut x2, mut y1, mut y2) = (start, start, start, start);
+    for sample in samples {
+        for j in 0..L {
+            let x0 = sample[j];
+            let y0 = c[0] * x0 + c[1] * x1[j] + c[2] * x2[j] + c[3] * y1[j] + c[4] * y2[j];
+            sample[j] = y0;
+            (x2[j], x1[j], y2[j], y1[j]) = (x1[j], x0, y1[j], y0);
+        }
+    }
 }
 
 /// The lower and upper limits, dB, of the SAE J211-1 frequency-response corridor (Figure 1 and
@@ -213,7 +231,8 @@ mod tests {
     #[test]
     fn filtering_many_channels_at_once_gives_each_ones_result_to_the_bit() {
         let n = 777;
-        let channels: Vec<Vec<f64>> = (0..4)
+        // Up to 9 channels: two full sweeps of four and every shorter last group.
+        let channels: Vec<Vec<f64>> = (0..9)
             .map(|j| {
                 (0..n)
                     .map(|i| {
@@ -222,11 +241,20 @@ mod tests {
                     .collect()
             })
             .collect();
-        for cfc in Cfc::ALL {
+        for (cfc, k) in Cfc::ALL
+            .into_iter()
+            .flat_map(|c| (1..=9).map(move |k| (c, k)))
+        {
             let dt = 2e-5;
-            let many = cfc_filter_many(&channels, dt, cfc);
+            let many = cfc_filter_many(&channels[..k], dt, cfc);
+            assert_eq!(many.len(), k);
             for (x, y) in channels.iter().zip(&many) {
-                assert_eq!(&cfc_filter(x, dt, cfc), y, "CFC {}", cfc.class());
+                assert_eq!(
+                    &cfc_filter(x, dt, cfc),
+                    y,
+                    "CFC {}, {k} channels",
+                    cfc.class()
+                );
             }
         }
         assert!(cfc_filter_many(&[], 1e-4, Cfc::C60).is_empty());
