@@ -455,11 +455,13 @@ fn crush(k: f64, e: f64, d: f64, largest: f64) -> f64 {
 /// Regularised Coulomb friction opposing velocity `v`; near rest up to the static limit
 /// balances the applied force `applied`.
 fn friction(t: TireForce, v: f64, applied: f64) -> f64 {
-    let slip = (v / FRICTION_SLIP_MPS).tanh();
-    let sliding = -t.kinetic_force_n * slip;
+    let z = v / FRICTION_SLIP_MPS;
+    let sliding = -t.kinetic_force_n * z.tanh();
     // Near rest the tires resist whatever is applied, up to the static limit.
     let hold = (-applied).clamp(-t.static_force_n, t.static_force_n);
-    let near_rest = (-(v / FRICTION_SLIP_MPS).powi(2)).exp();
+    // exp(−z²) is exactly 0 in f64 beyond z² ≈ 745.13; it is not called there, as its
+    // underflow path is slow.
+    let near_rest = if z * z > 745.2 { 0.0 } else { (-z * z).exp() };
     near_rest * hold + (1.0 - near_rest) * sliding
 }
 
@@ -638,7 +640,13 @@ impl AugmentedModel {
             v
         };
         let bullet_velocity_mps = velocity(&bullet_accel_mps2, v0);
-        let target_velocity_mps = velocity(&target_accel_mps2, 0.0);
+        // Without a target (a rigid barrier) its acceleration is zero throughout, and so is its
+        // velocity.
+        let target_velocity_mps = if with_target {
+            velocity(&target_accel_mps2, 0.0)
+        } else {
+            vec![0.0; n]
+        };
         Prediction {
             contact_end_s,
             force_n,
