@@ -391,6 +391,14 @@ impl Case {
                 .into()),
                 _ => ReboundRule::QsBranch,
             };
+        if let Err(e) = m.check_rebound_energy() {
+            if rule == ReboundRule::QsBranch {
+                return Err(e);
+            }
+            eprintln!(
+                "warning: {e}; the rows are not used, the rebound follows the restitution line"
+            );
+        }
         if rule == ReboundRule::QsBranch && m.rebound.is_none() {
             return Err(InputError::at(
                 &self.bumper_system.curve,

@@ -104,6 +104,31 @@ impl QsMeasurement {
         })
     }
 
+    /// A passive bumper system returns at most the energy its compression absorbed: an error
+    /// when the rebound rows return more (ε > 1 on the QS rebound branch). Checked where the
+    /// rows are used; a raw crusher record of a nearly elastic system can exceed it by its
+    /// scatter, and the restitution line does not use the rows.
+    pub fn check_rebound_energy(&self) -> Result<()> {
+        let Some(rebound) = &self.rebound else {
+            return Ok(());
+        };
+        let absorbed = self.compression.total_work();
+        let returned = rebound.total_work();
+        if returned > absorbed {
+            return Err(InputError::at(
+                &self.source,
+                "rebound rows",
+                format!(
+                    "the rebound returns {returned:.0} J, more than the compression absorbs \
+                     ({absorbed:.0} J): that would make ε > 1"
+                ),
+                REBOUND_FIX,
+            )
+            .into());
+        }
+        Ok(())
+    }
+
     /// Permanent deformation of the measurement (rebound branch's zero-force end), when recorded.
     pub fn permanent_deformation(&self) -> Option<f64> {
         self.rebound.as_ref().map(|r| r.first_deformation())
@@ -113,36 +138,24 @@ impl QsMeasurement {
 /// The file row of data row 0 (after the header line).
 const DATA_ROW_OFFSET: usize = 2;
 
-/// A passive bumper system returns at most the energy its compression absorbed, and its rebound
-/// ends at a deformation of zero or more (it cannot end longer than it started; 1 % of the
-/// maximum deformation is allowed for the sensor's zero).
+/// What to check in a curve's rebound rows.
+const REBOUND_FIX: &str =
+    "check the curve's rebound rows (deformation in metres, positive in compression)";
+
+/// A bumper's rebound ends at a deformation of zero or more: it cannot end longer than it
+/// started (1 % of the maximum deformation is allowed for the sensor's zero).
 fn check_rebound(
     path: &Path,
     compression: &PiecewiseLinear,
     rebound: &PiecewiseLinear,
 ) -> Result<()> {
-    let fix = "check the curve's rebound rows (deformation in metres, positive in compression)";
     let permanent = rebound.first_deformation();
     if permanent < -0.01 * compression.last_deformation() {
         return Err(InputError::at(
             path,
             "rebound rows",
             format!("the rebound reaches zero force at a negative deformation ({permanent:.4} m)"),
-            fix,
-        )
-        .into());
-    }
-    let absorbed = compression.total_work();
-    let returned = rebound.total_work();
-    if returned > absorbed {
-        return Err(InputError::at(
-            path,
-            "rebound rows",
-            format!(
-                "the rebound returns {returned:.0} J, more than the compression absorbs \
-                 ({absorbed:.0} J): that would make ε > 1"
-            ),
-            fix,
+            REBOUND_FIX,
         )
         .into());
     }

@@ -140,6 +140,10 @@ impl OrientationSet {
             .unwrap_or(n - 2);
         let (o0, m0) = &self.curves[i];
         let (o1, m1) = &self.curves[i + 1];
+        if rule == ReboundRule::QsBranch {
+            m0.check_rebound_energy()?;
+            m1.check_rebound_energy()?;
+        }
         let w = (clamped - o0) / (o1 - o0);
         let compression = blend(&m0.compression, &m1.compression, w, false);
         let rebound = match (&m0.rebound, &m1.rebound) {

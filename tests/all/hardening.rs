@@ -664,6 +664,37 @@ fn impossible_curves_are_refused_with_the_file_and_the_row() {
     }
 }
 
+#[test]
+fn rebound_rows_returning_more_than_absorbed_are_refused_only_where_they_are_used() {
+    // A nearly elastic system's raw crusher record can return a little more than it absorbed by
+    // its scatter alone; on the restitution line the rows play no part.
+    let dir = a2_dir();
+    let rows = "0,0\n0.05,30000\n0.1,76000\n0.06,50000\n0.02,30000\n0.0,0\n";
+    std::fs::write(
+        dir.path().join("bad.csv"),
+        format!("deformation_m,force_n\n{rows}"),
+    )
+    .unwrap();
+    let on_line = edited_a2(dir.path(), "line.toml", |t| t.replace("qs.csv", "bad.csv"));
+    let out = simulate_args(&on_line, &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("bad.csv, rebound rows")
+            && stderr.contains("more than the compression absorbs")
+            && stderr.contains("not used"),
+        "{stderr}"
+    );
+    let on_branch = edited_a2(dir.path(), "branch.toml", |t| {
+        t.replace("qs.csv", "bad.csv")
+            .replace("restitution = 0.54", "rebound = \"qs\"")
+    });
+    assert_refused(
+        &simulate_args(&on_branch, &[]),
+        "more than the compression absorbs",
+    );
+}
+
 /// A recording CSV of a half-sine pulse on the A2 case: `columns` picks what it holds.
 fn pulse_recording(dir: &Path, header: &str, row: impl Fn(f64, f64) -> String) -> PathBuf {
     let mut text = format!("{header}\n");
