@@ -213,26 +213,6 @@ impl Observation {
             add(ChannelKind::Deformation, names::DEFORMATION, d);
         }
         let get = |raw: &[RawChannel], k: ChannelKind| raw.iter().position(|c| c.kind == k);
-        // The pulse, for polarity and timing: the force, else the target's M·A, else the
-        // bullet's M·|A|.
-        let reference = |raw: &[RawChannel]| -> Option<(Vec<f64>, &'static str, bool)> {
-            if let Some(i) = get(raw, ChannelKind::ImpactForce) {
-                return Some((raw[i].values.clone(), force_source, true));
-            }
-            if let (Some(i), Some(m)) = (get(raw, ChannelKind::TargetAccel), m_t) {
-                return Some((
-                    raw[i].values.iter().map(|a| m * a).collect(),
-                    "inferred: M_T·A_T (Eq. 2), no force channel",
-                    false,
-                ));
-            }
-            let i = get(raw, ChannelKind::BulletAccel)?;
-            Some((
-                raw[i].values.iter().map(|a| -m_b * a).collect(),
-                "inferred: M_B·(−A_B) (Eq. 3), no force channel",
-                false,
-            ))
-        };
         // Polarity: in the crash pulse the force pushes the target forward (+) and the bullet
         // back (−). The pulse is the largest excursion from the channel's resting level in the
         // first 0.2 s of contact (the force's, when there is a force channel, for every
@@ -251,6 +231,29 @@ impl Observation {
             } else {
                 0.0
             }
+        };
+        // The pulse, for polarity and timing: the force, else the target's M·A, else the
+        // bullet's M·|A|, each accelerometer taken from its resting level (a zero offset, or a
+        // vehicle already braking, is no impact force).
+        let reference = |raw: &[RawChannel]| -> Option<(Vec<f64>, &'static str, bool)> {
+            if let Some(i) = get(raw, ChannelKind::ImpactForce) {
+                return Some((raw[i].values.clone(), force_source, true));
+            }
+            if let (Some(i), Some(m)) = (get(raw, ChannelKind::TargetAccel), m_t) {
+                let level = level_of(&raw[i].values);
+                return Some((
+                    raw[i].values.iter().map(|a| m * (a - level)).collect(),
+                    "inferred: M_T·A_T (Eq. 2), no force channel",
+                    false,
+                ));
+            }
+            let i = get(raw, ChannelKind::BulletAccel)?;
+            let level = level_of(&raw[i].values);
+            Some((
+                raw[i].values.iter().map(|a| -m_b * (a - level)).collect(),
+                "inferred: M_B·(−A_B) (Eq. 3), no force channel",
+                false,
+            ))
         };
         let mut force_pulse: Option<std::ops::Range<usize>> = None;
         let mut order: Vec<usize> = (0..raw.len()).collect();

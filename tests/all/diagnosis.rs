@@ -425,6 +425,48 @@ fn an_accelerometer_only_recording_is_diagnosed_checked_and_derived() {
     assert!(curve.rows.len() > 10);
 }
 
+/// Without a force channel the impact force is inferred from an accelerometer, taken from its
+/// resting level: a target accelerometer whose zero offset exceeds its whole crash pulse (an axis
+/// that sees part of gravity, say) is a sensor bias, not a recording without an impact.
+#[test]
+fn an_accelerometer_only_recording_with_an_offset_larger_than_its_pulse_is_diagnosed() {
+    use fender::synthetic::{TrueEffect, Who};
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = random_scenario(3, "none");
+    s.has_force = false;
+    // A gentle crash, whose target pulse (about 1 g) an offset of 1–2 g exceeds.
+    s.impact_speed_mps = 0.3;
+    let target_peak = |s: &fender::synthetic::Scenario, name: &str| {
+        let files = write_case(s, 3, &dir.path().join(name)).unwrap();
+        let case = Case::load(&files.case).unwrap();
+        let rec = std::fs::read_to_string(&case.recording.as_ref().unwrap().file).unwrap();
+        let header: Vec<&str> = rec.lines().next().unwrap().split(',').collect();
+        let j = header
+            .iter()
+            .position(|h| *h == "target_accel_mps2")
+            .unwrap();
+        let peak = rec
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(j).unwrap().parse::<f64>().unwrap())
+            .fold(f64::NEG_INFINITY, f64::max);
+        (case, peak)
+    };
+    let (_, pulse) = target_peak(&s, "plain");
+    s.effect = TrueEffect::SensorBias {
+        vehicle: Who::Target,
+        offset_mps2: -1.3 * pulse,
+    };
+    let (case, peak) = target_peak(&s, "offset");
+    assert!(
+        peak < 0.0 && pulse < 2.0 * 9.81,
+        "the pulse ({pulse} m/s²) must stay below zero on the offset: peak {peak} m/s²"
+    );
+    let d = diagnose_case(&case).unwrap();
+    assert_contract(&d);
+    assert_named(&d, "sensor_bias", Some("target"));
+}
+
 /// A force channel that reads zero throughout carries no measurement: the reader drops it (with a
 /// warning naming it), and the diagnosis infers the impact force from the accelerometers instead
 /// of "explaining" a zero force.
