@@ -77,6 +77,10 @@ pub struct ObservedChannel {
     pub scale: f64,
     /// Noise floor: standard deviation of the channel's noise, in the channel's unit.
     pub noise: f64,
+    /// Noise floor the adequacy test allows, in the channel's unit: the larger of `noise` and
+    /// the scatter of the quiet tail after the last contact, when the record has one (a vehicle
+    /// rolling after the crash can read noisier than at rest before it).
+    pub adequacy_noise: f64,
     /// Samples the sensor defines (false: clipped, or outside the recorded contact for χ).
     pub valid: Vec<bool>,
     /// Number of valid samples.
@@ -361,10 +365,23 @@ impl Observation {
         let segment_of = |values: &[f64]| -> Vec<f64> {
             noise_segment(values, zero_c, sep_c, quiet_from).to_vec()
         };
-        let accel_noise: Vec<(ChannelKind, f64)> = columns
+        // The quiet tail's scatter, where the record has a tail of its own after the noise
+        // segment (never more than that segment's estimate when there is no pre-impact record).
+        let tail_noise_of = |values: &[f64]| -> f64 {
+            let start = quiet_tail_start(values.len(), sep_c, quiet_from);
+            if values.len().saturating_sub(start) >= MIN_PRE_IMPACT_SAMPLES {
+                detrended_std(&values[start..])
+            } else {
+                0.0
+            }
+        };
+        let accel_noise: Vec<(ChannelKind, f64, f64)> = columns
             .iter()
             .filter(|(k, _, _)| matches!(k, ChannelKind::BulletAccel | ChannelKind::TargetAccel))
-            .map(|(k, v, _)| (*k, detrended_std(&segment_of(v))))
+            .map(|(k, v, _)| {
+                let noise = detrended_std(&segment_of(v));
+                (*k, noise, noise.max(tail_noise_of(v)))
+            })
             .collect();
         let noise_source = if zero_c >= MIN_PRE_IMPACT_SAMPLES {
             "pre-impact segment"
@@ -375,27 +392,27 @@ impl Observation {
         let channels: Vec<ObservedChannel> = columns
             .into_iter()
             .map(|(kind, values, valid)| {
-                let (noise, correlation_samples) = match kind {
+                let (noise, adequacy_noise, correlation_samples) = match kind {
                     ChannelKind::BulletVelocity | ChannelKind::TargetVelocity => {
                         let source = if kind == ChannelKind::BulletVelocity {
                             ChannelKind::BulletAccel
                         } else {
                             ChannelKind::TargetAccel
                         };
-                        let sa = accel_noise
+                        let (sa, sa_adequacy) = accel_noise
                             .iter()
-                            .find(|(k, _)| *k == source)
-                            .map_or(0.0, |x| x.1);
+                            .find(|(k, _, _)| *k == source)
+                            .map_or((0.0, 0.0), |x| (x.1, x.2));
                         // Integrated band-limited noise: a random walk over the record.
-                        (
-                            sa * (duration_s * NOISE_CORRELATION_S).sqrt(),
-                            f64::INFINITY,
-                        )
+                        let walk = (duration_s * NOISE_CORRELATION_S).sqrt();
+                        (sa * walk, sa_adequacy * walk, f64::INFINITY)
                     }
                     _ => {
                         let segment = segment_of(&values);
+                        let noise = detrended_std(&segment);
                         (
-                            detrended_std(&segment),
+                            noise,
+                            noise.max(tail_noise_of(&values)),
                             correlation_samples(&segment).unwrap_or(fallback_correlation),
                         )
                     }
@@ -416,6 +433,7 @@ impl Observation {
                     values,
                     scale,
                     noise,
+                    adequacy_noise,
                     valid,
                     valid_count,
                     correlation_samples,
@@ -481,6 +499,7 @@ impl Observation {
         let mut sum = 0.0;
         for (c, f) in self.channels.iter_mut().zip(floors) {
             c.noise = c.noise.hypot(*f);
+            c.adequacy_noise = c.adequacy_noise.hypot(*f);
             sum += (f / c.scale).powi(2);
         }
         self.curve_floor = (sum / self.channels.len().max(1) as f64).sqrt();
@@ -649,9 +668,15 @@ fn noise_segment(values: &[f64], zero: usize, separation: usize, quiet_from: usi
     if zero >= MIN_PRE_IMPACT_SAMPLES {
         &values[..zero]
     } else {
-        let tail_start = (separation + (values.len() - separation) / 3).max(quiet_from);
+        let tail_start = quiet_tail_start(values.len(), separation, quiet_from);
         &values[tail_start.min(values.len().saturating_sub(MIN_PRE_IMPACT_SAMPLES))..]
     }
+}
+
+/// Start of the quiet tail of a record of `len` samples: its last two thirds after
+/// `separation`, and not before `quiet_from` (after the last contact).
+fn quiet_tail_start(len: usize, separation: usize, quiet_from: usize) -> usize {
+    (separation + (len - separation) / 3).max(quiet_from)
 }
 
 /// Correlation time in samples of a noise record, 1 + 2·Σρ_k summed over the initial positive

@@ -76,6 +76,9 @@ pub struct ChannelFigures {
     pub scale: f64,
     /// Noise floor (standard deviation), in the channel's SI unit.
     pub noise: f64,
+    /// Noise floor the adequacy test allows, in the channel's SI unit: the larger of `noise`
+    /// and the scatter of the record's quiet tail after the last contact.
+    pub adequacy_noise: f64,
     /// Normalised RMS residual of the paper's model.
     pub rms_before: f64,
     /// Normalised RMS residual of the chosen model.
@@ -421,6 +424,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             channel: c.kind.name().into(),
             scale: c.scale,
             noise: c.noise,
+            adequacy_noise: c.adequacy_noise,
             rms_before: b.1,
             rms_after: a.1,
         })
@@ -431,7 +435,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         .map_or(&none.prediction, |s| &s.fit.prediction);
     let adequacy = Adequacy {
         test: format!(
-            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
+            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors (its pre-impact floor, or its quiet tail's scatter after the last contact when that is larger) or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
         ),
         rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
         channels_left: channels_left(obs, adequacy_of, &none.prediction),

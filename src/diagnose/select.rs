@@ -25,7 +25,7 @@ use super::augmented_model::Prediction;
 use super::effect::{Context, Effect, Pair};
 use super::fit::{self, Fit};
 use super::materiality::{self, Materiality};
-use super::observation::Observation;
+use super::observation::{Observation, ObservedChannel};
 use super::residual::{channel_rms, channel_rms_on, rms_on, Fold};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -345,9 +345,10 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         materiality::assess(obs, &s.fit.prediction, &none.prediction, own)
     };
     // Within the noise means in every channel too: the paper's model passes the per-channel
-    // test any candidate must pass.
+    // test any candidate must pass, on the channels' own noise floors (a quiet tail's larger
+    // scatter lets a candidate's residual count as noise, not the paper's model's misfit).
     if none.rms <= NOISE_GATE * floor
-        && channels_left(obs, &none.prediction, &none.prediction).is_empty()
+        && channels_above(obs, &none.prediction, &none.prediction, |c| c.noise).is_empty()
     {
         return finish(None, Verdict::WithinNoise, None, None, None);
     }
@@ -510,9 +511,20 @@ fn clearly_worse(after: f64, before: f64, noise: f64) -> bool {
 }
 
 /// The channels a model leaves unexplained: its residual there is above [`ADEQUATE_NOISE`] of
-/// the channel's noise floors and above [`ADEQUATE_FRACTION`] of the refined paper's model's
-/// (`none`). Adequate models leave none.
+/// the channel's adequacy noise floors (the pre-impact floor, or the quiet tail's when that is
+/// larger) and above [`ADEQUATE_FRACTION`] of the refined paper's model's (`none`). Adequate
+/// models leave none.
 pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -> Vec<String> {
+    channels_above(obs, model, none, |c| c.adequacy_noise)
+}
+
+/// [`channels_left`] with each channel's noise floor, in its unit, given by `noise`.
+fn channels_above(
+    obs: &Observation,
+    model: &Prediction,
+    none: &Prediction,
+    noise: impl Fn(&ObservedChannel) -> f64,
+) -> Vec<String> {
     let after = channel_rms(obs, model);
     let before = channel_rms(obs, none);
     // A bystander channel carries little of the paper's model's misfit (below ADEQUATE_FRACTION
@@ -530,7 +542,7 @@ pub fn channels_left(obs: &Observation, model: &Prediction, none: &Prediction) -
             let bystander =
                 b.1 <= ADEQUATE_FRACTION * worst && !clearly_worse(a.1, b.1, c.noise / c.scale);
             a.1.is_finite()
-                && a.1 > ADEQUATE_NOISE * c.noise / c.scale
+                && a.1 > ADEQUATE_NOISE * noise(c) / c.scale
                 && a.1 > ADEQUATE_FRACTION * b.1
                 && !bystander
         })

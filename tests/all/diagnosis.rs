@@ -960,6 +960,26 @@ fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
     assert!((d.parameters["true_mass_kg"] / true_mass - 1.0).abs() < 0.02);
 }
 
+/// A recording of the independent generator (`--seed 10 --deformation without`, case c29): the
+/// target weighs 1272 kg, not the stated 1411 kg. The pre-impact record is 22 ms; after the
+/// crash, with the target rolling, its accelerometer scatters about twice as much as before it.
+/// The adequacy test allows the quiet tail's scatter where it is the larger: the mass error is
+/// named (before, the target accelerometer stayed above 3 of its pre-impact noise floors, and it
+/// was `unexplained`).
+#[test]
+fn a_target_noisier_after_the_crash_than_at_rest_still_gets_its_effect() {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/independent/cases/s10-without-c29/case.toml");
+    let d = diagnose_case(&Case::load(&case).unwrap()).unwrap();
+    assert_named(&d, "mass_error", Some("target"));
+    let true_mass = 1272.306;
+    assert!(
+        (d.parameters["true_mass_kg"] / true_mass - 1.0).abs() < 0.03,
+        "{}",
+        d.parameters["true_mass_kg"]
+    );
+}
+
 /// A recording of the independent generator (`--seed 2 --deformation with`, case c35): the
 /// target's accelerometer reads 1.2 g too much (−11.74 m/s²). The offset fits every channel it
 /// touches to its noise floors; the deformation channel, which an offset cannot touch, comes out
