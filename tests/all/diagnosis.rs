@@ -937,18 +937,38 @@ fn load_cells_without_a_bullet_accelerometer_carry_the_plate_with_the_bullet() {
     assert!(d.effects.is_empty(), "{}", d.explanation);
 }
 
+/// The diagnosis of a committed independent-generator case, `tests/independent/cases/NAME`.
+fn independent_case(name: &str) -> Diagnosis {
+    let case = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/independent/cases")
+        .join(name)
+        .join("case.toml");
+    diagnose_case(&Case::load(&case).unwrap()).unwrap()
+}
+
 /// A recording of the independent generator (`tests/independent/gen.py --seed 8 --deformation
 /// without`, case c16: the bullet is 8 % lighter than stated, accelerometers only, 22 ms after
-/// separation). The mass error alone leaves one channel above its floors; with a small target
-/// accelerometer offset every channel is adequate, but the offset's BIC gain over the mass error
-/// alone is far below the margin. The mass error is named, the offset is not, and the
-/// explanation says why (before, nothing was named: `unexplained`).
+/// separation). The mass error is named alone, with the true mass. (Until the fourth session it
+/// was `unexplained`; then the pair rule below named it; since the adequacy floor allows the
+/// quiet tail's scatter, the mass error alone is adequate.)
+#[test]
+fn a_bullet_mass_error_on_accelerometers_only_is_named_alone() {
+    let d = independent_case("s8-without-c16");
+    assert_named(&d, "mass_error", Some("bullet"));
+    assert_eq!(d.effects.len(), 1, "{}", d.explanation);
+    let true_mass = 1423.107;
+    assert!((d.parameters["true_mass_kg"] / true_mass - 1.0).abs() < 0.02);
+}
+
+/// A recording of the independent generator (`--seed 2 --deformation without`, case c11): 13 %
+/// of the bullet (280 kg) rides on mounts at 11.5 Hz. The sprung mass alone leaves one channel
+/// above its floors; with a small bullet accelerometer offset every channel is adequate, but the
+/// offset's BIC gain over the sprung mass alone is below the margin. The sprung mass is named,
+/// the offset is not, and the explanation says why (the pair rule; before it, `unexplained`).
 #[test]
 fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
-    let case = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/independent/cases/s8-without-c16/case.toml");
-    let d = diagnose_case(&Case::load(&case).unwrap()).unwrap();
-    assert_named(&d, "mass_error", Some("bullet"));
+    let d = independent_case("s2-without-c11");
+    assert_named(&d, "sprung_mass", Some("bullet"));
     assert_eq!(d.effects.len(), 1, "{}", d.explanation);
     assert!(
         d.explanation
@@ -956,8 +976,10 @@ fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
         "{}",
         d.explanation
     );
-    let true_mass = 1423.107;
-    assert!((d.parameters["true_mass_kg"] / true_mass - 1.0).abs() < 0.02);
+    let part_kg = 280.33;
+    let body_fraction = d.parameters["body_fraction"];
+    let part = (1.0 - body_fraction) * d.parameters["body_mass_kg"] / body_fraction;
+    assert!((part / part_kg - 1.0).abs() < 0.25, "part {part} kg");
 }
 
 /// A recording of the independent generator (`--seed 10 --deformation without`, case c29): the
@@ -968,9 +990,7 @@ fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
 /// was `unexplained`).
 #[test]
 fn a_target_noisier_after_the_crash_than_at_rest_still_gets_its_effect() {
-    let case = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/independent/cases/s10-without-c29/case.toml");
-    let d = diagnose_case(&Case::load(&case).unwrap()).unwrap();
+    let d = independent_case("s10-without-c29");
     assert_named(&d, "mass_error", Some("target"));
     let true_mass = 1272.306;
     assert!(
@@ -988,9 +1008,7 @@ fn a_target_noisier_after_the_crash_than_at_rest_still_gets_its_effect() {
 /// `unexplained`).
 #[test]
 fn a_bystander_channel_need_only_not_get_clearly_worse() {
-    let case =
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/independent/cases/s2-with-c35/case.toml");
-    let d = diagnose_case(&Case::load(&case).unwrap()).unwrap();
+    let d = independent_case("s2-with-c35");
     assert_named(&d, "sensor_bias", Some("target"));
     assert!((d.parameters["accel_offset_mps2"] + 11.74).abs() < 0.3);
 }
