@@ -80,19 +80,6 @@ fn coefficients(cfc: Cfc, dt_s: f64) -> [f64; 5] {
     [a0, 2.0 * a0, a0, b1, b2]
 }
 
-/// One pass of the recursion over `x`, started in steady state on the first sample's value.
-fn pass(x: &[f64], c: &[f64; 5]) -> Vec<f64> {
-    let mut y = Vec::with_capacity(x.len());
-    let (mut x1, mut x2) = (x[0], x[0]);
-    let (mut y1, mut y2) = (x[0], x[0]);
-    for &x0 in x {
-        let y0 = c[0] * x0 + c[1] * x1 + c[2] * x2 + c[3] * y1 + c[4] * y2;
-        y.push(y0);
-        (x2, x1, y2, y1) = (x1, x0, y1, y0);
-    }
-    y
-}
-
 /// Filters `x` (sampled every `dt_s`) to `cfc`: forward and backward passes of Appendix C's
 /// recursion with the start-up rule of the module documentation. Records shorter than 3 samples
 /// are returned as they are.
@@ -108,18 +95,13 @@ pub fn cfc_filter(x: &[f64], dt_s: f64, cfc: Cfc) -> Vec<f64> {
     if x.len() < 3 {
         return x.to_vec();
     }
-    let c = coefficients(cfc, dt_s);
-    let n = x.len();
-    let pad = ((STARTUP_PAD_S / dt_s).round() as usize).min(n - 1);
-    let mut padded = Vec::with_capacity(n + 2 * pad);
-    padded.extend((1..=pad).rev().map(|i| 2.0 * x[0] - x[i]));
-    padded.extend_from_slice(x);
-    padded.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
-    let mut forward = pass(&padded, &c);
-    forward.reverse();
-    let mut both = pass(&forward, &c);
-    both.reverse();
-    both[pad..pad + n].to_vec()
+    let [y] = sweep::<1>(&[x], startup_pad(x.len(), dt_s), &coefficients(cfc, dt_s));
+    y
+}
+
+/// Samples of start-up extension at each end of a record of `n` samples (n ≥ 2).
+fn startup_pad(n: usize, dt_s: f64) -> usize {
+    ((STARTUP_PAD_S / dt_s).round() as usize).min(n - 1)
 }
 
 /// Filters each of `xs` (all of one length, sampled every `dt_s`) to `cfc`, as [`cfc_filter`]
@@ -141,9 +123,10 @@ pub fn cfc_filter_many(xs: &[Vec<f64>], dt_s: f64, cfc: Cfc) -> Vec<Vec<f64>> {
         cfc.class()
     );
     let c = coefficients(cfc, dt_s);
-    let pad = ((STARTUP_PAD_S / dt_s).round() as usize).min(n - 1);
+    let pad = startup_pad(n, dt_s);
+    let slices: Vec<&[f64]> = xs.iter().map(Vec::as_slice).collect();
     let mut out = Vec::with_capacity(xs.len());
-    for group in xs.chunks(SWEEP_LANES) {
+    for group in slices.chunks(SWEEP_LANES) {
         match group.len() {
             1 => out.extend(sweep::<1>(group, pad, &c)),
             2 => out.extend(sweep::<2>(group, pad, &c)),
@@ -159,7 +142,7 @@ const SWEEP_LANES: usize = 4;
 
 /// Filters the `L` channels of `xs` (each padded by `pad` samples at both ends) in one forward
 /// and one backward sweep over the samples, each channel's recursion state held in registers.
-fn sweep<const L: usize>(xs: &[Vec<f64>], pad: usize, c: &[f64; 5]) -> [Vec<f64>; L] {
+fn sweep<const L: usize>(xs: &[&[f64]], pad: usize, c: &[f64; 5]) -> [Vec<f64>; L] {
     let n = xs[0].len();
     let m = n + 2 * pad;
     // Sample-major: entry i holds every channel's sample i of the padded record.
@@ -228,6 +211,32 @@ pub fn j211_corridor_db(cfc: Cfc, f_hz: f64) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    /// Appendix C's recursion written out for one channel: the padded record, a forward pass
+    /// and a backward pass, each started in steady state on its first input.
+    fn textbook(x: &[f64], dt: f64, cfc: Cfc) -> Vec<f64> {
+        let c = coefficients(cfc, dt);
+        let pass = |x: &[f64]| {
+            let (mut x1, mut x2, mut y1, mut y2) = (x[0], x[0], x[0], x[0]);
+            let mut y = Vec::with_capacity(x.len());
+            for &x0 in x {
+                let y0 = c[0] * x0 + c[1] * x1 + c[2] * x2 + c[3] * y1 + c[4] * y2;
+                y.push(y0);
+                (x2, x1, y2, y1) = (x1, x0, y1, y0);
+            }
+            y
+        };
+        let n = x.len();
+        let pad = ((STARTUP_PAD_S / dt).round() as usize).min(n - 1);
+        let mut padded: Vec<f64> = (1..=pad).rev().map(|i| 2.0 * x[0] - x[i]).collect();
+        padded.extend_from_slice(x);
+        padded.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
+        let mut forward = pass(&padded);
+        forward.reverse();
+        let mut both = pass(&forward);
+        both.reverse();
+        both[pad..pad + n].to_vec()
+    }
+
     #[test]
     fn filtering_many_channels_at_once_gives_each_ones_result_to_the_bit() {
         let n = 777;
@@ -249,6 +258,12 @@ mod tests {
             let many = cfc_filter_many(&channels[..k], dt, cfc);
             assert_eq!(many.len(), k);
             for (x, y) in channels.iter().zip(&many) {
+                assert_eq!(
+                    cfc_filter(x, dt, cfc),
+                    textbook(x, dt, cfc),
+                    "CFC {}",
+                    cfc.class()
+                );
                 assert_eq!(
                     &cfc_filter(x, dt, cfc),
                     y,
