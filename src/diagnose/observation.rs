@@ -375,70 +375,80 @@ impl Observation {
                 0.0
             }
         };
-        let accel_noise: Vec<(ChannelKind, f64, f64)> = columns
-            .iter()
-            .filter(|(k, _, _)| matches!(k, ChannelKind::BulletAccel | ChannelKind::TargetAccel))
-            .map(|(k, v, _)| {
-                let noise = detrended_std(&segment_of(v));
-                (*k, noise, noise.max(tail_noise_of(v)))
-            })
-            .collect();
         let noise_source = if zero_c >= MIN_PRE_IMPACT_SAMPLES {
             "pre-impact segment"
         } else {
             "detrended tail after separation (and after the last contact)"
         };
         let fallback_correlation = (NOISE_CORRELATION_S / dt_c).max(1.0);
-        let channels: Vec<ObservedChannel> = columns
-            .into_iter()
-            .map(|(kind, values, valid)| {
-                let (noise, adequacy_noise, correlation_samples) = match kind {
-                    ChannelKind::BulletVelocity | ChannelKind::TargetVelocity => {
-                        let source = if kind == ChannelKind::BulletVelocity {
-                            ChannelKind::BulletAccel
-                        } else {
-                            ChannelKind::TargetAccel
-                        };
-                        let (sa, sa_adequacy) = accel_noise
-                            .iter()
-                            .find(|(k, _, _)| *k == source)
-                            .map_or((0.0, 0.0), |x| (x.1, x.2));
-                        // Integrated band-limited noise: a random walk over the record.
-                        let walk = (duration_s * NOISE_CORRELATION_S).sqrt();
-                        (sa * walk, sa_adequacy * walk, f64::INFINITY)
-                    }
-                    _ => {
-                        let segment = segment_of(&values);
-                        let noise = detrended_std(&segment);
-                        (
-                            noise,
-                            noise.max(tail_noise_of(&values)),
-                            correlation_samples(&segment).unwrap_or(fallback_correlation),
-                        )
-                    }
-                };
-                let scale = match kind {
-                    ChannelKind::BulletVelocity | ChannelKind::TargetVelocity => v0,
-                    _ => values[zero_c..]
-                        .iter()
-                        .zip(&valid[zero_c..])
-                        .filter(|(_, ok)| **ok)
-                        .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
-                        .max(f64::MIN_POSITIVE),
-                };
-                let valid_count = valid.iter().filter(|v| **v).count();
-                ObservedChannel {
-                    contact_only: kind == ChannelKind::Deformation,
-                    kind,
-                    values,
-                    scale,
-                    noise,
-                    adequacy_noise,
-                    valid,
-                    valid_count,
-                    correlation_samples,
+        // Each measured channel's (noise, adequacy noise, correlation samples), once.
+        let measured: Vec<Option<(f64, f64, f64)>> = columns
+            .iter()
+            .map(|(kind, values, _)| {
+                (!kind.is_integrated()).then(|| {
+                    let segment = segment_of(values);
+                    let noise = detrended_std(&segment);
+                    (
+                        noise,
+                        noise.max(tail_noise_of(values)),
+                        correlation_samples(&segment).unwrap_or(fallback_correlation),
+                    )
+                })
+            })
+            .collect();
+        let floors_of = |kind: ChannelKind| {
+            columns
+                .iter()
+                .zip(&measured)
+                .find(|((k, _, _), _)| *k == kind)
+                .and_then(|(_, m)| *m)
+        };
+        let floors: Vec<(f64, f64, f64)> = columns
+            .iter()
+            .zip(&measured)
+            .map(|((kind, _, _), own)| match (own, *kind) {
+                (Some(own), _) => *own,
+                (None, velocity) => {
+                    let source = if velocity == ChannelKind::BulletVelocity {
+                        ChannelKind::BulletAccel
+                    } else {
+                        ChannelKind::TargetAccel
+                    };
+                    let (sa, sa_adequacy, _) = floors_of(source).unwrap_or((0.0, 0.0, 0.0));
+                    // Integrated band-limited noise: a random walk over the record.
+                    let walk = (duration_s * NOISE_CORRELATION_S).sqrt();
+                    (sa * walk, sa_adequacy * walk, f64::INFINITY)
                 }
             })
+            .collect();
+        let channels: Vec<ObservedChannel> = columns
+            .into_iter()
+            .zip(floors)
+            .map(
+                |((kind, values, valid), (noise, adequacy_noise, correlation_samples))| {
+                    let scale = match kind {
+                        ChannelKind::BulletVelocity | ChannelKind::TargetVelocity => v0,
+                        _ => values[zero_c..]
+                            .iter()
+                            .zip(&valid[zero_c..])
+                            .filter(|(_, ok)| **ok)
+                            .fold(0.0f64, |m, (v, _)| m.max(v.abs()))
+                            .max(f64::MIN_POSITIVE),
+                    };
+                    let valid_count = valid.iter().filter(|v| **v).count();
+                    ObservedChannel {
+                        contact_only: kind == ChannelKind::Deformation,
+                        kind,
+                        values,
+                        scale,
+                        noise,
+                        adequacy_noise,
+                        valid,
+                        valid_count,
+                        correlation_samples,
+                    }
+                },
+            )
             .collect();
         let measurement = MeasurementModel {
             recording_cfc: recording_cfc.map(|c| c.class() as u32),
