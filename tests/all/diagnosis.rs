@@ -439,17 +439,14 @@ fn an_accelerometer_only_recording_with_an_offset_larger_than_its_pulse_is_diagn
     let target_peak = |s: &fender::synthetic::Scenario, name: &str| {
         let files = write_case(s, 3, &dir.path().join(name)).unwrap();
         let case = Case::load(&files.case).unwrap();
-        let rec = std::fs::read_to_string(&case.recording.as_ref().unwrap().file).unwrap();
-        let header: Vec<&str> = rec.lines().next().unwrap().split(',').collect();
-        let j = header
+        let recording =
+            fender::recording::load_recording(case.recording.as_ref().unwrap()).unwrap();
+        let peak = recording
+            .trace
+            .values(names::TARGET_ACCEL)
+            .unwrap()
             .iter()
-            .position(|h| *h == "target_accel_mps2")
-            .unwrap();
-        let peak = rec
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').nth(j).unwrap().parse::<f64>().unwrap())
-            .fold(f64::NEG_INFINITY, f64::max);
+            .fold(f64::NEG_INFINITY, |m, &a| m.max(a));
         (case, peak)
     };
     let (_, pulse) = target_peak(&s, "plain");
