@@ -3,9 +3,10 @@
 //! force (extra force), a rate term and a failure in the bumper law (changed law), and an
 //! accelerometer offset (changed sensor reading). With every block off it is the paper's model.
 //!
-//! The model is integrated with [`crate::model::numeric::rk4_step_from`] (each step starting from the derivative the last sample evaluated) on the comparison time base
-//! and its channels pass through the same filters as the recording (the recording's own class,
-//! then the comparison band; see [`super::observation`]) before comparison.
+//! The model is integrated with [`crate::model::numeric::rk4_step_from`] on the comparison time
+//! base, each step starting from the derivative its last sample evaluated, and its channels pass
+//! through the same filters as the recording (the recording's own class, then the comparison
+//! band; see [`super::observation`]) before comparison.
 
 use crate::law::{BumperLaw, LawState};
 use crate::model::numeric::rk4_step_from;
