@@ -1,11 +1,16 @@
 //! Whether the crash was collinear. The paper's model and every effect in the vocabulary move
-//! the vehicles along one line. A lateral accelerometer the case does not map, whose velocity
-//! change over the contact is a large fraction of its vehicle's change along x, shows an oblique
-//! or yawing impact: a misfit is then physics outside the vocabulary, and no effect is named.
+//! the vehicles along one line, without rotation. Two kinds of unmapped sensor show a crash that
+//! was not:
+//! - a lateral accelerometer whose velocity change over the contact is a large fraction of its
+//!   vehicle's change along x (an oblique impact);
+//! - a yaw-rate sensor whose change over the contact shows the impulse acting far off the
+//!   vehicle's centre of gravity (an offset, yawing impact).
+//!
+//! A misfit is then physics outside the vocabulary, and no effect is named.
 
 use super::augmented_model::Vehicle;
 use super::observation::{ChannelKind, Observation};
-use super::prediction::{in_comparison_band, UnfittedChannel};
+use super::prediction::{in_comparison_band, Measures, UnfittedChannel};
 use crate::recording::SensorAxis;
 use serde::Serialize;
 
@@ -14,7 +19,16 @@ use serde::Serialize;
 /// misses 5 % of the impulse, the size of misfit that is gross in any channel
 /// ([`super::select::GROSS_MISFIT`]). Set from that argument, not from a recording.
 pub const OBLIQUE_LIMIT_DEG: f64 = 18.2;
-/// Pre-impact record used to take out a lateral sensor's zero offset, s.
+/// The largest share of the contact point's velocity change that rotation may add for the crash
+/// to count as collinear. An impulse J along x acting e from the centre of gravity changes the
+/// contact point's velocity by J/M·(1 + e²/k²), k the yaw radius of gyration; the
+/// one-dimensional model, which has no rotation, then misstates the vehicle's effective mass by
+/// e²/k². 5 %, the same share as [`OBLIQUE_LIMIT_DEG`]'s; set from that argument, not from a
+/// recording.
+pub const ECCENTRIC_LIMIT: f64 = 0.05;
+/// Vehicle length assumed when the recording's header states none, m (a mid-size car).
+pub const ASSUMED_LENGTH_M: f64 = 4.5;
+/// Pre-impact record used to take out a sensor's zero offset, s.
 const OFFSET_SPAN_S: f64 = 0.05;
 /// Fewest pre-impact samples for an offset estimate.
 const OFFSET_MIN_SAMPLES: usize = 20;
@@ -36,6 +50,30 @@ pub struct LateralMotion {
     pub offset_removed: bool,
 }
 
+/// The yaw one yaw-rate sensor saw over the contact.
+#[derive(Debug, Clone, Serialize)]
+pub struct YawMotion {
+    /// The source channel.
+    pub channel: String,
+    /// The vehicle it is on.
+    pub vehicle: &'static str,
+    /// Its yaw rate's change from first contact to separation, rad/s (signed).
+    pub delta_yaw_rate_radps: f64,
+    /// The vehicle's velocity change along x over the same span, m/s (signed).
+    pub delta_v_longitudinal_mps: f64,
+    /// The vehicle length the radius of gyration is taken from, m.
+    pub vehicle_length_m: f64,
+    /// True when the length is [`ASSUMED_LENGTH_M`], the header stating none.
+    pub length_assumed: bool,
+    /// The yaw radius of gyration assumed, m: length/√12, that of a uniform body of the
+    /// vehicle's length.
+    pub radius_of_gyration_m: f64,
+    /// How far from the centre of gravity the impulse acted, m: |Δω|·k²/|ΔV|.
+    pub lever_arm_m: f64,
+    /// The share of the contact point's velocity change that rotation added: (lever arm / k)².
+    pub rotation_share: f64,
+}
+
 /// The collinearity check of one diagnosis (JSON `collinearity`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Collinearity {
@@ -43,72 +81,181 @@ pub struct Collinearity {
     pub limit_deg: f64,
     /// Every lateral accelerometer read.
     pub lateral: Vec<LateralMotion>,
-    /// False when any of them exceeds the limit.
+    /// [`ECCENTRIC_LIMIT`].
+    pub rotation_share_limit: f64,
+    /// Every yaw-rate sensor read.
+    pub yaw: Vec<YawMotion>,
+    /// False when any of them exceeds its limit.
     pub collinear: bool,
 }
 
 impl Collinearity {
-    /// The check of the lateral channels among `unfitted` against the observation; `None` when
-    /// the recording has no usable lateral accelerometer on either vehicle.
+    /// The check of the lateral accelerometers and yaw-rate sensors among `unfitted` against the
+    /// observation; `None` when the recording has neither, usable, on either vehicle.
     pub fn assess(obs: &Observation, unfitted: &[UnfittedChannel]) -> Option<Self> {
         let lateral: Vec<LateralMotion> = unfitted
             .iter()
-            .filter(|c| c.source.axis == SensorAxis::Lateral)
+            .filter(|c| c.measures == Measures::OffAxis && c.source.axis == SensorAxis::Lateral)
             .filter_map(|c| lateral_motion(obs, c))
             .collect();
-        if lateral.is_empty() {
+        let yaw: Vec<YawMotion> = unfitted
+            .iter()
+            .filter(|c| c.measures == Measures::Rotation && c.source.axis == SensorAxis::Vertical)
+            .filter_map(|c| yaw_motion(obs, c))
+            .collect();
+        if lateral.is_empty() && yaw.is_empty() {
             return None;
         }
-        let collinear = lateral.iter().all(|m| m.angle_deg <= OBLIQUE_LIMIT_DEG);
+        let collinear = lateral.iter().all(|m| m.angle_deg <= OBLIQUE_LIMIT_DEG)
+            && yaw.iter().all(|m| m.rotation_share <= ECCENTRIC_LIMIT);
         Some(Collinearity {
             limit_deg: OBLIQUE_LIMIT_DEG,
             lateral,
+            rotation_share_limit: ECCENTRIC_LIMIT,
+            yaw,
             collinear,
         })
     }
 
-    /// One sentence for the explanation when the crash was not collinear.
+    /// One sentence for the explanation when the crash was not collinear: on the lateral
+    /// accelerometer furthest beyond its limit, else on the yaw-rate sensor.
     pub fn words(&self) -> Option<String> {
-        let worst = self
+        if self.collinear {
+            return None;
+        }
+        let oblique = self
             .lateral
             .iter()
-            .max_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg))?;
-        (!self.collinear).then(|| {
-            format!(
-                " The crash was not collinear: {} on the {} changed velocity by {:.2} m/s across x against {:.2} m/s along it during the contact ({:.0}° from x, above the {:.1}° within which a one-dimensional model holds to 5 %), an oblique or yawing impact that the one-dimensional vocabulary cannot describe, so no effect of it is named.",
-                worst.channel,
-                worst.vehicle,
-                worst.delta_v_lateral_mps.abs(),
-                worst.delta_v_longitudinal_mps.abs(),
-                worst.angle_deg,
-                self.limit_deg
-            )
+            .filter(|m| m.angle_deg > self.limit_deg)
+            .max_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
+        let yawing = self
+            .yaw
+            .iter()
+            .filter(|m| m.rotation_share > self.rotation_share_limit)
+            .max_by(|a, b| a.rotation_share.total_cmp(&b.rotation_share));
+        match (oblique, yawing) {
+            (Some(m), _) => Some(m.words(self.limit_deg)),
+            (None, Some(m)) => Some(m.words(self.rotation_share_limit)),
+            (None, None) => None,
+        }
+    }
+}
+
+impl LateralMotion {
+    /// The explanation's sentence on this sensor, beyond `limit_deg`.
+    fn words(&self, limit_deg: f64) -> String {
+        format!(
+            " The crash was not collinear: {} on the {} changed velocity by {:.2} m/s across x against {:.2} m/s along it during the contact ({:.0}° from x, above the {:.1}° within which a one-dimensional model holds to 5 %), an oblique or yawing impact that the one-dimensional vocabulary cannot describe, so no effect of it is named.",
+            self.channel,
+            self.vehicle,
+            self.delta_v_lateral_mps.abs(),
+            self.delta_v_longitudinal_mps.abs(),
+            self.angle_deg,
+            limit_deg
+        )
+    }
+}
+
+impl YawMotion {
+    /// The explanation's sentence on this sensor, beyond `limit` (a share).
+    fn words(&self, limit: f64) -> String {
+        let length = if self.length_assumed {
+            format!("an assumed length of {:.1} m", self.vehicle_length_m)
+        } else {
+            format!("its length of {:.2} m", self.vehicle_length_m)
+        };
+        format!(
+            " The crash was not collinear: {} on the {} changed its yaw rate by {:.1}°/s during the contact against a velocity change of {:.2} m/s along x. With a yaw radius of gyration of {:.2} m (from {length}), the impulse acted {:.2} m from the centre of gravity and rotation added {:.0} % to the contact point's velocity change, above the {:.0} % within which a one-dimensional model holds: an offset, yawing impact that the one-dimensional vocabulary cannot describe, so no effect of it is named.",
+            self.channel,
+            self.vehicle,
+            self.delta_yaw_rate_radps.abs().to_degrees(),
+            self.delta_v_longitudinal_mps.abs(),
+            self.radius_of_gyration_m,
+            self.lever_arm_m,
+            100.0 * self.rotation_share,
+            100.0 * limit
+        )
+    }
+}
+
+/// An unmapped channel over the contact, in the comparison band: its samples, their times, and
+/// its zero offset from the pre-impact record.
+struct OverContact {
+    x: Vec<f64>,
+    times: Vec<f64>,
+    offset: f64,
+    offset_removed: bool,
+}
+
+impl OverContact {
+    /// `c`'s record; `None` when it is not valid over the whole contact (first contact to
+    /// `obs`'s separation).
+    fn of(obs: &Observation, c: &UnfittedChannel) -> Option<Self> {
+        let s = &c.source;
+        let (first, last, x) = in_comparison_band(s)?;
+        let times: Vec<f64> = (0..x.len())
+            .map(|k| s.start_s + (first + k) as f64 * s.dt_s)
+            .collect();
+        if times[0] > 0.0 || times[last - first] < obs.separation_s {
+            return None;
+        }
+        let before: Vec<f64> = (0..x.len())
+            .filter(|&k| times[k] < 0.0 && times[k] >= -OFFSET_SPAN_S)
+            .map(|k| x[k])
+            .collect();
+        let offset_removed = before.len() >= OFFSET_MIN_SAMPLES;
+        let offset = if offset_removed {
+            before.iter().sum::<f64>() / before.len() as f64
+        } else {
+            0.0
+        };
+        Some(OverContact {
+            x,
+            times,
+            offset,
+            offset_removed,
         })
     }
+}
+
+/// The yaw-rate change of `c` over the contact, and what it says of the impulse's lever arm;
+/// `None` when the channel is not valid over the whole contact.
+fn yaw_motion(obs: &Observation, c: &UnfittedChannel) -> Option<YawMotion> {
+    let r = OverContact::of(obs, c)?;
+    let at_separation = r.times.iter().position(|&t| t >= obs.separation_s)?;
+    let delta_yaw_rate_radps = r.x[at_separation] - r.offset;
+    let delta_v_longitudinal_mps = longitudinal_delta_v(obs, c.vehicle);
+    let length = c.source.vehicle_length_m;
+    let vehicle_length_m = length.unwrap_or(ASSUMED_LENGTH_M);
+    let k = vehicle_length_m / 12f64.sqrt();
+    let lever_arm_m =
+        delta_yaw_rate_radps.abs() * k * k / delta_v_longitudinal_mps.abs().max(f64::MIN_POSITIVE);
+    Some(YawMotion {
+        channel: c.source.label.clone(),
+        vehicle: c.vehicle.name(),
+        delta_yaw_rate_radps,
+        delta_v_longitudinal_mps,
+        vehicle_length_m,
+        length_assumed: length.is_none(),
+        radius_of_gyration_m: k,
+        lever_arm_m,
+        rotation_share: (lever_arm_m / k).powi(2),
+    })
 }
 
 /// The velocity changes of `c` and of its vehicle along x, from first contact to separation;
 /// `None` when the channel is not valid over the whole contact.
 fn lateral_motion(obs: &Observation, c: &UnfittedChannel) -> Option<LateralMotion> {
     let s = &c.source;
-    let (first, last, x) = in_comparison_band(s)?;
-    let time = |k: usize| s.start_s + (first + k) as f64 * s.dt_s;
     let contact_end = obs.separation_s;
-    if time(0) > 0.0 || time(last - first) < contact_end {
-        return None;
-    }
-    let before: Vec<f64> = (0..x.len())
-        .filter(|&k| time(k) < 0.0 && time(k) >= -OFFSET_SPAN_S)
-        .map(|k| x[k])
-        .collect();
-    let offset_removed = before.len() >= OFFSET_MIN_SAMPLES;
-    let offset = if offset_removed {
-        before.iter().sum::<f64>() / before.len() as f64
-    } else {
-        0.0
-    };
+    let OverContact {
+        x,
+        times,
+        offset,
+        offset_removed,
+    } = OverContact::of(obs, c)?;
     let delta_v_lateral_mps: f64 = (0..x.len())
-        .filter(|&k| time(k) >= 0.0 && time(k) <= contact_end)
+        .filter(|&k| times[k] >= 0.0 && times[k] <= contact_end)
         .map(|k| (x[k] - offset) * s.dt_s)
         .sum();
     let delta_v_longitudinal_mps = longitudinal_delta_v(obs, c.vehicle);

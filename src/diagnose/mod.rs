@@ -32,7 +32,9 @@ mod sensor_lag;
 pub use augmented_model::{
     AugmentedModel, Prediction, SecondMass, Stack, TireForce, VehicleBlocks,
 };
-pub use collinearity::{Collinearity, LateralMotion, OBLIQUE_LIMIT_DEG};
+pub use collinearity::{
+    Collinearity, LateralMotion, YawMotion, ASSUMED_LENGTH_M, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG,
+};
 pub use fit::predict;
 pub use prediction::{Measures, PredictionTest};
 pub use report::{Candidate, Diagnosis};

@@ -7,7 +7,7 @@ use super::augmented_model::{Prediction, Vehicle};
 use super::measurement::{COMPARISON_CFC, FILTER_GUARD_S};
 use crate::case::Case;
 use crate::error::Result;
-use crate::recording::{cfc_filter, unmapped_accelerometers, SensorAxis, UnmappedAccelerometer};
+use crate::recording::{cfc_filter, unmapped_sensors, SensorAxis, SensorQuantity, UnmappedSensor};
 use serde::Serialize;
 
 /// Which part of a vehicle an unfitted accelerometer measures, and along which axis.
@@ -20,13 +20,16 @@ pub enum Measures {
     EngineLongitudinal,
     /// A vertical or lateral acceleration: a longitudinal model predicts none.
     OffAxis,
+    /// An angular rate: a one-dimensional model predicts no rotation. Not predicted; the
+    /// collinearity check reads the yaw rates.
+    Rotation,
 }
 
 /// A recorded channel that no fit used, and what it measures.
 #[derive(Debug, Clone)]
 pub struct UnfittedChannel {
     /// The channel as read (SI units, the recording's class, time zero at first contact).
-    pub source: UnmappedAccelerometer,
+    pub source: UnmappedSensor,
     /// The vehicle it is on.
     pub vehicle: Vehicle,
     /// What it measures.
@@ -54,7 +57,7 @@ pub struct PredictionTest {
 /// What `p` predicts for an accelerometer measuring `m` on `vehicle`.
 fn predicted(p: &Prediction, vehicle: Vehicle, m: Measures) -> Option<&[f64]> {
     match (vehicle, m) {
-        (_, Measures::OffAxis) => None,
+        (_, Measures::OffAxis | Measures::Rotation) => None,
         (Vehicle::Bullet, Measures::BodyLongitudinal) => Some(&p.bullet_accel_mps2),
         (Vehicle::Target, Measures::BodyLongitudinal) => Some(&p.target_accel_mps2),
         (Vehicle::Bullet, Measures::EngineLongitudinal) => Some(&p.bullet_other_accel_mps2),
@@ -64,7 +67,7 @@ fn predicted(p: &Prediction, vehicle: Vehicle, m: Measures) -> Option<&[f64]> {
 
 /// The valid span of `c` (first and last sample) and its samples there filtered to the
 /// comparison band, as the fitted channels were; `None` when fewer than a dozen are valid.
-pub fn in_comparison_band(c: &UnmappedAccelerometer) -> Option<(usize, usize, Vec<f64>)> {
+pub fn in_comparison_band(c: &UnmappedSensor) -> Option<(usize, usize, Vec<f64>)> {
     let first = ((c.valid_s[0] - c.start_s) / c.dt_s).ceil().max(0.0) as usize;
     let last = (((c.valid_s[1] - c.start_s) / c.dt_s).floor().max(0.0) as usize)
         .min(c.values.len().checked_sub(1)?);
@@ -91,6 +94,7 @@ pub fn test(
     let (start_s, dt_s) = time_base_s;
     channels
         .iter()
+        .filter(|c| c.measures != Measures::Rotation)
         .filter_map(|c| {
             let (first, last, x) = in_comparison_band(&c.source)?;
             let source = &c.source;
@@ -139,16 +143,16 @@ pub fn test(
         .collect()
 }
 
-/// The structure accelerometers of the case's recording that its channel mapping leaves out
-/// ([`crate::recording::unmapped_accelerometers`]), on the bullet (vehicle 1) or the target
-/// (vehicle 2), with what each measures: engine channels (location `ENGN`) the engine, other x
-/// channels the body, y and z channels off-axis motion. Also the lines of the channels that
+/// The structure sensors of the case's recording that its channel mapping leaves out
+/// ([`crate::recording::unmapped_sensors`]), on the bullet (vehicle 1) or the target
+/// (vehicle 2), with what each measures: engine accelerometers (location `ENGN`) the engine,
+/// other x accelerometers the body, y and z ones off-axis motion, angular-rate sensors rotation. Also the lines of the channels that
 /// could not be read, with why.
 pub fn unfitted_channels(case: &Case) -> Result<(Vec<UnfittedChannel>, Vec<String>)> {
     let Some(spec) = case.recording.as_ref() else {
         return Ok((Vec::new(), Vec::new()));
     };
-    let unmapped = unmapped_accelerometers(spec)?;
+    let unmapped = unmapped_sensors(spec)?;
     let channels = unmapped
         .channels
         .into_iter()
@@ -158,10 +162,11 @@ pub fn unfitted_channels(case: &Case) -> Result<(Vec<UnfittedChannel>, Vec<Strin
                 2 if case.target_mass().is_some() => Vehicle::Target,
                 _ => return None,
             };
-            let measures = match (source.axis, source.location.as_str()) {
-                (SensorAxis::Lateral | SensorAxis::Vertical, _) => Measures::OffAxis,
-                (SensorAxis::Longitudinal, "ENGN") => Measures::EngineLongitudinal,
-                (SensorAxis::Longitudinal, _) => Measures::BodyLongitudinal,
+            let measures = match (source.quantity, source.axis, source.location.as_str()) {
+                (SensorQuantity::AngularRate, _, _) => Measures::Rotation,
+                (_, SensorAxis::Lateral | SensorAxis::Vertical, _) => Measures::OffAxis,
+                (_, SensorAxis::Longitudinal, "ENGN") => Measures::EngineLongitudinal,
+                (_, SensorAxis::Longitudinal, _) => Measures::BodyLongitudinal,
             };
             Some(UnfittedChannel {
                 source,

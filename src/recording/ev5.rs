@@ -18,6 +18,7 @@ const F_LAST_SAMPLE: usize = 16;
 /// 1-based field positions used from the TEST and VEHICLE lines.
 const F_TEST_CLOSING_SPEED: usize = 15;
 const F_VEHICLE_TEST_WEIGHT: usize = 11;
+const F_VEHICLE_LENGTH: usize = 14;
 const F_VEHICLE_SPEED: usize = 42;
 
 /// One vehicle of the VEHICLE section.
@@ -29,6 +30,9 @@ pub struct Ev5Vehicle {
     pub test_mass_kg: f64,
     /// Impact speed, m/s (field 42, km/h in the file).
     pub speed_mps: f64,
+    /// Overall length, m (field 14, mm in the file); `None` when the field is 0 (NHTSA's
+    /// "unknown") or outside 1–30 m.
+    pub length_m: Option<f64>,
 }
 
 /// The parts of an EV5 header that fender uses.
@@ -162,6 +166,12 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
                     )?,
                     speed_mps: number(path, line, &fields, F_VEHICLE_SPEED, "vehicle speed, km/h")?
                         * kmh,
+                    length_m: fields[F_VEHICLE_LENGTH - 1]
+                        .trim()
+                        .parse::<f64>()
+                        .ok()
+                        .map(|mm| mm / 1000.0)
+                        .filter(|m| (1.0..=30.0).contains(m)),
                 });
             }
             "INSTRUMENTATION" => {

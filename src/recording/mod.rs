@@ -23,7 +23,7 @@ pub use quantities::TestInputs;
 pub use quantities::{energy_available_for_crush, DeformationSource, PaperQuantities};
 pub use spec::{ChannelMap, Combine, RecordingFormat, RecordingSpec};
 pub use units::to_si;
-pub use unmapped::{unmapped_accelerometers, SensorAxis, Unmapped, UnmappedAccelerometer};
+pub use unmapped::{unmapped_sensors, SensorAxis, SensorQuantity, Unmapped, UnmappedSensor};
 
 use rayon::prelude::*;
 use source::{SampledChannel, SourceChannel, SourceStats};

@@ -1,8 +1,9 @@
-//! The structure accelerometers a multi-channel test file (EV5, ISO-MME) holds and the case's
-//! channel mapping leaves out: read in SI units, filtered to the recording's class like the mapped channels, on
-//! the case's time (zero at first contact), with the span their header declares valid. The
-//! diagnosis predicts them (an engine or a redundant body sensor) and reads the lateral ones to
-//! tell whether the crash was collinear.
+//! The structure sensors (accelerometers and angular-rate sensors) a multi-channel test file
+//! (EV5, ISO-MME) holds and the case's channel mapping leaves out: read in SI units, filtered to
+//! the recording's class like the mapped channels, on the case's time (zero at first contact),
+//! with the span their header declares valid. The diagnosis predicts the accelerometers (an
+//! engine or a redundant body sensor) and reads the lateral ones and the yaw rates to tell
+//! whether the crash was collinear.
 
 use super::source::{matches_pattern, SourceChannel};
 use super::{ev5, mme, to_si, Cfc, RecordingFormat, RecordingSpec};
@@ -20,84 +21,127 @@ pub enum SensorAxis {
     Vertical,
 }
 
-/// One structure accelerometer that no mapped channel uses.
+/// What a structure sensor measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SensorQuantity {
+    /// An acceleration, m/s² (EV5 sensor type `AC`, ISO dimension `AC`).
+    Acceleration,
+    /// An angular rate, rad/s (EV5 sensor type `AV`, ISO dimension `AV`).
+    AngularRate,
+}
+
+impl SensorQuantity {
+    /// The quantity an EV5 sensor type or an ISO 13499 physical dimension (`AC`, `AV`) names.
+    fn of_code(code: &str) -> Option<Self> {
+        match code {
+            "AC" => Some(SensorQuantity::Acceleration),
+            "AV" => Some(SensorQuantity::AngularRate),
+            _ => None,
+        }
+    }
+
+    /// The SI unit its samples are read in.
+    fn si_unit(self) -> &'static str {
+        match self {
+            SensorQuantity::Acceleration => "m/s^2",
+            SensorQuantity::AngularRate => "rad/s",
+        }
+    }
+}
+
+/// One structure sensor that no mapped channel uses.
 #[derive(Debug, Clone)]
-pub struct UnmappedAccelerometer {
+pub struct UnmappedSensor {
     /// `number: description`, e.g. `95: TOP OF ENGINE X`.
     pub label: String,
     /// The vehicle number in the file (1 is the bullet, 2 the target).
     pub vehicle: u32,
     /// The header's location code (`ENGN`, `FLLR`, ...).
     pub location: String,
-    /// The axis it measures.
+    /// What it measures.
+    pub quantity: SensorQuantity,
+    /// The axis it measures along (an acceleration) or about (an angular rate).
     pub axis: SensorAxis,
+    /// The overall length of its vehicle, m, when the header states it (EV5 VEHICLE field 14).
+    pub vehicle_length_m: Option<f64>,
     /// Time of the first sample, s, with time zero at first contact.
     pub start_s: f64,
     /// Sampling interval, s.
     pub dt_s: f64,
-    /// The samples, m/s², filtered to the recording's class when the case states one.
+    /// The samples in SI units (m/s², rad/s), filtered to the recording's class when the case
+    /// states one.
     pub values: Vec<f64>,
     /// The span its header declares valid, s (the whole record when it declares none).
     pub valid_s: [f64; 2],
 }
 
-/// The unmapped accelerometers of a recording, and those that could not be used, with why.
+/// The unmapped structure sensors of a recording, and those that could not be used, with why.
 #[derive(Debug, Clone, Default)]
 pub struct Unmapped {
     /// The channels read.
-    pub channels: Vec<UnmappedAccelerometer>,
-    /// One line per declared accelerometer that was left out: `label: reason`.
+    pub channels: Vec<UnmappedSensor>,
+    /// One line per declared sensor that was left out: `label: reason`.
     pub skipped: Vec<String>,
 }
 
-/// A structure accelerometer as a test file's header declares it.
+/// A structure sensor as a test file's header declares it.
 struct Declared {
     source: SourceChannel,
     vehicle: u32,
     location: String,
+    quantity: SensorQuantity,
     axis: char,
+    vehicle_length_m: Option<f64>,
     /// First and last valid sample numbers (sample 0 at the file's time zero), when declared.
     valid_samples: Option<(i64, i64)>,
     file: PathBuf,
 }
 
-/// The structure accelerometers an EV5 header declares (sensor type `AC`, occupant `NA`).
+/// The structure sensors an EV5 header declares (sensor type `AC` or `AV`, occupant `NA`).
 fn declared_ev5(header: &ev5::Ev5Header) -> Vec<Declared> {
     header
         .channels
         .iter()
-        .filter(|c| c.sensor_type == "AC" && c.occupant == "NA")
-        .map(|c| Declared {
+        .filter(|c| c.occupant == "NA")
+        .filter_map(|c| Some((c, SensorQuantity::of_code(&c.sensor_type)?)))
+        .map(|(c, quantity)| Declared {
             source: c.source.clone(),
             vehicle: c.vehicle,
             location: c.location.clone(),
+            quantity,
             axis: c.axis.chars().next().unwrap_or('?'),
+            vehicle_length_m: header
+                .vehicles
+                .iter()
+                .find(|v| v.number == c.vehicle)
+                .and_then(|v| v.length_m),
             valid_samples: c.valid_samples,
             file: ev5::channel_file(&header.path, c.source.number),
         })
         .collect()
 }
 
-/// The vehicle, main location and axis an ISO 13499 channel code gives for a structure
-/// accelerometer: test object `1` or `2`, position `0` (the structure, not an occupant),
-/// physical dimension `AC` at characters 13–14 and the direction at 15. `None` for any other
-/// channel.
-pub fn iso_structure_accelerometer(code: &str) -> Option<(u32, String, char)> {
+/// The vehicle, main location, quantity and axis an ISO 13499 channel code gives for a
+/// structure sensor: test object `1` or `2`, position `0` (the structure, not an occupant),
+/// physical dimension `AC` or `AV` at characters 13–14 and the direction at 15. `None` for any
+/// other channel.
+pub fn iso_structure_sensor(code: &str) -> Option<(u32, String, SensorQuantity, char)> {
     let c: Vec<char> = code.trim().to_uppercase().chars().collect();
-    if c.len() < 15 || c[1] != '0' || c[12] != 'A' || c[13] != 'C' {
+    if c.len() < 15 || c[1] != '0' {
         return None;
     }
+    let quantity = SensorQuantity::of_code(&c[12..14].iter().collect::<String>())?;
     let vehicle = c[0].to_digit(10).filter(|v| (1..=2).contains(v))?;
-    Some((vehicle, c[2..6].iter().collect(), c[14]))
+    Some((vehicle, c[2..6].iter().collect(), quantity, c[14]))
 }
 
-/// The structure accelerometers an ISO-MME channel list declares, from their channel codes.
+/// The structure sensors an ISO-MME channel list declares, from their channel codes.
 fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
     test.channels
         .iter()
         .zip(&test.files)
         .filter_map(|(source, file)| {
-            let (vehicle, location, axis) = iso_structure_accelerometer(&source.code)?;
+            let (vehicle, location, quantity, axis) = iso_structure_sensor(&source.code)?;
             Some(Declared {
                 source: source.clone(),
                 vehicle,
@@ -106,7 +150,9 @@ fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
                 } else {
                     location
                 },
+                quantity,
                 axis,
+                vehicle_length_m: None,
                 valid_samples: None,
                 file: file.clone(),
             })
@@ -114,12 +160,12 @@ fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
         .collect()
 }
 
-/// The unmapped structure accelerometers of the recording `spec` points at: those an EV5
-/// header lists (sensor type `AC`, occupant `NA`) or an ISO-MME channel list codes
-/// ([`iso_structure_accelerometer`]); a CSV recording gives none. A declared channel whose file
+/// The unmapped structure sensors of the recording `spec` points at: those an EV5 header lists
+/// (sensor type `AC` or `AV`, occupant `NA`) or an ISO-MME channel list codes
+/// ([`iso_structure_sensor`]); a CSV recording gives none. A declared channel whose file
 /// is absent, unreadable or in an unknown unit is left out and listed in [`Unmapped::skipped`];
 /// an unreadable header is an error.
-pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
+pub fn unmapped_sensors(spec: &RecordingSpec) -> Result<Unmapped> {
     let mut out = Unmapped::default();
     let declared = match spec.format {
         RecordingFormat::Csv => return Ok(out),
@@ -155,9 +201,13 @@ pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
                 continue;
             }
         };
-        let Some(unit) = to_si(&d.source.unit).filter(|u| u.si_unit == "m/s^2") else {
+        let Some(unit) = to_si(&d.source.unit).filter(|u| u.si_unit == d.quantity.si_unit()) else {
+            let what = match d.quantity {
+                SensorQuantity::Acceleration => "an acceleration",
+                SensorQuantity::AngularRate => "an angular rate",
+            };
             out.skipped.push(format!(
-                "{label}: unit `{}` is not an acceleration fender knows",
+                "{label}: unit `{}` is not {what} fender knows",
                 d.source.unit
             ));
             continue;
@@ -193,11 +243,13 @@ pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
                 ]
             })
             .unwrap_or([start_s, end_s]);
-        out.channels.push(UnmappedAccelerometer {
+        out.channels.push(UnmappedSensor {
             label,
             vehicle: d.vehicle,
             location: d.location,
+            quantity: d.quantity,
             axis,
+            vehicle_length_m: d.vehicle_length_m,
             start_s,
             dt_s: data.dt_s,
             values,
@@ -209,22 +261,26 @@ pub fn unmapped_accelerometers(spec: &RecordingSpec) -> Result<Unmapped> {
 
 #[cfg(test)]
 mod tests {
-    use super::iso_structure_accelerometer;
+    use super::{iso_structure_sensor, SensorQuantity};
 
     #[test]
-    fn iso_codes_of_structure_accelerometers_are_told_from_the_rest() {
+    fn iso_codes_of_structure_sensors_are_told_from_the_rest() {
         assert_eq!(
-            iso_structure_accelerometer("10SILLLE0000ACYD"),
-            Some((1, "SILL".into(), 'Y'))
+            iso_structure_sensor("10SILLLE0000ACYD"),
+            Some((1, "SILL".into(), SensorQuantity::Acceleration, 'Y'))
         );
         assert_eq!(
-            iso_structure_accelerometer("20ENGI000000ACXP"),
-            Some((2, "ENGI".into(), 'X'))
+            iso_structure_sensor("20ENGI000000ACXP"),
+            Some((2, "ENGI".into(), SensorQuantity::Acceleration, 'X'))
         );
-        // A driver's head, a barrier force, a displacement: not structure accelerometers.
-        assert_eq!(iso_structure_accelerometer("11HEAD0000H3ACXA"), None);
-        assert_eq!(iso_structure_accelerometer("B0WALL000000FOXP"), None);
-        assert_eq!(iso_structure_accelerometer("10VEHC000000DSXP"), None);
-        assert_eq!(iso_structure_accelerometer("10VEHC"), None);
+        assert_eq!(
+            iso_structure_sensor("10VEHCCG0000AVZP"),
+            Some((1, "VEHC".into(), SensorQuantity::AngularRate, 'Z'))
+        );
+        // A driver's head, a barrier force, a displacement: not structure sensors.
+        assert_eq!(iso_structure_sensor("11HEAD0000H3ACXA"), None);
+        assert_eq!(iso_structure_sensor("B0WALL000000FOXP"), None);
+        assert_eq!(iso_structure_sensor("10VEHC000000DSXP"), None);
+        assert_eq!(iso_structure_sensor("10VEHC"), None);
     }
 }

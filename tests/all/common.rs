@@ -75,7 +75,8 @@ pub struct Ev5TestChannel<'a> {
 }
 
 /// Writes an EV5 test into `dir` as `STEM.EV5` plus one `STEM.NNN` file per channel (curve
-/// numbers 1, 2, ... in order): `vehicles` as (test weight kg, impact speed km/h), every
+/// numbers 1, 2, ... in order): `vehicles` as (test weight kg, impact speed km/h; each 4.6 m
+/// long), every
 /// channel sampled every `dt_s` from `start_s` and declared valid over its whole record.
 /// Returns the header's path.
 pub fn write_ev5(
@@ -93,6 +94,7 @@ pub fn write_ev5(
             let mut fields: Vec<String> = (0..45).map(|k| k.to_string()).collect();
             fields[0] = (i + 1).to_string();
             fields[10] = mass.to_string();
+            fields[13] = "4600".into(); // overall length, mm
             fields[41] = kmh.to_string();
             fields.join("|")
         })
