@@ -174,15 +174,18 @@ fn assemble(
         .collect();
     needed.sort_unstable();
     needed.dedup();
-    let data: Vec<(usize, SampledChannel)> = needed
+    let mut data: Vec<(usize, SampledChannel)> = needed
         .par_iter()
         .map(|&i| read(i).map(|d| (i, d)))
         .collect::<Result<_>>()?;
-    let lookup = |i: usize| &data.iter().find(|(j, _)| *j == i).expect("read above").1;
     let source_stats = data
         .iter()
         .map(|(i, d)| SourceStats::of(label(&channels[*i]), &d.values))
         .collect();
+    for warning in source::common_time_base(&mut data, |i| label(&channels[i]))? {
+        eprintln!("warning: {warning}");
+    }
+    let lookup = |i: usize| &data.iter().find(|(j, _)| *j == i).expect("read above").1;
     let mut trace: Option<Trace> = None;
     let mut sources = Vec::new();
     for (name, map, key, chosen) in selections {

@@ -237,6 +237,104 @@ pub fn combine(
     Ok((first.start_s, first.dt_s, out))
 }
 
+/// Puts the channels of a multi-file test on one time base when they were sampled on several
+/// (two data recorders, one in each vehicle, at other rates or with other pre-trigger records):
+/// the finest interval among them, over the span every one of them covers, starting on a sample
+/// of the finest channel. A channel off that base is linearly interpolated onto it (none is
+/// decimated, so nothing aliases; the comparison band, CFC 60, lies far below any recorder's
+/// Nyquist frequency); one on it is only trimmed. Returns a warning for each channel changed;
+/// channels that already share one base are left untouched. `label` names channel `i`.
+pub fn common_time_base(
+    data: &mut [(usize, SampledChannel)],
+    label: impl Fn(usize) -> String,
+) -> Result<Vec<String>> {
+    let same = |a: &SampledChannel, b: &SampledChannel| {
+        a.values.len() == b.values.len()
+            && (a.start_s - b.start_s).abs() <= 0.01 * b.dt_s
+            && (a.dt_s - b.dt_s).abs() <= 1e-6 * b.dt_s
+    };
+    let Some(((_, first), rest)) = data.split_first() else {
+        return Ok(Vec::new());
+    };
+    if rest.iter().all(|(_, d)| same(d, first)) {
+        return Ok(Vec::new());
+    }
+    let end_of = |d: &SampledChannel| d.start_s + (d.values.len().max(1) - 1) as f64 * d.dt_s;
+    let finest = data
+        .iter()
+        .map(|(_, d)| d)
+        .min_by(|a, b| a.dt_s.total_cmp(&b.dt_s))
+        .expect("at least one channel");
+    let dt = finest.dt_s;
+    let latest_start = data.iter().map(|(_, d)| d.start_s).fold(f64::MIN, f64::max);
+    let earliest_end = data.iter().map(|(_, d)| end_of(d)).fold(f64::MAX, f64::min);
+    let start = finest.start_s + ((latest_start - finest.start_s) / dt - 1e-6).ceil() * dt;
+    if earliest_end - start < dt {
+        let spans: Vec<String> = data
+            .iter()
+            .map(|(i, d)| format!("{} {:.4} to {:.4} s", label(*i), d.start_s, end_of(d)))
+            .collect();
+        return Err(InputError::new(
+            &first.file,
+            format!(
+                "the mapped channels share no span of time: {}",
+                spans.join(", ")
+            ),
+            "map channels recorded over the same crash",
+        )
+        .into());
+    }
+    let n = ((earliest_end - start) / dt + 1e-6).floor() as usize + 1;
+    let target = SampledChannel {
+        start_s: start,
+        dt_s: dt,
+        values: vec![0.0; n],
+        file: first.file.clone(),
+    };
+    let mut warnings = Vec::new();
+    for (i, d) in data.iter_mut() {
+        if same(d, &target) {
+            continue;
+        }
+        let before = format!(
+            "{:.0} Hz, {:.4} to {:.4} s",
+            1.0 / d.dt_s,
+            d.start_s,
+            end_of(d)
+        );
+        let last = d.values.len() - 1;
+        let values = (0..n)
+            .map(|k| {
+                let p = ((start + k as f64 * dt - d.start_s) / d.dt_s).max(0.0);
+                let j = (p.floor() as usize).min(last);
+                let frac = p - j as f64;
+                if frac < 1e-6 || j == last {
+                    d.values[j]
+                } else if frac > 1.0 - 1e-6 {
+                    d.values[j + 1]
+                } else {
+                    d.values[j] + frac * (d.values[j + 1] - d.values[j])
+                }
+            })
+            .collect();
+        let interpolated = ((d.dt_s - dt).abs() > 1e-6 * dt)
+            || (((start - d.start_s) / d.dt_s).fract().abs() > 1e-6);
+        d.values = values;
+        d.start_s = start;
+        d.dt_s = dt;
+        warnings.push(format!(
+            "{}: channel {} was sampled otherwise than the others ({before}); it is {} the common time base, {:.0} Hz from {:.4} to {:.4} s",
+            d.file.display(),
+            label(*i),
+            if interpolated { "interpolated linearly onto" } else { "trimmed to" },
+            1.0 / dt,
+            start,
+            end_of(d)
+        ));
+    }
+    Ok(warnings)
+}
+
 /// Refuses a recording whose sampling interval or start time lies outside its physical range
 /// ([`crate::limits::RECORDING_DT_S`], [`crate::limits::TIME_S`]), naming `file`.
 pub fn check_time_base(trace: &crate::trace::Trace, file: &Path) -> Result<()> {

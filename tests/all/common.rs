@@ -1,5 +1,9 @@
 //! Helpers shared by the integration tests.
 
+use fender::case::Case;
+use fender::synthetic::{random_scenario, write_case};
+use fender::trace::names;
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// A command that runs the `fender` binary under test.
@@ -135,4 +139,114 @@ pub fn write_ev5(
         std::fs::write(dir.join(format!("{stem}.{:03}", i + 1)), text).unwrap();
     }
     path
+}
+
+/// Standard gravity, m/s².
+const G: f64 = 9.80665;
+
+/// What the unmapped sensors of [`v2v_case`] show besides the mapped x accelerations.
+#[derive(Clone, Copy)]
+pub enum Sideways {
+    /// No unmapped sensor.
+    Nothing,
+    /// Lateral accelerometers on both vehicles reading this fraction of the x acceleration plus
+    /// a 0.5 m/s² zero offset.
+    Lateral(f64),
+    /// A yaw-rate sensor on the bullet reading the yaw of an impulse acting this far from its
+    /// centre of gravity, m (the EV5 header gives a length of [`LENGTH_M`]), plus a 0.3°/s
+    /// zero offset.
+    Yaw(f64),
+}
+
+/// The vehicle length [`write_ev5`] writes, m.
+pub const LENGTH_M: f64 = 4.6;
+
+/// A synthetic accelerometer-only crash with a concealed effect (`effect`, `seed`), rewritten as
+/// an EV5 vehicle-to-vehicle test: x accelerometers of both vehicles (mapped by the case) and the
+/// unmapped sensors `sideways` describes. Returns the case.
+pub fn v2v_case(dir: &Path, effect: &str, seed: u64, sideways: Sideways) -> Case {
+    let mut s = random_scenario(seed, effect);
+    s.has_force = false;
+    s.has_deformation = false;
+    s.pre_impact_s = 0.03;
+    let files = write_case(&s, seed, dir).unwrap();
+    let generated = Case::load(&files.case).unwrap();
+    let trace = fender::recording::load(generated.recording.as_ref().unwrap()).unwrap();
+    let x = |name| trace.values(name).unwrap().to_vec();
+    let (bullet_x, target_x) = (x(names::BULLET_ACCEL), x(names::TARGET_ACCEL));
+    let channel = |vehicle, axis, description, values: Vec<f64>| Ev5TestChannel {
+        vehicle,
+        sensor_type: "AC",
+        location: "FLRR",
+        axis,
+        unit: "G'S",
+        description,
+        values,
+    };
+    let in_g = |a: &[f64]| a.iter().map(|v| v / G).collect::<Vec<f64>>();
+    let mut channels = vec![
+        channel(1, "XG", "BULLET RIGHT REAR SILL X", in_g(&bullet_x)),
+        channel(2, "XG", "TARGET RIGHT REAR SILL X", in_g(&target_x)),
+    ];
+    match sideways {
+        Sideways::Nothing => {}
+        Sideways::Lateral(fraction) => {
+            let lateral =
+                |a: &[f64]| -> Vec<f64> { a.iter().map(|v| (fraction * v + 0.5) / G).collect() };
+            channels.push(channel(
+                1,
+                "YG",
+                "BULLET RIGHT REAR SILL Y",
+                lateral(&bullet_x),
+            ));
+            channels.push(channel(
+                2,
+                "YG",
+                "TARGET RIGHT REAR SILL Y",
+                lateral(&target_x),
+            ));
+        }
+        Sideways::Yaw(lever_arm_m) => {
+            // An impulse J at lever arm e: Δω = J·e/(M·k²) = ΔV·e/k², k = length/√12.
+            let k2 = LENGTH_M * LENGTH_M / 12.0;
+            let mut delta_v = 0.0;
+            let yaw_dps = bullet_x
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    if trace.time(i) >= 0.0 {
+                        delta_v += a * trace.dt_s;
+                    }
+                    (delta_v * lever_arm_m / k2).to_degrees() + 0.3
+                })
+                .collect();
+            channels.push(Ev5TestChannel {
+                vehicle: 1,
+                sensor_type: "AV",
+                location: "VECG",
+                axis: "ZG",
+                unit: "DPS",
+                description: "BULLET CG YAW RATE",
+                values: yaw_dps,
+            });
+        }
+    }
+    write_ev5(
+        dir,
+        "v2v",
+        &[
+            (s.bullet_mass_kg, s.impact_speed_mps * 3.6),
+            (s.target_mass_kg, 0.0),
+        ],
+        &channels,
+        trace.start_s,
+        trace.dt_s,
+    );
+    let toml = format!(
+        "name = \"v2v\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{}_qs.csv\"\n\n[recording]\nformat = \"ev5\"\nfile = \"v2v.EV5\"\nfilter_cfc = 60\n\n[recording.channels.bullet_accel_mps2]\nnumbers = [1]\n\n[recording.channels.target_accel_mps2]\nnumbers = [2]\n",
+        s.bullet_mass_kg, s.impact_speed_mps, s.target_mass_kg, s.name
+    );
+    let case = dir.join("v2v.toml");
+    std::fs::write(&case, toml).unwrap();
+    Case::load(&case).unwrap()
 }

@@ -779,3 +779,62 @@ fn a_signed_deformation_far_below_zero_after_separation_is_read_but_a_huge_crush
         "{e}"
     );
 }
+
+/// A vehicle-to-vehicle test whose two vehicles were recorded by separate data recorders: the
+/// target's at half the bullet's rate and with a shorter pre-trigger record. The recording is put
+/// on the finest rate over the span both cover, with a warning, and diagnosed as the test
+/// recorded on one base.
+#[test]
+fn channels_from_two_recorders_share_one_time_base() {
+    use common::{v2v_case, Sideways};
+    let dir = tempfile::tempdir().unwrap();
+    let case = v2v_case(dir.path(), "mass_error", 11, Sideways::Nothing);
+    let spec = case.recording.as_ref().unwrap();
+    let one_base = load_recording(spec).unwrap().trace;
+    let reference = fender::diagnose::diagnose_case(&case).unwrap();
+    // Channel 2 (the target's x accelerometer): every other sample, from 10 ms later.
+    let target_file = dir.path().join("v2v.002");
+    let rows: Vec<String> = std::fs::read_to_string(&target_file)
+        .unwrap()
+        .lines()
+        .map(String::from)
+        .collect();
+    let skip = (0.01 / one_base.dt_s).round() as usize;
+    let coarse: Vec<String> = rows.iter().skip(skip + 1).step_by(2).cloned().collect();
+    std::fs::write(&target_file, coarse.join("\n") + "\n").unwrap();
+    let two_bases = load_recording(spec).unwrap().trace;
+    assert_eq!(two_bases.dt_s, one_base.dt_s);
+    let offset = two_bases.start_s - one_base.start_s;
+    assert!(
+        (offset - (skip + 1) as f64 * one_base.dt_s).abs() < 1e-9,
+        "{offset}"
+    );
+    // The bullet's samples are only trimmed; the target's are interpolated between its own.
+    let shift = (offset / one_base.dt_s).round() as usize;
+    let bullet = |t: &Trace| t.values(names::BULLET_ACCEL).unwrap().to_vec();
+    let target = |t: &Trace| t.values(names::TARGET_ACCEL).unwrap().to_vec();
+    let peak = target(&one_base).iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Away from the record's ends, where the filter's padding differs.
+    let inner = 200..two_bases.len() - 200;
+    for i in inner {
+        assert!((bullet(&two_bases)[i] - bullet(&one_base)[i + shift]).abs() < 1e-3 * peak);
+        assert!((target(&two_bases)[i] - target(&one_base)[i + shift]).abs() < 0.01 * peak);
+    }
+    let d = fender::diagnose::diagnose_case(&case).unwrap();
+    assert_eq!(d.effect, reference.effect, "{}", d.explanation);
+    assert_eq!(d.effect, "mass_error");
+    // The command says what it did, in one line per channel changed.
+    let out = common::run_ok(common::fender().arg("check").arg(&spec.case_file));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let notes: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains("common time base"))
+        .collect();
+    assert_eq!(notes.len(), 2, "{stderr}");
+    assert!(notes
+        .iter()
+        .any(|l| l.contains("2: TARGET") && l.contains("interpolated")));
+    assert!(notes
+        .iter()
+        .any(|l| l.contains("1: BULLET") && l.contains("trimmed")));
+}
