@@ -92,7 +92,8 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
 /// Runs `diagnose`.
 pub fn run(args: Args) -> Result<()> {
     let case = Case::load(&args.case)?;
-    let recording = crate::recording::load(case.require_recording("to diagnose against")?)?;
+    let recording =
+        crate::recording::load_recording(case.require_recording("to diagnose against")?)?;
     crate::output::check_outputs(
         [&args.json, &args.rrd, &args.report]
             .into_iter()
@@ -104,7 +105,7 @@ pub fn run(args: Args) -> Result<()> {
         super::write_json(path, &d.to_json())?;
     }
     if args.rrd.is_some() || args.report.is_some() {
-        write_visuals(&args, &case, &recording, &d)?;
+        write_visuals(&args, &case, &recording.trace, &d)?;
     }
     Ok(())
 }

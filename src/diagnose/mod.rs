@@ -41,7 +41,7 @@ pub use report::{Candidate, Diagnosis};
 
 use crate::case::Case;
 use crate::error::{Error, Result};
-use crate::trace::Trace;
+use crate::recording::Recording;
 use augmented_model::ContactBlocks;
 use effect::Context;
 use observation::Observation;
@@ -49,8 +49,9 @@ use rayon::prelude::*;
 
 /// Diagnoses a case against its recording (the case must have `[recording]`).
 pub fn diagnose_case(case: &Case) -> Result<Diagnosis> {
-    let trace = crate::recording::load(case.require_recording("to diagnose against")?)?;
-    diagnose(case, &trace)
+    let recording =
+        crate::recording::load_recording(case.require_recording("to diagnose against")?)?;
+    diagnose(case, &recording)
 }
 
 /// The restitution the rebound line starts from when neither the case nor Eq. 8 gives one.
@@ -76,10 +77,10 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// Prepares `trace`, read from the case's recording, for `case`; reads the recording's
-    /// channels that no fit uses.
-    pub fn new(case: &Case, trace: &Trace) -> Result<Self> {
-        let mut observation = Observation::new(case, trace)?;
+    /// Prepares `recording`, the case's, for `case`; reads the recording's channels that no fit
+    /// uses.
+    pub fn new(case: &Case, recording: &Recording) -> Result<Self> {
+        let mut observation = Observation::new(case, &recording.trace, &recording.validity)?;
         let (unfitted, unfitted_skipped) = prediction::unfitted_channels(case)?;
         let collinearity = Collinearity::assess(&observation, &unfitted);
         // Eq. 8 gives no restitution when the recording's velocities at separation do not part
@@ -141,10 +142,10 @@ impl Prepared {
     }
 }
 
-/// Diagnoses `case` against `trace`, read from the case's recording, and predicts the
-/// recording's channels that no fit uses ([`prediction`]).
-pub fn diagnose(case: &Case, trace: &Trace) -> Result<Diagnosis> {
-    let prepared = Prepared::new(case, trace)?;
+/// Diagnoses `case` against `recording`, the case's, and predicts the recording's channels that
+/// no fit uses ([`prediction`]).
+pub fn diagnose(case: &Case, recording: &Recording) -> Result<Diagnosis> {
+    let prepared = Prepared::new(case, recording)?;
     let ctx = prepared.context();
     let mut library = effects::library(&prepared.observation);
     library.insert(0, Box::new(effects::no_effect::NoEffect));

@@ -13,6 +13,7 @@ use crate::case::Case;
 use crate::error::{Error, Result};
 use crate::recording::cfc::{cfc_filter, Cfc};
 use crate::recording::quantities::integrate;
+use crate::recording::ChannelValidity;
 use crate::trace::{names, Trace};
 
 /// The channels the diagnosis compares.
@@ -163,7 +164,9 @@ struct RawChannel {
 impl Observation {
     /// Prepares `trace` (the case's recording) for comparison: detects the measurement
     /// conventions, filters to the comparison band, windows to the crash and decimates.
-    pub fn new(case: &Case, trace: &Trace) -> Result<Self> {
+    /// `validity` holds the spans of the channels whose sensors are declared valid over part of
+    /// the record only; they are compared inside them.
+    pub fn new(case: &Case, trace: &Trace, validity: &[ChannelValidity]) -> Result<Self> {
         let n = trace.len();
         let refuse =
             |what: String| Error::Solver(format!("the recording of case {} {what}", case.name));
@@ -189,8 +192,25 @@ impl Observation {
         let mut flipped = Vec::new();
         let mut clipped = Vec::new();
         let mut raw: Vec<RawChannel> = Vec::new();
+        // Inside every declared span of the channels a compared channel is made of, less the
+        // filter's settling where a span ends inside the record.
+        let declared_valid = |names: &[&str], i: usize| {
+            let t = trace.time(i);
+            validity
+                .iter()
+                .filter(|v| names.contains(&v.channel.as_str()))
+                .all(|v| t >= v.valid_s[0] + FILTER_GUARD_S && t <= v.valid_s[1] - FILTER_GUARD_S)
+        };
         let mut add = |kind: ChannelKind, name: &str, values: &[f64]| {
-            let (valid, count) = clipped_mask(values, guard);
+            let (mut valid, count) = clipped_mask(values, guard);
+            let made_of: &[&str] = if name == EQ1_FORCE_SOURCE {
+                &[names::LOADCELL_FORCE, names::BULLET_ACCEL]
+            } else {
+                &[name]
+            };
+            for (i, v) in valid.iter_mut().enumerate() {
+                *v &= declared_valid(made_of, i);
+            }
             if count > 0 {
                 clipped.push(ClippedChannel {
                     channel: name.to_string(),
@@ -350,12 +370,25 @@ impl Observation {
             v
         };
         let mut derived = Vec::new();
+        // A velocity is integrated from first contact: it is known up to the first sample its
+        // accelerometer does not define (clipped, or outside its declared span), not after.
+        let integrated_valid = |accel_valid: &[bool]| -> Vec<bool> {
+            let mut defined = true;
+            (0..len)
+                .map(|i| {
+                    if i >= zero_c {
+                        defined &= accel_valid[i];
+                    }
+                    defined
+                })
+                .collect()
+        };
         for (accel, vel, initial) in [
             (ChannelKind::BulletAccel, ChannelKind::BulletVelocity, v0),
             (ChannelKind::TargetAccel, ChannelKind::TargetVelocity, 0.0),
         ] {
             if let Some(c) = columns.iter().find(|c| c.0 == accel) {
-                derived.push((vel, velocity(&c.1, initial), vec![true; len]));
+                derived.push((vel, velocity(&c.1, initial), integrated_valid(&c.2)));
             }
         }
         columns.extend(derived);

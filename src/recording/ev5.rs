@@ -63,10 +63,7 @@ pub struct Ev5Channel {
     pub axis: String,
     /// Occupant number for a dummy channel (field 4); `NA` for the vehicle structure.
     pub occupant: String,
-    /// The first and last valid sample numbers the header declares (fields 15 and 16; sample 0
-    /// is time zero), when both are integers: a channel may stop holding valid data early.
-    pub valid_samples: Option<(i64, i64)>,
-    /// The generic description used for selection.
+    /// The generic description used for selection (with the valid samples, fields 15 and 16).
     pub source: SourceChannel,
 }
 
@@ -197,11 +194,6 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
                     location: fields[4].trim().to_string(),
                     axis: fields[5].trim().to_string(),
                     occupant: fields[3].trim().to_string(),
-                    valid_samples: fields[F_FIRST_SAMPLE - 1]
-                        .trim()
-                        .parse()
-                        .ok()
-                        .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
                     source: SourceChannel {
                         number: curve,
                         description: fields[F_DESCRIPTION - 1].trim().to_string(),
@@ -211,6 +203,11 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
                             path.to_path_buf(),
                             format!("line {line}, field {F_UNIT} (unit)"),
                         ),
+                        valid_samples: fields[F_FIRST_SAMPLE - 1]
+                            .trim()
+                            .parse()
+                            .ok()
+                            .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
                     },
                 });
             }
@@ -344,12 +341,4 @@ pub fn uniform_time_base(
         }
     }
     Ok((times[0], dt))
-}
-
-impl Ev5Channel {
-    /// The time span the header declares valid, s, for a channel sampled every `dt_s`.
-    pub fn valid_window_s(&self, dt_s: f64) -> Option<[f64; 2]> {
-        self.valid_samples
-            .map(|(first, last)| [first as f64 * dt_s, last as f64 * dt_s])
-    }
 }

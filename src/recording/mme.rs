@@ -136,6 +136,7 @@ pub fn read_test(path: &Path) -> Result<MmeTest> {
             code: listed.code,
             unit: String::new(),
             unit_at: (file.clone(), String::new()),
+            valid_samples: None,
         });
         files.push(file);
     }

@@ -53,6 +53,19 @@ pub struct Recording {
     pub source_stats: Vec<SourceStats>,
     /// Facts from the file's header.
     pub facts: TestFacts,
+    /// The channels whose sensors are declared valid over part of the record only.
+    pub validity: Vec<ChannelValidity>,
+}
+
+/// An interchange channel made of sensors whose header declares them valid over part of the
+/// record only (EV5 fields 15–16): a sensor that failed, or was cut off, in the test. Outside
+/// the span its samples hold the nearest valid value and are not compared.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelValidity {
+    /// The interchange channel, e.g. `target_accel_mps2`.
+    pub channel: String,
+    /// The span every one of its sensors is valid over, s, on the recording's clock.
+    pub valid_s: [f64; 2],
 }
 
 /// Reads the recording a case points at, in interchange channel names and SI units.
@@ -83,6 +96,7 @@ pub fn load_recording(spec: &RecordingSpec) -> Result<Recording> {
                 sources,
                 source_stats,
                 facts: TestFacts::default(),
+                validity: Vec::new(),
             }
         }
         RecordingFormat::Ev5 => {
@@ -113,6 +127,9 @@ pub fn load_recording(spec: &RecordingSpec) -> Result<Recording> {
         eprintln!("warning: {warning}");
     }
     recording.trace.start_s -= spec.contact_time_s;
+    for v in &mut recording.validity {
+        v.valid_s = v.valid_s.map(|t| t - spec.contact_time_s);
+    }
     if let Some(class) = spec.filter_cfc {
         let cfc = Cfc::from_class(class).ok_or_else(|| {
             InputError::at(
@@ -182,12 +199,26 @@ fn assemble(
         .iter()
         .map(|(i, d)| SourceStats::of(label(&channels[*i]), &d.values))
         .collect();
+    let mut source_validity: Vec<(usize, [f64; 2])> = Vec::new();
+    for (i, d) in data.iter_mut() {
+        let name = label(&channels[*i]);
+        if let Some(span) = source::hold_outside_validity(&channels[*i], d, &name)? {
+            eprintln!(
+                "warning: {}: channel {name} is declared valid from {:.4} to {:.4} s only (EV5 fields 15-16); outside that span it is held at its nearest valid sample, and the diagnosis does not compare it there",
+                d.file.display(),
+                span[0],
+                span[1]
+            );
+            source_validity.push((*i, span));
+        }
+    }
     for warning in source::common_time_base(&mut data, |i| label(&channels[i]))? {
         eprintln!("warning: {warning}");
     }
     let lookup = |i: usize| &data.iter().find(|(j, _)| *j == i).expect("read above").1;
     let mut trace: Option<Trace> = None;
     let mut sources = Vec::new();
+    let mut validity = Vec::new();
     for (name, map, key, chosen) in selections {
         let parts: Vec<(&SourceChannel, &SampledChannel)> =
             chosen.iter().map(|&i| (&channels[i], lookup(i))).collect();
@@ -207,6 +238,16 @@ fn assemble(
             .into());
         }
         t.set_channel(name, units::interchange_unit(name).unwrap_or(""), values);
+        let spans = source_validity.iter().filter(|(i, _)| chosen.contains(i));
+        if let Some(valid_s) = spans
+            .map(|(_, s)| *s)
+            .reduce(|a, b| [a[0].max(b[0]), a[1].min(b[1])])
+        {
+            validity.push(ChannelValidity {
+                channel: name.clone(),
+                valid_s,
+            });
+        }
         sources.push((
             name.clone(),
             chosen.iter().map(|&i| label(&channels[i])).collect(),
@@ -219,6 +260,7 @@ fn assemble(
         sources,
         source_stats,
         facts: TestFacts::default(),
+        validity,
     })
 }
 

@@ -19,6 +19,10 @@ pub struct SourceChannel {
     pub unit: String,
     /// Where the unit is declared: file, and a location naming line and field.
     pub unit_at: (PathBuf, String),
+    /// The first and last valid sample numbers the header declares (EV5 fields 15 and 16;
+    /// sample 0 is time zero), when both are integers: a channel may stop holding valid data
+    /// early. `None` when the format declares none.
+    pub valid_samples: Option<(i64, i64)>,
 }
 
 /// A channel's samples on its own time base, in the file's unit.
@@ -235,6 +239,43 @@ pub fn combine(
         .into());
     }
     Ok((first.start_s, first.dt_s, out))
+}
+
+/// The span, on the file's clock (s), over which `meta`'s header declares `data` valid, when
+/// that is narrower than its record. The samples outside it are then set to the nearest valid
+/// one, so that no filter rings on whatever the sensor wrote there. An error when no sample of
+/// the record is declared valid.
+pub fn hold_outside_validity(
+    meta: &SourceChannel,
+    data: &mut SampledChannel,
+    label: &str,
+) -> Result<Option<[f64; 2]>> {
+    let Some((first, last)) = meta.valid_samples else {
+        return Ok(None);
+    };
+    let len = data.values.len() as i64;
+    let origin = (data.start_s / data.dt_s).round() as i64;
+    let (a, b) = ((first - origin).max(0), (last - origin).min(len - 1));
+    if a > b {
+        return Err(InputError::at(
+            &meta.unit_at.0,
+            format!("channel {label}, fields 15-16"),
+            format!(
+                "the header declares samples {first} to {last} valid, none of the {len} recorded (from sample {origin})"
+            ),
+            "leave the channel out of the case's mapping",
+        )
+        .into());
+    }
+    if a == 0 && b == len - 1 {
+        return Ok(None);
+    }
+    let (a, b) = (a as usize, b as usize);
+    let (held_before, held_after) = (data.values[a], data.values[b]);
+    data.values[..a].fill(held_before);
+    data.values[b + 1..].fill(held_after);
+    let time = |k: usize| data.start_s + k as f64 * data.dt_s;
+    Ok(Some([time(a), time(b)]))
 }
 
 /// Puts the channels of a multi-file test on one time base when they were sampled on several

@@ -92,8 +92,6 @@ struct Declared {
     quantity: SensorQuantity,
     axis: char,
     vehicle_length_m: Option<f64>,
-    /// First and last valid sample numbers (sample 0 at the file's time zero), when declared.
-    valid_samples: Option<(i64, i64)>,
     file: PathBuf,
 }
 
@@ -115,7 +113,6 @@ fn declared_ev5(header: &ev5::Ev5Header) -> Vec<Declared> {
                 .iter()
                 .find(|v| v.number == c.vehicle)
                 .and_then(|v| v.length_m),
-            valid_samples: c.valid_samples,
             file: ev5::channel_file(&header.path, c.source.number),
         })
         .collect()
@@ -153,7 +150,6 @@ fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
                 quantity,
                 axis,
                 vehicle_length_m: None,
-                valid_samples: None,
                 file: file.clone(),
             })
         })
@@ -235,6 +231,7 @@ pub fn unmapped_sensors(spec: &RecordingSpec) -> Result<Unmapped> {
         let start_s = data.start_s - spec.contact_time_s;
         let end_s = start_s + (values.len().max(1) - 1) as f64 * data.dt_s;
         let valid_s = d
+            .source
             .valid_samples
             .map(|(a, b)| {
                 [

@@ -294,8 +294,8 @@ fn every_effect_in_the_library_is_well_formed() {
     let s = random_scenario(11, "none");
     let files = write_case(&s, 11, dir.path()).unwrap();
     let case = Case::load(&files.case).unwrap();
-    let trace = fender::recording::load(case.recording.as_ref().unwrap()).unwrap();
-    let prepared = Prepared::new(&case, &trace).unwrap();
+    let recording = fender::recording::load_recording(case.recording.as_ref().unwrap()).unwrap();
+    let prepared = Prepared::new(&case, &recording).unwrap();
     let ctx = prepared.context();
     let library = effects::catalogue(&prepared.observation);
     assert!(library.len() >= 10, "{} effects", library.len());

@@ -838,3 +838,68 @@ fn channels_from_two_recorders_share_one_time_base() {
         .iter()
         .any(|l| l.contains("1: BULLET") && l.contains("trimmed")));
 }
+
+/// A target accelerometer that fails after the crash (its header declares it valid only until
+/// then, EV5 field 16, and it writes a drifting offset afterwards): the diagnosis compares it
+/// only where it is declared valid and names the concealed effect as with the sound sensor.
+#[test]
+fn a_sensor_declared_valid_for_part_of_the_record_is_compared_only_there() {
+    use common::{v2v_case, Sideways};
+    let dir = tempfile::tempdir().unwrap();
+    let case = v2v_case(dir.path(), "mass_error", 11, Sideways::Nothing);
+    let spec = case.recording.as_ref().unwrap();
+    let sound = load_recording(spec).unwrap().trace;
+    let reference = fender::diagnose::diagnose_case(&case).unwrap();
+    assert_eq!(reference.effect, "mass_error", "{}", reference.explanation);
+    // The sensor fails at 60 % of the record, after the crash.
+    let fail_s = sound.start_s + 0.6 * (sound.len() - 1) as f64 * sound.dt_s;
+    let target = sound.values(names::TARGET_ACCEL).unwrap();
+    let peak = target.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let failed_from = (0..sound.len()).find(|&i| sound.time(i) > fail_s).unwrap();
+    assert!(target[failed_from..].iter().all(|a| a.abs() < 0.05 * peak));
+    let data = dir.path().join("v2v.002");
+    let rows: Vec<String> = std::fs::read_to_string(&data)
+        .unwrap()
+        .lines()
+        .enumerate()
+        .map(|(k, row)| {
+            if k < failed_from {
+                return row.to_string();
+            }
+            let t: f64 = row.split('\t').next().unwrap().parse().unwrap();
+            // 3 g and climbing: what a debonded or overloaded sensor writes.
+            format!("{t:.6}\t{:.6}", 3.0 + 40.0 * (t - fail_s))
+        })
+        .collect();
+    std::fs::write(&data, rows.join("\n") + "\n").unwrap();
+    let header = dir.path().join("v2v.EV5");
+    let last_valid = (sound.time(failed_from - 1) / sound.dt_s).round() as i64;
+    let text: Vec<String> = std::fs::read_to_string(&header)
+        .unwrap()
+        .lines()
+        .map(|line| {
+            let mut fields: Vec<String> = line.split('|').map(String::from).collect();
+            if fields.len() >= 20 && fields[0] == "2" && fields[1] == "2" {
+                fields[15] = last_valid.to_string();
+            }
+            fields.join("|")
+        })
+        .collect();
+    std::fs::write(&header, text.join("\n") + "\n").unwrap();
+    let recording = load_recording(spec).unwrap();
+    assert_eq!(recording.validity.len(), 1, "{:?}", recording.validity);
+    let v = &recording.validity[0];
+    assert_eq!(v.channel, names::TARGET_ACCEL);
+    assert!(
+        (v.valid_s[1] - sound.time(failed_from - 1)).abs() < 1e-9,
+        "{v:?}"
+    );
+    // The failed samples hold the last valid one.
+    let held = recording.trace.values(names::TARGET_ACCEL).unwrap();
+    assert!(held[failed_from + 50..]
+        .iter()
+        .all(|a| a.abs() < 0.05 * peak));
+    let d = fender::diagnose::diagnose_case(&case).unwrap();
+    assert_eq!(d.effect, "mass_error", "{}", d.explanation);
+    assert_eq!(d.vehicle, reference.vehicle);
+}
