@@ -28,6 +28,8 @@ pub const OBLIQUE_LIMIT_DEG: f64 = 18.2;
 pub const ECCENTRIC_LIMIT: f64 = 0.05;
 /// Vehicle length assumed when the recording's header states none, m (a mid-size car).
 pub const ASSUMED_LENGTH_M: f64 = 4.5;
+/// Span after separation over which a yaw rate is averaged, s.
+const YAW_SPAN_S: f64 = 0.01;
 /// Pre-impact record used to take out a sensor's zero offset, s.
 const OFFSET_SPAN_S: f64 = 0.05;
 /// Fewest pre-impact samples for an offset estimate.
@@ -222,8 +224,16 @@ impl OverContact {
 /// `None` when the channel is not valid over the whole contact.
 fn yaw_motion(obs: &Observation, c: &UnfittedChannel) -> Option<YawMotion> {
     let r = OverContact::of(obs, c)?;
-    let at_separation = r.times.iter().position(|&t| t >= obs.separation_s)?;
-    let delta_yaw_rate_radps = r.x[at_separation] - r.offset;
+    // The rate just after separation, averaged over the next few milliseconds (the vehicle
+    // then spins freely, so its rate holds while the structure's ringing averages out).
+    let after: Vec<f64> = (0..r.x.len())
+        .filter(|&k| r.times[k] >= obs.separation_s && r.times[k] <= obs.separation_s + YAW_SPAN_S)
+        .map(|k| r.x[k])
+        .collect();
+    if after.is_empty() {
+        return None;
+    }
+    let delta_yaw_rate_radps = after.iter().sum::<f64>() / after.len() as f64 - r.offset;
     let delta_v_longitudinal_mps = longitudinal_delta_v(obs, c.vehicle);
     let length = c.source.vehicle_length_m;
     let vehicle_length_m = length.unwrap_or(ASSUMED_LENGTH_M);
