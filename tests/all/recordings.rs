@@ -780,18 +780,27 @@ fn a_signed_deformation_far_below_zero_after_separation_is_read_but_a_huge_crush
     );
 }
 
+/// The accelerometer-only vehicle-to-vehicle EV5 test with a concealed mass error, written into
+/// `dir`: its case, its recording as read, and its diagnosis (which names the mass error).
+fn v2v_mass_error(dir: &Path) -> (Case, Trace, fender::diagnose::Diagnosis) {
+    let case = common::v2v_case(dir, "mass_error", 11, common::Sideways::Nothing);
+    let trace = load_recording(case.recording.as_ref().unwrap())
+        .unwrap()
+        .trace;
+    let d = fender::diagnose::diagnose_case(&case).unwrap();
+    assert_eq!(d.effect, "mass_error", "{}", d.explanation);
+    (case, trace, d)
+}
+
 /// A vehicle-to-vehicle test whose two vehicles were recorded by separate data recorders: the
 /// target's at half the bullet's rate and with a shorter pre-trigger record. The recording is put
 /// on the finest rate over the span both cover, with a warning, and diagnosed as the test
 /// recorded on one base.
 #[test]
 fn channels_from_two_recorders_share_one_time_base() {
-    use common::{v2v_case, Sideways};
     let dir = tempfile::tempdir().unwrap();
-    let case = v2v_case(dir.path(), "mass_error", 11, Sideways::Nothing);
+    let (case, one_base, reference) = v2v_mass_error(dir.path());
     let spec = case.recording.as_ref().unwrap();
-    let one_base = load_recording(spec).unwrap().trace;
-    let reference = fender::diagnose::diagnose_case(&case).unwrap();
     // Channel 2 (the target's x accelerometer): every other sample, from 10 ms later.
     let target_file = dir.path().join("v2v.002");
     let rows: Vec<String> = std::fs::read_to_string(&target_file)
@@ -844,13 +853,9 @@ fn channels_from_two_recorders_share_one_time_base() {
 /// only where it is declared valid and names the concealed effect as with the sound sensor.
 #[test]
 fn a_sensor_declared_valid_for_part_of_the_record_is_compared_only_there() {
-    use common::{v2v_case, Sideways};
     let dir = tempfile::tempdir().unwrap();
-    let case = v2v_case(dir.path(), "mass_error", 11, Sideways::Nothing);
+    let (case, sound, reference) = v2v_mass_error(dir.path());
     let spec = case.recording.as_ref().unwrap();
-    let sound = load_recording(spec).unwrap().trace;
-    let reference = fender::diagnose::diagnose_case(&case).unwrap();
-    assert_eq!(reference.effect, "mass_error", "{}", reference.explanation);
     // The sensor fails at 60 % of the record, after the crash.
     let fail_s = sound.start_s + 0.6 * (sound.len() - 1) as f64 * sound.dt_s;
     let target = sound.values(names::TARGET_ACCEL).unwrap();
