@@ -238,7 +238,7 @@ impl Observation {
         }
         let get = |raw: &[RawChannel], k: ChannelKind| raw.iter().position(|c| c.kind == k);
         // Polarity: in the crash pulse the force pushes the target forward (+) and the bullet
-        // back (−). The pulse is the largest excursion from the channel's resting level in the
+        // back (−), and the bumpers are compressed (+). The pulse is the largest excursion from the channel's resting level in the
         // first 0.2 s of contact (the force's, when there is a force channel, for every
         // channel); a channel whose excursion over it has the other sign is flipped. Judging
         // the excursion from the resting level, rather than the integral over a fixed span,
@@ -280,19 +280,35 @@ impl Observation {
             ))
         };
         let mut force_pulse: Option<std::ops::Range<usize>> = None;
+        let mut accel_pulse: Option<std::ops::Range<usize>> = None;
         let mut order: Vec<usize> = (0..raw.len()).collect();
         order.sort_by_key(|&i| raw[i].kind != ChannelKind::ImpactForce);
         for i in order {
             let c = &mut raw[i];
             let expected = match c.kind {
                 ChannelKind::BulletAccel => -1.0,
-                ChannelKind::ImpactForce | ChannelKind::TargetAccel => 1.0,
+                ChannelKind::ImpactForce | ChannelKind::TargetAccel | ChannelKind::Deformation => {
+                    1.0
+                }
                 _ => continue,
             };
-            let level = level_of(&c.values);
+            // A deformation is nothing at first contact, whatever its sensor reads before or
+            // after the crash (a held value, a signed separation); an accelerometer or a force
+            // rests at its level.
+            let level = if c.kind == ChannelKind::Deformation {
+                c.values[zero.min(n - 1)]
+            } else {
+                level_of(&c.values)
+            };
+            // A deformation is judged on the accelerometers' pulse when there is no force: its
+            // own largest excursion may be a signed separation after the crash.
             let pulse = force_pulse
                 .clone()
+                .or_else(|| (c.kind == ChannelKind::Deformation).then(|| accel_pulse.clone())?)
                 .unwrap_or_else(|| largest_excursion(&c.values, level, span.clone()));
+            if matches!(c.kind, ChannelKind::BulletAccel | ChannelKind::TargetAccel) {
+                accel_pulse.get_or_insert(pulse.clone());
+            }
             let sum: f64 = c.values[pulse.clone()].iter().map(|v| v - level).sum();
             if sum * expected < 0.0 {
                 c.values.iter_mut().for_each(|v| *v = -*v);

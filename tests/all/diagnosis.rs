@@ -1009,3 +1009,65 @@ fn a_bystander_channel_need_only_not_get_clearly_worse() {
     assert_named(&d, "sensor_bias", Some("target"));
     assert!((d.parameters["accel_offset_mps2"] + 11.74).abs() < 0.3);
 }
+
+/// A deformation sensor that reads compression as negative (a string potentiometer wired the
+/// other way): the channel is flipped, said so, and the diagnosis is that of the recording with
+/// the interchange's sign. With and without a force channel. The sensor keeps reading the signed
+/// separation after the crash; in this recording it grows to several times the crush within
+/// 0.2 s of contact, which is no reason to flip the channel: without a force, its sign is judged
+/// on the accelerometers' pulse.
+#[test]
+fn a_deformation_recorded_negative_in_compression_is_flipped() {
+    for has_force in [true, false] {
+        let mut s = random_scenario(19, "none");
+        s.has_deformation = true;
+        s.has_force = has_force;
+        s.deformation_outside = DeformationOutside::Signed;
+        // A record that runs on well after the crash.
+        s.duration_s = s.duration_s.max(0.4);
+        let dir = tempfile::tempdir().unwrap();
+        let files = write_case(&s, 19, dir.path()).unwrap();
+        let case = Case::load(&files.case).unwrap();
+        let flipped = |d: &Diagnosis| {
+            let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+            v["measurement"]["flipped_channels"].clone()
+        };
+        let reference = diagnose_case(&case).unwrap();
+        assert_eq!(
+            flipped(&reference),
+            serde_json::json!([]),
+            "force {has_force}"
+        );
+        let file = &case.recording.as_ref().unwrap().file;
+        let text = std::fs::read_to_string(file).unwrap();
+        let mut lines = text.lines();
+        let header = lines.next().unwrap();
+        let column = header
+            .split(',')
+            .position(|c| c == names::DEFORMATION)
+            .expect("the scenario records the deformation");
+        let mut negated = vec![header.to_string()];
+        for line in lines {
+            let mut cells: Vec<String> = line.split(',').map(String::from).collect();
+            let v: f64 = cells[column].parse().unwrap();
+            cells[column] = format!("{}", -v);
+            negated.push(cells.join(","));
+        }
+        std::fs::write(file, negated.join("\n") + "\n").unwrap();
+        let d = diagnose_case(&case).unwrap();
+        assert_eq!(
+            flipped(&d),
+            serde_json::json!(["deformation"]),
+            "force {has_force}"
+        );
+        assert_eq!(
+            (d.effect.as_str(), d.vehicle.as_deref()),
+            (reference.effect.as_str(), reference.vehicle.as_deref()),
+            "{}",
+            d.explanation
+        );
+        assert!(
+            (d.fit.rms_before - reference.fit.rms_before).abs() < 1e-6 * reference.fit.rms_before
+        );
+    }
+}
