@@ -194,12 +194,31 @@ impl Observation {
         let mut raw: Vec<RawChannel> = Vec::new();
         // Inside every declared span of the channels a compared channel is made of, less the
         // filter's settling where a span ends inside the record.
+        let (first_s, last_s) = (trace.time(0), trace.time(n - 1));
+        let guarded = |span: [f64; 2]| {
+            let inside = |t: f64, end: f64| (t - end).abs() > 0.5 * dt;
+            [
+                span[0]
+                    + if inside(span[0], first_s) {
+                        FILTER_GUARD_S
+                    } else {
+                        0.0
+                    },
+                span[1]
+                    - if inside(span[1], last_s) {
+                        FILTER_GUARD_S
+                    } else {
+                        0.0
+                    },
+            ]
+        };
         let declared_valid = |names: &[&str], i: usize| {
             let t = trace.time(i);
             validity
                 .iter()
                 .filter(|v| names.contains(&v.channel.as_str()))
-                .all(|v| t >= v.valid_s[0] + FILTER_GUARD_S && t <= v.valid_s[1] - FILTER_GUARD_S)
+                .map(|v| guarded(v.valid_s))
+                .all(|[a, b]| t >= a && t <= b)
         };
         let mut add = |kind: ChannelKind, name: &str, values: &[f64]| {
             let (mut valid, count) = clipped_mask(values, guard);
@@ -238,12 +257,12 @@ impl Observation {
         }
         let get = |raw: &[RawChannel], k: ChannelKind| raw.iter().position(|c| c.kind == k);
         // Polarity: in the crash pulse the force pushes the target forward (+) and the bullet
-        // back (−), and the bumpers are compressed (+). The pulse is the largest excursion from the channel's resting level in the
-        // first 0.2 s of contact (the force's, when there is a force channel, for every
-        // channel); a channel whose excursion over it has the other sign is flipped. Judging
-        // the excursion from the resting level, rather than the integral over a fixed span,
-        // keeps a zero offset, or a bullet braking before the impact and coming to rest after
-        // it, from passing for the opposite convention.
+        // back (−), and the bumpers are compressed (+). The pulse is the largest excursion from
+        // the channel's resting level in the first 0.2 s of contact (the force's, when there is
+        // a force channel, for every channel); a channel whose excursion over it has the other
+        // sign is flipped. Judging the excursion from the resting level, rather than the
+        // integral over a fixed span, keeps a zero offset, or a bullet braking before the impact
+        // and coming to rest after it, from passing for the opposite convention.
         let span = zero..(zero + (0.2 / dt) as usize).min(n);
         let pre_impact = zero.saturating_sub((0.05 / dt) as usize)..zero;
         let after_span = span.end..n;
