@@ -3,7 +3,7 @@
 //! an impulse far off the centre of gravity, is not explained by any one-dimensional effect; the
 //! same test with little lateral motion or yaw is.
 
-use crate::common::{v2v_case, Sideways, LENGTH_M};
+use crate::common::{v2v_case, v2v_case_as, Sideways, TestFormat, LENGTH_M};
 use fender::diagnose::{diagnose_case, Diagnosis, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG};
 
 fn diagnose_v2v(sideways: Sideways) -> Diagnosis {
@@ -78,4 +78,33 @@ fn a_yawing_crash_is_not_explained_by_a_one_dimensional_effect() {
     // The yaw rate is read, not fitted or predicted.
     assert_eq!(offset.fit.rms_before, central.fit.rms_before);
     assert!(offset.prediction_test.is_empty());
+}
+
+#[test]
+fn an_iso_mme_yaw_rate_sensor_is_read_with_an_assumed_length() {
+    // The same crash as an ISO-MME test: its yaw-rate sensor is found by its ISO 13499 code
+    // (dimension AV, direction Z), in deg/s; MME states no vehicle length, so fender assumes
+    // one, says so, and the test's yaw was made with that length.
+    let dir = tempfile::tempdir().unwrap();
+    let case = v2v_case_as(
+        dir.path(),
+        "mass_error",
+        11,
+        Sideways::Yaw(0.6),
+        TestFormat::Mme,
+    );
+    let d = diagnose_case(&case).unwrap();
+    let check = d.collinearity.as_ref().expect("yaw rate read");
+    assert_eq!(check.yaw.len(), 1, "{check:?}");
+    let yaw = &check.yaw[0];
+    assert!(yaw.length_assumed);
+    assert_eq!(yaw.vehicle_length_m, fender::diagnose::ASSUMED_LENGTH_M);
+    assert!((yaw.lever_arm_m - 0.6).abs() < 0.03, "{yaw:?}");
+    assert!(!check.collinear);
+    assert_eq!(d.effect, "unexplained", "{}", d.explanation);
+    assert!(
+        d.explanation.contains("an assumed length of 4.5 m"),
+        "{}",
+        d.explanation
+    );
 }

@@ -165,6 +165,26 @@ pub const LENGTH_M: f64 = 4.6;
 /// an EV5 vehicle-to-vehicle test: x accelerometers of both vehicles (mapped by the case) and the
 /// unmapped sensors `sideways` describes. Returns the case.
 pub fn v2v_case(dir: &Path, effect: &str, seed: u64, sideways: Sideways) -> Case {
+    v2v_case_as(dir, effect, seed, sideways, TestFormat::Ev5)
+}
+
+/// The multi-channel formats [`v2v_case_as`] writes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum TestFormat {
+    /// NHTSA EV5 (vehicles [`LENGTH_M`] long in the header).
+    Ev5,
+    /// ISO-MME (ISO 13499 channel codes; no vehicle length).
+    Mme,
+}
+
+/// [`v2v_case`] written as `format`.
+pub fn v2v_case_as(
+    dir: &Path,
+    effect: &str,
+    seed: u64,
+    sideways: Sideways,
+    format: TestFormat,
+) -> Case {
     let mut s = random_scenario(seed, effect);
     s.has_force = false;
     s.has_deformation = false;
@@ -207,8 +227,13 @@ pub fn v2v_case(dir: &Path, effect: &str, seed: u64, sideways: Sideways) -> Case
             ));
         }
         Sideways::Yaw(lever_arm_m) => {
-            // An impulse J at lever arm e: Δω = J·e/(M·k²) = ΔV·e/k², k = length/√12.
-            let k2 = LENGTH_M * LENGTH_M / 12.0;
+            // An impulse J at lever arm e: Δω = J·e/(M·k²) = ΔV·e/k², k = length/√12, the
+            // length the file states (EV5) or the one fender assumes without it (MME).
+            let length = match format {
+                TestFormat::Ev5 => LENGTH_M,
+                TestFormat::Mme => fender::diagnose::ASSUMED_LENGTH_M,
+            };
+            let k2 = length * length / 12.0;
             let mut delta_v = 0.0;
             let yaw_dps = bullet_x
                 .iter()
@@ -231,22 +256,73 @@ pub fn v2v_case(dir: &Path, effect: &str, seed: u64, sideways: Sideways) -> Case
             });
         }
     }
-    write_ev5(
-        dir,
-        "v2v",
-        &[
-            (s.bullet_mass_kg, s.impact_speed_mps * 3.6),
-            (s.target_mass_kg, 0.0),
-        ],
-        &channels,
-        trace.start_s,
-        trace.dt_s,
-    );
+    let (format_key, file) = match format {
+        TestFormat::Ev5 => {
+            write_ev5(
+                dir,
+                "v2v",
+                &[
+                    (s.bullet_mass_kg, s.impact_speed_mps * 3.6),
+                    (s.target_mass_kg, 0.0),
+                ],
+                &channels,
+                trace.start_s,
+                trace.dt_s,
+            );
+            ("ev5", "v2v.EV5")
+        }
+        TestFormat::Mme => {
+            write_mme(dir, "v2v", &channels, trace.start_s, trace.dt_s);
+            ("mme", "v2v.mme")
+        }
+    };
     let toml = format!(
-        "name = \"v2v\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{}_qs.csv\"\n\n[recording]\nformat = \"ev5\"\nfile = \"v2v.EV5\"\nfilter_cfc = 60\n\n[recording.channels.bullet_accel_mps2]\nnumbers = [1]\n\n[recording.channels.target_accel_mps2]\nnumbers = [2]\n",
+        "name = \"v2v\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{}_qs.csv\"\n\n[recording]\nformat = \"{format_key}\"\nfile = \"{file}\"\nfilter_cfc = 60\n\n[recording.channels.bullet_accel_mps2]\nnumbers = [1]\n\n[recording.channels.target_accel_mps2]\nnumbers = [2]\n",
         s.bullet_mass_kg, s.impact_speed_mps, s.target_mass_kg, s.name
     );
     let case = dir.join("v2v.toml");
     std::fs::write(&case, toml).unwrap();
     Case::load(&case).unwrap()
+}
+
+/// Writes `channels` as an ISO-MME test into `dir`: `STEM.mme`, and in `Channel/` the channel
+/// list `STEM.chn` and one `STEM.NNN` file per channel. Each EV5 channel becomes an ISO 13499
+/// code (test object, position 0, its location, dimension `AC` or `AV`, its axis), in `g` or
+/// `deg/s`.
+pub fn write_mme(
+    dir: &Path,
+    stem: &str,
+    channels: &[Ev5TestChannel],
+    start_s: f64,
+    dt_s: f64,
+) -> std::path::PathBuf {
+    let channel_dir = dir.join("Channel");
+    std::fs::create_dir_all(&channel_dir).unwrap();
+    let mut list = String::new();
+    for (i, c) in channels.iter().enumerate() {
+        let axis = c.axis.chars().next().unwrap();
+        let code = format!(
+            "{}0{:<4.4}000000{}{axis}P",
+            c.vehicle, c.location, c.sensor_type
+        );
+        let unit = if c.sensor_type == "AV" { "deg/s" } else { "g" };
+        list.push_str(&format!(
+            "Name of channel {:03} :{code} / {}\n",
+            i + 1,
+            c.description
+        ));
+        let mut text = format!(
+            "Name of the channel :{}\nChannel code :{code}\nUnit :{unit}\nTime of first sample :{start_s}\nSampling interval :{dt_s}\nNumber of samples :{}\n",
+            c.description,
+            c.values.len()
+        );
+        for v in &c.values {
+            text.push_str(&format!("{v:.6}\n"));
+        }
+        std::fs::write(channel_dir.join(format!("{stem}.{:03}", i + 1)), text).unwrap();
+    }
+    std::fs::write(channel_dir.join(format!("{stem}.chn")), list).unwrap();
+    let path = dir.join(format!("{stem}.mme"));
+    std::fs::write(&path, "Data format edition number :1.6\n").unwrap();
+    path
 }
