@@ -389,6 +389,9 @@ impl Observation {
             .iter()
             .map(|c| (c.kind, pick(&c.values), pick_mask(&c.valid)))
             .collect();
+        // What each sensor defines, for its noise floor (the deformation's comparison is then
+        // narrowed to the contact; its noise is still read outside it).
+        let sensor_valid: Vec<Vec<bool>> = columns.iter().map(|c| c.2.clone()).collect();
         if let Some(col) = columns.iter_mut().find(|c| c.0 == ChannelKind::Deformation) {
             let peak_d = col.1[zero_c..=sep_c].iter().fold(0.0f64, |m, &d| m.max(d));
             let tail_from = (sep_c + guard_c).min(len);
@@ -430,15 +433,16 @@ impl Observation {
         let duration_s = (len - 1 - zero_c) as f64 * dt_c;
         let last_contact_c = ((last_contact_full.saturating_sub(i0)) / q).min(len - 1);
         let quiet_from = last_contact_c + guard_c;
-        let segment_of = |values: &[f64]| -> Vec<f64> {
-            noise_segment(values, zero_c, sep_c, quiet_from).to_vec()
+        let segment_of = |values: &[f64], valid: &[bool]| -> Vec<f64> {
+            noise_segment(values, valid, zero_c, sep_c, quiet_from).to_vec()
         };
         // The quiet tail's scatter, where the record has a tail of its own after the noise
         // segment (never more than that segment's estimate when there is no pre-impact record).
-        let tail_noise_of = |values: &[f64]| -> f64 {
+        let tail_noise_of = |values: &[f64], valid: &[bool]| -> f64 {
             let start = quiet_tail_start(values.len(), sep_c, quiet_from);
-            if values.len().saturating_sub(start) >= MIN_PRE_IMPACT_SAMPLES {
-                detrended_std(&values[start..])
+            let run = longest_valid_run(start..values.len(), valid);
+            if run.len() >= MIN_PRE_IMPACT_SAMPLES {
+                detrended_std(&values[run])
             } else {
                 0.0
             }
@@ -452,13 +456,15 @@ impl Observation {
         // Each measured channel's (noise, adequacy noise, correlation samples), once.
         let measured: Vec<Option<(f64, f64, f64)>> = columns
             .iter()
-            .map(|(kind, values, _)| {
+            .enumerate()
+            .map(|(i, (kind, values, _))| {
                 (!kind.is_integrated()).then(|| {
-                    let segment = segment_of(values);
+                    let valid = &sensor_valid[i];
+                    let segment = segment_of(values, valid);
                     let noise = detrended_std(&segment);
                     (
                         noise,
-                        noise.max(tail_noise_of(values)),
+                        noise.max(tail_noise_of(values, valid)),
                         correlation_samples(&segment).unwrap_or(fallback_correlation),
                     )
                 })
@@ -742,13 +748,44 @@ const EQ1_FORCE_SOURCE: &str = "loadcell_force_n with Eq. 1";
 /// The samples a channel's noise is estimated from: the pre-impact segment when it is long
 /// enough, otherwise the last two thirds of the record after separation, and after the last
 /// contact (`quiet_from`: a second impact, once a braked vehicle has stopped, is no noise).
-fn noise_segment(values: &[f64], zero: usize, separation: usize, quiet_from: usize) -> &[f64] {
-    if zero >= MIN_PRE_IMPACT_SAMPLES {
-        &values[..zero]
+/// Only samples the sensor defines count (`valid`: not clipped, inside its declared span): the
+/// longest run of them in that segment, and the tail's when the pre-impact segment has too few.
+fn noise_segment<'a>(
+    values: &'a [f64],
+    valid: &[bool],
+    zero: usize,
+    separation: usize,
+    quiet_from: usize,
+) -> &'a [f64] {
+    let len = values.len();
+    let tail_start = quiet_tail_start(len, separation, quiet_from);
+    let tail = tail_start.min(len.saturating_sub(MIN_PRE_IMPACT_SAMPLES))..len;
+    let run = if zero >= MIN_PRE_IMPACT_SAMPLES {
+        let pre = longest_valid_run(0..zero, valid);
+        if pre.len() >= MIN_PRE_IMPACT_SAMPLES {
+            pre
+        } else {
+            longest_valid_run(tail, valid)
+        }
     } else {
-        let tail_start = quiet_tail_start(values.len(), separation, quiet_from);
-        &values[tail_start.min(values.len().saturating_sub(MIN_PRE_IMPACT_SAMPLES))..]
+        longest_valid_run(tail, valid)
+    };
+    &values[run]
+}
+
+/// The longest run of samples in `range` that `valid` marks true (the start of `range` when
+/// there is none).
+fn longest_valid_run(range: std::ops::Range<usize>, valid: &[bool]) -> std::ops::Range<usize> {
+    let mut best = range.start..range.start;
+    let mut start = range.start;
+    for i in range.clone() {
+        if !valid[i] {
+            start = i + 1;
+        } else if i + 1 - start > best.len() {
+            best = start..i + 1;
+        }
     }
+    best
 }
 
 /// Start of the quiet tail of a record of `len` samples: its last two thirds after

@@ -792,6 +792,24 @@ fn v2v_mass_error(dir: &Path) -> (Case, Trace, fender::diagnose::Diagnosis) {
     (case, trace, d)
 }
 
+/// Sets field `field` of the target accelerometer's (channel 2's) INSTRUMENTATION line in the
+/// EV5 header of [`v2v_mass_error`]'s test in `dir`: 15 is its first valid sample, 16 its last.
+fn declare_target_valid_sample(dir: &Path, field: usize, sample: i64) {
+    let header = dir.join("v2v.EV5");
+    let text: Vec<String> = std::fs::read_to_string(&header)
+        .unwrap()
+        .lines()
+        .map(|line| {
+            let mut fields: Vec<String> = line.split('|').map(String::from).collect();
+            if fields.len() >= 20 && fields[0] == "2" && fields[1] == "2" {
+                fields[field - 1] = sample.to_string();
+            }
+            fields.join("|")
+        })
+        .collect();
+    std::fs::write(&header, text.join("\n") + "\n").unwrap();
+}
+
 /// A vehicle-to-vehicle test whose two vehicles were recorded by separate data recorders: the
 /// target's at half the bullet's rate and with a shorter pre-trigger record. The recording is put
 /// on the finest rate over the span both cover, with a warning, and diagnosed as the test
@@ -877,20 +895,8 @@ fn a_sensor_declared_valid_for_part_of_the_record_is_compared_only_there() {
         })
         .collect();
     std::fs::write(&data, rows.join("\n") + "\n").unwrap();
-    let header = dir.path().join("v2v.EV5");
     let last_valid = (sound.time(failed_from - 1) / sound.dt_s).round() as i64;
-    let text: Vec<String> = std::fs::read_to_string(&header)
-        .unwrap()
-        .lines()
-        .map(|line| {
-            let mut fields: Vec<String> = line.split('|').map(String::from).collect();
-            if fields.len() >= 20 && fields[0] == "2" && fields[1] == "2" {
-                fields[15] = last_valid.to_string();
-            }
-            fields.join("|")
-        })
-        .collect();
-    std::fs::write(&header, text.join("\n") + "\n").unwrap();
+    declare_target_valid_sample(dir.path(), 16, last_valid);
     let recording = load_recording(spec).unwrap();
     assert_eq!(recording.validity.len(), 1, "{:?}", recording.validity);
     let v = &recording.validity[0];
@@ -907,4 +913,38 @@ fn a_sensor_declared_valid_for_part_of_the_record_is_compared_only_there() {
     let d = fender::diagnose::diagnose_case(&case).unwrap();
     assert_eq!(d.effect, "mass_error", "{}", d.explanation);
     assert_eq!(d.vehicle, reference.vehicle);
+}
+
+/// A target accelerometer declared valid only from first contact (EV5 field 15): its held
+/// pre-impact record is no noise sample, so its noise floor comes from the quiet tail, and the
+/// concealed effect is named as with the sound sensor.
+#[test]
+fn a_sensor_declared_valid_only_from_contact_takes_its_noise_from_the_tail() {
+    let dir = tempfile::tempdir().unwrap();
+    let (case, sound, reference) = v2v_mass_error(dir.path());
+    let spec = case.recording.as_ref().unwrap();
+    declare_target_valid_sample(dir.path(), 15, 0);
+    let recording = load_recording(spec).unwrap();
+    assert_eq!(recording.validity.len(), 1, "{:?}", recording.validity);
+    assert!(recording.validity[0].valid_s[0].abs() < 0.5 * sound.dt_s);
+    let d = fender::diagnose::diagnose_case(&case).unwrap();
+    // The target accelerometer's noise floor, as the JSON reports it.
+    let target_noise = |d: &fender::diagnose::Diagnosis| {
+        let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+        v["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["channel"] == "target_accel")
+            .unwrap()["noise"]
+            .as_f64()
+            .unwrap()
+    };
+    let (noise, sound_noise) = (target_noise(&d), target_noise(&reference));
+    // The tail of a vehicle at rest scatters like its pre-impact record, within a factor 3.
+    assert!(
+        noise > sound_noise / 3.0 && noise < 3.0 * sound_noise,
+        "{noise} against {sound_noise}"
+    );
+    assert_eq!(d.effect, "mass_error", "{}", d.explanation);
 }
