@@ -82,7 +82,9 @@ pub struct ObservedChannel {
     /// the scatter of the quiet tail after the last contact, when the record has one (a vehicle
     /// rolling after the crash can read noisier than at rest before it).
     pub adequacy_noise: f64,
-    /// Samples the sensor defines (false: clipped, or outside the recorded contact for χ).
+    /// Samples compared (false: clipped, outside the sensor's declared span, after the first
+    /// undefined sample of the accelerometer a velocity integrates, or outside the recorded
+    /// contact for χ).
     pub valid: Vec<bool>,
     /// Number of valid samples.
     pub valid_count: usize,
@@ -195,30 +197,29 @@ impl Observation {
         // Inside every declared span of the channels a compared channel is made of, less the
         // filter's settling where a span ends inside the record.
         let (first_s, last_s) = (trace.time(0), trace.time(n - 1));
-        let guarded = |span: [f64; 2]| {
-            let inside = |t: f64, end: f64| (t - end).abs() > 0.5 * dt;
-            [
-                span[0]
-                    + if inside(span[0], first_s) {
-                        FILTER_GUARD_S
-                    } else {
-                        0.0
-                    },
-                span[1]
-                    - if inside(span[1], last_s) {
-                        FILTER_GUARD_S
-                    } else {
-                        0.0
-                    },
-            ]
+        let settling = |t: f64, end: f64| {
+            if (t - end).abs() > 0.5 * dt {
+                FILTER_GUARD_S
+            } else {
+                0.0
+            }
         };
+        let spans: Vec<(&str, [f64; 2])> = validity
+            .iter()
+            .map(|v| {
+                let [a, b] = v.valid_s;
+                (
+                    v.channel.as_str(),
+                    [a + settling(a, first_s), b - settling(b, last_s)],
+                )
+            })
+            .collect();
         let declared_valid = |names: &[&str], i: usize| {
             let t = trace.time(i);
-            validity
+            spans
                 .iter()
-                .filter(|v| names.contains(&v.channel.as_str()))
-                .map(|v| guarded(v.valid_s))
-                .all(|[a, b]| t >= a && t <= b)
+                .filter(|(channel, _)| names.contains(channel))
+                .all(|(_, [a, b])| t >= *a && t <= *b)
         };
         let mut add = |kind: ChannelKind, name: &str, values: &[f64]| {
             let (mut valid, count) = clipped_mask(values, guard);
@@ -321,10 +322,11 @@ impl Observation {
             };
             // A deformation is judged on the accelerometers' pulse when there is no force: its
             // own largest excursion may be a signed separation after the crash.
-            let pulse = force_pulse
-                .clone()
-                .or_else(|| (c.kind == ChannelKind::Deformation).then(|| accel_pulse.clone())?)
-                .unwrap_or_else(|| largest_excursion(&c.values, level, span.clone()));
+            let pulse = match (&force_pulse, &accel_pulse) {
+                (Some(p), _) => p.clone(),
+                (None, Some(p)) if c.kind == ChannelKind::Deformation => p.clone(),
+                _ => largest_excursion(&c.values, level, span.clone()),
+            };
             if matches!(c.kind, ChannelKind::BulletAccel | ChannelKind::TargetAccel) {
                 accel_pulse.get_or_insert(pulse.clone());
             }

@@ -10,7 +10,7 @@ use crate::error::Result;
 use crate::recording::{cfc_filter, unmapped_sensors, SensorAxis, SensorQuantity, UnmappedSensor};
 use serde::Serialize;
 
-/// Which part of a vehicle an unfitted accelerometer measures, and along which axis.
+/// What an unfitted sensor measures: which part of the vehicle, along which axis, or rotation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Measures {
@@ -146,8 +146,8 @@ pub fn test(
 /// The structure sensors of the case's recording that its channel mapping leaves out
 /// ([`crate::recording::unmapped_sensors`]), on the bullet (vehicle 1) or the target
 /// (vehicle 2), with what each measures: engine accelerometers (location `ENGN`) the engine,
-/// other x accelerometers the body, y and z ones off-axis motion, angular-rate sensors rotation. Also the lines of the channels that
-/// could not be read, with why.
+/// other x accelerometers the body, y and z ones off-axis motion, angular-rate sensors
+/// rotation. Also the lines of the channels that could not be read, with why.
 pub fn unfitted_channels(case: &Case) -> Result<(Vec<UnfittedChannel>, Vec<String>)> {
     let Some(spec) = case.recording.as_ref() else {
         return Ok((Vec::new(), Vec::new()));

@@ -223,20 +223,8 @@ fn assemble(
         let parts: Vec<(&SourceChannel, &SampledChannel)> =
             chosen.iter().map(|&i| (&channels[i], lookup(i))).collect();
         let (start_s, dt_s, values) = source::combine(&key, name, map, &parts)?;
+        // Every source is on one time base ([`source::common_time_base`]), so every channel is.
         let t = trace.get_or_insert_with(|| Trace::new(start_s, dt_s));
-        if !t.is_empty()
-            && (t.len() != values.len()
-                || (t.start_s - start_s).abs() > 0.01 * dt_s
-                || (t.dt_s - dt_s).abs() > 1e-6 * dt_s)
-        {
-            return Err(InputError::at(
-                case_file,
-                key,
-                "this channel is sampled differently from the others",
-                "map channels that share one time base",
-            )
-            .into());
-        }
         t.set_channel(name, units::interchange_unit(name).unwrap_or(""), values);
         let spans = source_validity.iter().filter(|(i, _)| chosen.contains(i));
         if let Some(valid_s) = spans

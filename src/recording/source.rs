@@ -38,6 +38,21 @@ pub struct SampledChannel {
     pub file: PathBuf,
 }
 
+impl SampledChannel {
+    /// True when this channel has `len` samples every `dt_s` from `start_s` (to a hundredth of
+    /// a sample in time, a millionth in interval).
+    fn on_base(&self, start_s: f64, dt_s: f64, len: usize) -> bool {
+        self.values.len() == len
+            && (self.start_s - start_s).abs() <= 0.01 * dt_s
+            && (self.dt_s - dt_s).abs() <= 1e-6 * dt_s
+    }
+
+    /// Time of the last sample, s.
+    fn end_s(&self) -> f64 {
+        self.start_s + (self.values.len().max(1) - 1) as f64 * self.dt_s
+    }
+}
+
 /// Data-quality figures of one source channel, for the checks.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct SourceStats {
@@ -163,9 +178,9 @@ pub fn select(
     Ok(chosen)
 }
 
-/// Combines the selected source channels into interchange channel `name`: converts each to SI,
-/// checks that they share a time base and that the SI unit is the channel's, then sums or
-/// averages and applies the scale. Returns the time base and values.
+/// Combines the selected source channels into interchange channel `name`, all on one time base
+/// ([`common_time_base`]): converts each to SI, checks that the SI unit is the channel's, then
+/// sums or averages and applies the scale. Returns the time base and values.
 pub fn combine(
     key: &str,
     name: &str,
@@ -173,7 +188,7 @@ pub fn combine(
     sources: &[(&SourceChannel, &SampledChannel)],
 ) -> Result<(f64, f64, Vec<f64>)> {
     let want = interchange_unit(name).unwrap_or("");
-    let (first_meta, first) = sources[0];
+    let (_, first) = sources[0];
     let mut out = vec![0.0; first.values.len()];
     for (meta, data) in sources {
         let conversion = to_si(&meta.unit).ok_or_else(|| {
@@ -196,22 +211,10 @@ pub fn combine(
             )
             .into());
         }
-        let same_base = data.values.len() == first.values.len()
-            && (data.start_s - first.start_s).abs() <= 0.01 * first.dt_s
-            && (data.dt_s - first.dt_s).abs() <= 1e-6 * first.dt_s;
-        if !same_base {
-            return Err(InputError::at(
-                &data.file,
-                "time column",
-                format!(
-                    "time base ({} samples from {} s every {} s) differs from channel {}'s ({} samples from {} s every {} s)",
-                    data.values.len(), data.start_s, data.dt_s, first_meta.number,
-                    first.values.len(), first.start_s, first.dt_s
-                ),
-                "channels combined into one must be sampled together; resample them first",
-            )
-            .into());
-        }
+        debug_assert!(
+            data.on_base(first.start_s, first.dt_s, first.values.len()),
+            "assemble puts every source on one time base first"
+        );
         for (o, v) in out.iter_mut().zip(&data.values) {
             *o += v * conversion.factor;
         }
@@ -289,18 +292,15 @@ pub fn common_time_base(
     data: &mut [(usize, SampledChannel)],
     label: impl Fn(usize) -> String,
 ) -> Result<Vec<String>> {
-    let same = |a: &SampledChannel, b: &SampledChannel| {
-        a.values.len() == b.values.len()
-            && (a.start_s - b.start_s).abs() <= 0.01 * b.dt_s
-            && (a.dt_s - b.dt_s).abs() <= 1e-6 * b.dt_s
-    };
     let Some(((_, first), rest)) = data.split_first() else {
         return Ok(Vec::new());
     };
-    if rest.iter().all(|(_, d)| same(d, first)) {
+    if rest
+        .iter()
+        .all(|(_, d)| d.on_base(first.start_s, first.dt_s, first.values.len()))
+    {
         return Ok(Vec::new());
     }
-    let end_of = |d: &SampledChannel| d.start_s + (d.values.len().max(1) - 1) as f64 * d.dt_s;
     let finest = data
         .iter()
         .map(|(_, d)| d)
@@ -308,12 +308,12 @@ pub fn common_time_base(
         .expect("at least one channel");
     let dt = finest.dt_s;
     let latest_start = data.iter().map(|(_, d)| d.start_s).fold(f64::MIN, f64::max);
-    let earliest_end = data.iter().map(|(_, d)| end_of(d)).fold(f64::MAX, f64::min);
+    let earliest_end = data.iter().map(|(_, d)| d.end_s()).fold(f64::MAX, f64::min);
     let start = finest.start_s + ((latest_start - finest.start_s) / dt - 1e-6).ceil() * dt;
     if earliest_end - start < dt {
         let spans: Vec<String> = data
             .iter()
-            .map(|(i, d)| format!("{} {:.4} to {:.4} s", label(*i), d.start_s, end_of(d)))
+            .map(|(i, d)| format!("{} {:.4} to {:.4} s", label(*i), d.start_s, d.end_s()))
             .collect();
         return Err(InputError::new(
             &first.file,
@@ -326,22 +326,16 @@ pub fn common_time_base(
         .into());
     }
     let n = ((earliest_end - start) / dt + 1e-6).floor() as usize + 1;
-    let target = SampledChannel {
-        start_s: start,
-        dt_s: dt,
-        values: vec![0.0; n],
-        file: first.file.clone(),
-    };
     let mut warnings = Vec::new();
     for (i, d) in data.iter_mut() {
-        if same(d, &target) {
+        if d.on_base(start, dt, n) {
             continue;
         }
         let before = format!(
             "{:.0} Hz, {:.4} to {:.4} s",
             1.0 / d.dt_s,
             d.start_s,
-            end_of(d)
+            d.end_s()
         );
         let last = d.values.len() - 1;
         let values = (0..n)
@@ -370,7 +364,7 @@ pub fn common_time_base(
             if interpolated { "interpolated linearly onto" } else { "trimmed to" },
             1.0 / dt,
             start,
-            end_of(d)
+            d.end_s()
         ));
     }
     Ok(warnings)
