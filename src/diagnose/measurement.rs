@@ -152,9 +152,19 @@ pub fn deformation_convention(
     }
 }
 
-/// Marks the samples of `x` held at its extreme values (a run of at least 3 equal samples at
-/// the largest or smallest value other than zero, which a saturated sensor or a clipped data range produces),
-/// widened by `guard` samples each side. Returns the mask (true = usable) and the count.
+/// How many times longer than a smooth peak's run a run at an extreme must be to count as clipped.
+/// The smooth-peak estimate takes the peak as a parabola; a factor of 2 leaves room for a skewed
+/// or noisy peak, and a sensor held at its limit for longer than that lost real samples.
+const CLIPPED_RUN_FACTOR: f64 = 2.0;
+
+/// Marks the samples of `x` held at its extreme values by a saturated sensor or a clipped data
+/// range, widened by `guard` samples each side. Returns the mask (true = usable) and the count.
+///
+/// A run of at least 3 equal samples at the largest or smallest value other than zero is clipped
+/// when it lasts more than [`CLIPPED_RUN_FACTOR`] times as long as a smooth peak of the same
+/// shape would stay within one step of the recording's resolution (see [`smooth_peak_run`]): a
+/// peak written at a coarse resolution repeats its value over a few samples without any sample
+/// being lost, and those samples are the most informative of the record.
 pub fn clipped_mask(x: &[f64], guard: usize) -> (Vec<bool>, usize) {
     let mut ok = vec![true; x.len()];
     let (lo, hi) = x
@@ -167,6 +177,7 @@ pub fn clipped_mask(x: &[f64], guard: usize) -> (Vec<bool>, usize) {
     if range <= 0.0 || !range.is_finite() {
         return (ok, 0);
     }
+    let step = resolution(x, range);
     for extreme in [lo, hi] {
         if extreme == 0.0 {
             // A sensor resting at zero (a deformation sensor outside contact) is not saturated.
@@ -183,8 +194,9 @@ pub fn clipped_mask(x: &[f64], guard: usize) -> (Vec<bool>, usize) {
             while i < x.len() && at(x[i]) {
                 i += 1;
             }
-            if i - start >= 3 {
-                count += i - start;
+            let run = i - start;
+            if run >= 3 && run as f64 > CLIPPED_RUN_FACTOR * smooth_peak_run(x, start..i, step) {
+                count += run;
                 for flag in &mut ok[start.saturating_sub(guard)..(i + guard).min(x.len())] {
                     *flag = false;
                 }
@@ -192,6 +204,37 @@ pub fn clipped_mask(x: &[f64], guard: usize) -> (Vec<bool>, usize) {
         }
     }
     (ok, count)
+}
+
+/// The recording's resolution: the smallest change between consecutive samples (one step of the
+/// converter, or of the precision the values were written at), ignoring round-off below
+/// 10⁻¹² of the channel's range.
+fn resolution(x: &[f64], range: f64) -> f64 {
+    x.windows(2)
+        .map(|w| (w[1] - w[0]).abs())
+        .filter(|d| *d > 1e-12 * range)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// How many samples a smooth peak at the run `run` of `x` would stay within one `step` of its
+/// value, in samples: 2·w + 1, where w is the half-width of a parabola through the run's value
+/// and a sample one run length beyond each end. The parabola is steepest, and w smallest, on the
+/// side that falls fastest: a clipped signal, cut across its rise or fall, falls away steeply.
+fn smooth_peak_run(x: &[f64], run: std::ops::Range<usize>, step: f64) -> f64 {
+    let extreme = x[run.start];
+    let centre = 0.5 * (run.start + run.end - 1) as f64;
+    let len = run.len();
+    let before = run.start.checked_sub(1).map(|i| i.saturating_sub(len));
+    let after = (run.end < x.len()).then(|| (run.end + len).min(x.len() - 1));
+    let half_width = [before, after]
+        .into_iter()
+        .flatten()
+        .map(|j| {
+            let drop = (x[j] - extreme).abs();
+            (j as f64 - centre).abs() * (step / drop).sqrt()
+        })
+        .fold(f64::INFINITY, f64::min);
+    2.0 * half_width + 1.0
 }
 
 #[cfg(test)]
@@ -228,5 +271,21 @@ mod tests {
         let (mask, n) = clipped_mask(&x, 2);
         assert!(n >= 3, "{n}");
         assert!(!mask[30] && mask[0]);
+    }
+
+    #[test]
+    fn a_peak_written_at_a_coarse_resolution_is_not_clipped() {
+        let written = |clip: f64| -> Vec<f64> {
+            (0..400)
+                .map(|i| ((i as f64 * 0.01).sin().min(clip) * 1e3).round() / 1e3)
+                .collect()
+        };
+        let peak = written(1.0);
+        let repeats = peak.iter().filter(|v| **v == 1.0).count();
+        assert!(repeats >= 3, "the peak repeats its value {repeats} times");
+        assert_eq!(clipped_mask(&peak, 2).1, 0);
+        let (mask, n) = clipped_mask(&written(0.9), 2);
+        assert!(n > 80, "{n}");
+        assert!(!mask[157] && mask[50]);
     }
 }

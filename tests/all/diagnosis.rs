@@ -655,21 +655,11 @@ fn an_adequate_but_immaterial_effect_is_not_named() {
 fn delay_column(case: &std::path::Path, column: &str, rows: usize) {
     let name = case.file_stem().unwrap().to_string_lossy().to_string();
     let rec = case.with_file_name(format!("{name}_rec.csv"));
-    let text = std::fs::read_to_string(&rec).unwrap();
-    let mut lines: Vec<Vec<String>> = text
-        .lines()
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect();
-    let j = lines[0]
-        .iter()
-        .position(|h| h == column)
-        .expect("column present");
-    let original: Vec<String> = lines[1..].iter().map(|r| r[j].clone()).collect();
-    for (i, row) in lines[1..].iter_mut().enumerate() {
-        row[j] = original[i.saturating_sub(rows)].clone();
-    }
-    let out: Vec<String> = lines.iter().map(|r| r.join(",")).collect();
-    std::fs::write(&rec, out.join("\n") + "\n").unwrap();
+    rewrite_column(&rec, column, |x| {
+        (0..x.len())
+            .map(|i| format!("{}", x[i.saturating_sub(rows)]))
+            .collect()
+    });
 }
 
 /// A deformation sensor that runs 0.6 ms late is a sensor, not crash physics: a quiet recording
@@ -1039,21 +1029,9 @@ fn a_deformation_recorded_negative_in_compression_is_flipped() {
             "force {has_force}"
         );
         let file = &case.recording.as_ref().unwrap().file;
-        let text = std::fs::read_to_string(file).unwrap();
-        let mut lines = text.lines();
-        let header = lines.next().unwrap();
-        let column = header
-            .split(',')
-            .position(|c| c == names::DEFORMATION)
-            .expect("the scenario records the deformation");
-        let mut negated = vec![header.to_string()];
-        for line in lines {
-            let mut cells: Vec<String> = line.split(',').map(String::from).collect();
-            let v: f64 = cells[column].parse().unwrap();
-            cells[column] = format!("{}", -v);
-            negated.push(cells.join(","));
-        }
-        std::fs::write(file, negated.join("\n") + "\n").unwrap();
+        rewrite_column(file, names::DEFORMATION, |x| {
+            x.iter().map(|v| format!("{}", -v)).collect()
+        });
         let d = diagnose_case(&case).unwrap();
         assert_eq!(
             flipped(&d),
@@ -1070,4 +1048,70 @@ fn a_deformation_recorded_negative_in_compression_is_flipped() {
             (d.fit.rms_before - reference.fit.rms_before).abs() < 1e-6 * reference.fit.rms_before
         );
     }
+}
+
+/// Rewrites column `column` of the recording CSV `file`: `f` maps the column's values to new ones.
+fn rewrite_column(file: &Path, column: &str, f: impl FnOnce(Vec<f64>) -> Vec<String>) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut rows: Vec<Vec<String>> = text
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let j = rows[0]
+        .iter()
+        .position(|h| h == column)
+        .expect("column present");
+    let values = rows[1..].iter().map(|r| r[j].parse().unwrap()).collect();
+    for (row, v) in rows[1..].iter_mut().zip(f(values)) {
+        row[j] = v;
+    }
+    let out: Vec<String> = rows.iter().map(|r| r.join(",")).collect();
+    std::fs::write(file, out.join("\n") + "\n").unwrap();
+}
+
+/// A peak written at a coarse resolution repeats its value over a few samples and is compared;
+/// an accelerometer held at its range for much longer than that lost samples, which are left out
+/// of the comparison, so the recording still shows no effect.
+#[test]
+fn a_coarsely_written_peak_is_compared_and_a_clipped_accelerometer_is_not() {
+    let mut s = random_scenario(23, "none");
+    s.has_deformation = true;
+    s.sample_dt_s = 5e-5;
+    let dir = tempfile::tempdir().unwrap();
+    let files = write_case(&s, 23, dir.path()).unwrap();
+    let case = Case::load(&files.case).unwrap();
+    let file = case.recording.as_ref().unwrap().file.clone();
+    let clipped = |d: &Diagnosis| {
+        let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+        v["measurement"]["clipped_channels"].clone()
+    };
+
+    // Deformation written to the micrometre: its peak repeats, and nothing is clipped.
+    let mut repeats = 0;
+    rewrite_column(&file, names::DEFORMATION, |x| {
+        let peak = x.iter().copied().fold(f64::MIN, f64::max);
+        let written: Vec<String> = x.iter().map(|v| format!("{v:.6}")).collect();
+        repeats = written
+            .iter()
+            .filter(|w| **w == format!("{peak:.6}"))
+            .count();
+        written
+    });
+    assert!(repeats >= 3, "the peak is written {repeats} times");
+    let coarse = diagnose_case(&case).unwrap();
+    assert_eq!(clipped(&coarse), serde_json::json!([]));
+    assert_eq!(coarse.effect, "none", "{}", coarse.explanation);
+
+    // The target's accelerometer saturates at 60 % of its peak.
+    let mut limit = 0.0;
+    rewrite_column(&file, names::TARGET_ACCEL, |x| {
+        limit = 0.6 * x.iter().copied().fold(f64::MIN, f64::max);
+        x.iter().map(|v| format!("{}", v.min(limit))).collect()
+    });
+    assert!(limit > 0.0);
+    let d = diagnose_case(&case).unwrap();
+    let marked = clipped(&d);
+    assert_eq!(marked[0]["channel"], names::TARGET_ACCEL, "{marked}");
+    assert!(marked[0]["samples"].as_u64().unwrap() > 20, "{marked}");
+    assert_eq!(d.effect, "none", "{}", d.explanation);
 }
