@@ -15,7 +15,9 @@
 //!   a stated mass wrong by more than [`KINEMATIC_TOLERANCE`] is a finding even where it moves
 //!   ΔV less, and a component that broke and shed more than [`PEAK_TOLERANCE`] of its force
 //!   is one even when it broke at the peak and near the end of the crush, where the figures
-//!   above hardly move.
+//!   above hardly move; a part of a vehicle's mass that moves separately from its instrumented
+//!   body (a sprung mass, an engine stack) is one when it is more than [`KINEMATIC_TOLERANCE`]
+//!   of the vehicle's mass ([`separately_moving_share`]).
 //!
 //! Both tolerances are judgements, frozen on 16 Dec 2026 before any set that reports them was
 //! generated: about what an uncertain mass (fuel, occupants, cargo; 2 % of a 1500 kg car is
@@ -110,6 +112,18 @@ impl Figures {
 
 /// The figure an effect reports of itself: its name, its relative size and its tolerance.
 pub type OwnSize = (&'static str, f64, f64);
+
+/// The own figure of an effect that lets part of a vehicle's mass move separately from its
+/// instrumented body, `body_fraction` being the body's share: the other part's share of the
+/// vehicle's mass, with a stated mass's tolerance. Taken as one rigid mass, the vehicle is wrong
+/// during the pulse by that share, as it is by a stated mass's error.
+pub fn separately_moving_share(body_fraction: f64) -> OwnSize {
+    (
+        "separately_moving_share",
+        1.0 - body_fraction,
+        KINEMATIC_TOLERANCE,
+    )
+}
 
 /// How much `model` changes the figures against `reference` (the same model without the effect
 /// in question), with the effect's own figure `own` when it has one.

@@ -1115,3 +1115,39 @@ fn a_coarsely_written_peak_is_compared_and_a_clipped_accelerometer_is_not() {
     assert!(marked[0]["samples"].as_u64().unwrap() > 20, "{marked}");
     assert_eq!(d.effect, "none", "{}", d.explanation);
 }
+
+/// A quiet recording with 10 % of the target's mass on a stiff, well-damped mount: the sprung
+/// mass moves ΔV and the separation speed by less than their tolerances, but a vehicle that is
+/// 10 % not rigid is a finding, so it is named, its materiality figure being the separately
+/// moving share.
+#[test]
+fn a_separately_moving_tenth_of_the_mass_is_material() {
+    use fender::synthetic::{TrueEffect, Who};
+    let mut s = random_scenario(21, "none");
+    s.effect = TrueEffect::SprungMass {
+        vehicle: Who::Target,
+        body_fraction: 0.9,
+        frequency_hz: 25.0,
+        damping_ratio: 0.25,
+        gap_m: 0.0,
+    };
+    s.accel_noise_mps2 = 0.02;
+    s.force_noise_n = 2.0;
+    s.deformation_noise_m = 1e-5;
+    s.curve_noise = 0.0;
+    let d = diagnose_scenario(&s, 21);
+    let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
+    assert_eq!(
+        (d.effect.as_str(), d.vehicle.as_deref()),
+        ("sprung_mass", Some("target")),
+        "{}",
+        d.explanation
+    );
+    let m = &v["materiality"];
+    assert_eq!(m["figure"], "separately_moving_share", "{m}");
+    assert!(
+        (m["relative_change"].as_f64().unwrap() - 0.1).abs() < 0.02,
+        "{m}"
+    );
+    assert_eq!(m["material"], true);
+}

@@ -8,6 +8,7 @@
 use super::sprung_mass::SprungMass;
 use crate::diagnose::augmented_model::{AugmentedModel, SecondMass, Stack, Vehicle};
 use crate::diagnose::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::diagnose::materiality::{separately_moving_share, OwnSize};
 use crate::diagnose::observation::Observation;
 use crate::units::STANDARD_GRAVITY_MPS2 as G;
 
@@ -145,6 +146,10 @@ impl Effect for EngineStack {
 
     fn confounded_without_force(&self) -> Option<&'static str> {
         Some("a changed bumper curve: without a force only the accelerometer's pattern in time shows the engine's separate pulse")
+    }
+
+    fn own_size(&self, _ctx: &Context, v: &[f64]) -> Option<OwnSize> {
+        Some(separately_moving_share(v[0]))
     }
 
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {

@@ -3,6 +3,7 @@
 
 use crate::diagnose::augmented_model::{AugmentedModel, SecondMass, Vehicle};
 use crate::diagnose::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::diagnose::materiality::{separately_moving_share, OwnSize};
 
 /// A separately moving part of `vehicle`'s mass.
 #[derive(Debug, Clone, Copy)]
@@ -140,6 +141,10 @@ impl Effect for SprungMass {
 
     fn confounded_without_force(&self) -> Option<&'static str> {
         Some("which part of the vehicle the bumper force loads (body or a part ahead of the accelerometer), and a changed bumper curve: without a force only the accelerometer's pattern in time shows the second mass")
+    }
+
+    fn own_size(&self, _ctx: &Context, v: &[f64]) -> Option<OwnSize> {
+        Some(separately_moving_share(v[0]))
     }
 
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
