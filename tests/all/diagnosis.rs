@@ -611,6 +611,14 @@ fn a_recording_without_an_eq8_restitution_is_diagnosed_not_refused() {
     assert_eq!(d.vehicle.as_deref(), Some("bullet"));
 }
 
+/// Makes `s` a quiet recording: low sensor noise and an exact QS curve.
+fn quieted(s: &mut fender::synthetic::Scenario) {
+    s.accel_noise_mps2 = 0.02;
+    s.force_noise_n = 2.0;
+    s.deformation_noise_m = 1e-5;
+    s.curve_noise = 0.0;
+}
+
 /// A quiet recording makes a 0.6 % mass error statistically adequate, but it changes no figure a
 /// reconstruction reports beyond its tolerance: the answer is `none` (verdict `immaterial`), and
 /// the JSON says by how much it would have changed what. The same recording with a 15 % error
@@ -624,10 +632,7 @@ fn an_adequate_but_immaterial_effect_is_not_named() {
             vehicle: Who::Target,
             true_mass_kg: s.target_mass_kg * (1.0 + change),
         };
-        s.accel_noise_mps2 = 0.02;
-        s.force_noise_n = 2.0;
-        s.deformation_noise_m = 1e-5;
-        s.curve_noise = 0.0;
+        quieted(&mut s);
         s
     };
     let tiny = diagnose_scenario(&quiet(0.006), 21);
@@ -1131,10 +1136,7 @@ fn a_separately_moving_tenth_of_the_mass_is_material() {
         damping_ratio: 0.25,
         gap_m: 0.0,
     };
-    s.accel_noise_mps2 = 0.02;
-    s.force_noise_n = 2.0;
-    s.deformation_noise_m = 1e-5;
-    s.curve_noise = 0.0;
+    quieted(&mut s);
     let d = diagnose_scenario(&s, 21);
     let v: serde_json::Value = serde_json::from_str(&d.to_json()).unwrap();
     assert_eq!(
