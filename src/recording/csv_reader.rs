@@ -2,6 +2,7 @@
 
 use crate::csv_input;
 use crate::error::{read_text, InputError, Result};
+use crate::recording::uniform_time_base;
 use crate::trace::{names, Trace};
 use std::path::Path;
 
@@ -14,7 +15,8 @@ pub const KNOWN_CHANNELS: [(&str, &str); 5] = [
     (names::CONTACT_FORCE, "N"),
 ];
 
-/// Relative tolerance on the time step before sampling counts as non-uniform.
+/// Relative tolerance on the time step before sampling counts as non-uniform (beyond the
+/// resolution the time column was printed at).
 const UNIFORM_TOLERANCE: f64 = 1e-3;
 
 /// Reads a recording CSV into a [`Trace`]; unknown columns are ignored.
@@ -52,8 +54,7 @@ pub fn parse_recording_csv(path: &Path, text: &str) -> Result<Trace> {
             InputError::new(path, "fewer than 2 data rows", "give the recorded samples").into(),
         );
     }
-    let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
-    if !(dt > 0.0) {
+    if !(times[times.len() - 1] > times[0]) {
         return Err(InputError::at(
             path,
             "column time_s",
@@ -62,23 +63,14 @@ pub fn parse_recording_csv(path: &Path, text: &str) -> Result<Trace> {
         )
         .into());
     }
-    for (i, w) in times.windows(2).enumerate() {
-        if ((w[1] - w[0]) - dt).abs() > UNIFORM_TOLERANCE * dt {
-            return Err(InputError::at(
-                path,
-                format!("row {}, column time_s", i + 3),
-                format!(
-                    "non-uniform time step: {:.6e} s after {:.6e} s, expected {:.6e} s",
-                    w[1] - w[0],
-                    w[0],
-                    dt
-                ),
-                "resample the recording to a uniform rate",
-            )
-            .into());
-        }
-    }
-    let mut trace = Trace::new(times[0], dt);
+    let (start_s, dt) = uniform_time_base(
+        path,
+        &times,
+        UNIFORM_TOLERANCE,
+        |i| format!("row {}, column time_s", i + 2),
+        "resample the recording to a uniform rate",
+    )?;
+    let mut trace = Trace::new(start_s, dt);
     for (k, (_, name, unit)) in columns.into_iter().enumerate() {
         trace.set_channel(name, unit, std::mem::take(&mut values[k]));
     }

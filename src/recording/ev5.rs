@@ -4,6 +4,7 @@
 
 use crate::error::{read_text, Error, InputError, Result};
 use crate::recording::source::{SampledChannel, SourceChannel};
+use crate::recording::uniform_time_base;
 use std::path::{Path, PathBuf};
 
 /// Number of fields of an EV5 INSTRUMENTATION line.
@@ -298,8 +299,13 @@ pub fn parse_channel(file: &Path, text: &str) -> Result<SampledChannel> {
         times.push(cell(1, "time")?);
         values.push(cell(2, "value")?);
     }
-    let (start_s, dt_s) =
-        uniform_time_base(file, &times, |i| format!("line {}, field 1 (time)", i + 1))?;
+    let (start_s, dt_s) = uniform_time_base(
+        file,
+        &times,
+        STEP_TOLERANCE,
+        |i| format!("line {}, field 1 (time)", i + 1),
+        "resample the channel to a uniform rate",
+    )?;
     Ok(SampledChannel {
         start_s,
         dt_s,
@@ -308,37 +314,6 @@ pub fn parse_channel(file: &Path, text: &str) -> Result<SampledChannel> {
     })
 }
 
-/// Relative tolerance on a time step before sampling counts as non-uniform; time columns are
-/// commonly printed to 1 µs.
+/// Relative tolerance on a time step before sampling counts as non-uniform (beyond the
+/// resolution the time column was printed at).
 const STEP_TOLERANCE: f64 = 0.01;
-
-/// The start and step of uniformly spaced `times`, or an error at the first irregular step;
-/// `locate(i)` names the place of sample `i`.
-pub fn uniform_time_base(
-    file: &Path,
-    times: &[f64],
-    locate: impl Fn(usize) -> String,
-) -> Result<(f64, f64)> {
-    if times.len() < 2 {
-        return Err(
-            InputError::new(file, "fewer than 2 samples", "give the recorded samples").into(),
-        );
-    }
-    let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
-    for (i, w) in times.windows(2).enumerate() {
-        let step = w[1] - w[0];
-        if dt.is_nan() || dt <= 0.0 || (step - dt).abs() > STEP_TOLERANCE * dt {
-            return Err(InputError::at(
-                file,
-                locate(i + 1),
-                format!(
-                    "non-uniform time step: {step:.6e} s after {:.6e} s, expected {dt:.6e} s",
-                    w[0]
-                ),
-                "resample the channel to a uniform rate",
-            )
-            .into());
-        }
-    }
-    Ok((times[0], dt))
-}

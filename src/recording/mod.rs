@@ -10,6 +10,7 @@ pub mod mme;
 pub(crate) mod quantities;
 mod source;
 mod spec;
+mod time_base;
 mod units;
 mod unmapped;
 
@@ -22,6 +23,7 @@ pub use derive_curve::{derive_curve, DerivedCurve};
 pub use quantities::TestInputs;
 pub use quantities::{energy_available_for_crush, DeformationSource, PaperQuantities};
 pub use spec::{ChannelMap, Combine, RecordingFormat, RecordingSpec};
+pub(crate) use time_base::uniform_time_base;
 pub use units::to_si;
 pub use unmapped::{unmapped_sensors, SensorAxis, SensorQuantity, Unmapped, UnmappedSensor};
 

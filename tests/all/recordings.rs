@@ -948,3 +948,21 @@ fn a_sensor_declared_valid_only_from_contact_takes_its_noise_from_the_tail() {
     );
     assert_eq!(d.effect, "mass_error", "{}", d.explanation);
 }
+
+/// A recording sampled at 3 kHz with its time column printed to 1 µs steps by 333 and 334 µs: it
+/// is uniformly sampled and loads at 3 kHz; the same column with a sample dropped does not.
+#[test]
+fn a_time_column_printed_to_a_microsecond_is_uniform() {
+    let rows: Vec<String> = (0..600)
+        .map(|i| format!("{:.6},{}", -0.05 + i as f64 / 3000.0, i % 7))
+        .collect();
+    let text = |rows: &[String]| format!("time_s,contact_force_n\n{}\n", rows.join("\n"));
+    let trace = parse_recording_csv(Path::new("r.csv"), &text(&rows)).unwrap();
+    assert!((trace.dt_s * 3000.0 - 1.0).abs() < 1e-5, "{}", trace.dt_s);
+    let mut dropped = rows.clone();
+    dropped.remove(300);
+    let e = parse_recording_csv(Path::new("r.csv"), &text(&dropped))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("row 302") && e.contains("non-uniform"), "{e}");
+}
