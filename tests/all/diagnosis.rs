@@ -286,7 +286,8 @@ fn diagnose_scenario(s: &fender::synthetic::Scenario, seed: u64) -> Diagnosis {
 }
 
 /// One test over every effect of the library: bounded parameters with names, starting points
-/// inside the bounds, and `augment` changing the prediction.
+/// inside the bounds, `augment` changing the prediction, and a finite own materiality figure
+/// with a positive tolerance where the effect reports one.
 #[test]
 fn every_effect_in_the_library_is_well_formed() {
     use fender::diagnose::{effects, predict, Prepared};
@@ -355,6 +356,13 @@ fn every_effect_in_the_library_is_well_formed() {
             );
         }
         assert!(!e.meaning(&ctx, &starts[0]).is_empty());
+        if let Some((figure, size, tolerance)) = e.own_size(&ctx, &starts[0]) {
+            assert!(
+                !figure.is_empty() && size.is_finite() && tolerance > 0.0,
+                "{} own figure {figure} = {size}, tolerance {tolerance}",
+                e.name()
+            );
+        }
     }
 }
 
