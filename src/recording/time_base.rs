@@ -7,9 +7,11 @@ use std::path::Path;
 /// The start and step of uniformly spaced `times`, or an error at the first irregular step;
 /// `locate(i)` names the place of sample `i` and `fix` says how to mend it.
 ///
-/// A step may differ from the mean step by `relative_tolerance` of it, or by the resolution the
-/// stamps were printed at, whichever is larger: a 25.6 kHz record stamped to 1 µs steps by 39 and
-/// 40 µs and is still uniformly sampled, while a dropped sample moves a step by a whole interval.
+/// A step may differ from the mean step by `relative_tolerance` of it, or, when the mean step is
+/// not a whole number of the resolution the stamps were printed at, by that resolution: a
+/// 25.6 kHz record stamped to 1 µs steps by 39 and 40 µs and is still uniformly sampled, while a
+/// dropped sample moves a step by a whole interval. A step that is a whole number of the
+/// resolution (1 ms stamped to 0.1 ms) is printed exactly, and rounding excuses nothing.
 pub fn uniform_time_base(
     file: &Path,
     times: &[f64],
@@ -23,10 +25,15 @@ pub fn uniform_time_base(
         );
     }
     let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
-    let tolerance = (relative_tolerance * dt).max(printed_resolution(times));
+    let resolution = printed_resolution(times);
+    let rounded = resolution > 0.0 && {
+        let steps = dt / resolution;
+        (steps - steps.round()).abs() > 1e-3
+    };
+    let tolerance = (relative_tolerance * dt).max(if rounded { resolution } else { 0.0 });
     for (i, w) in times.windows(2).enumerate() {
         let step = w[1] - w[0];
-        if dt.is_nan() || dt <= 0.0 || (step - dt).abs() > tolerance {
+        if !(dt > 0.0) || (step - dt).abs() > tolerance {
             return Err(InputError::at(
                 file,
                 locate(i + 1),
@@ -82,5 +89,12 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("non-uniform"), "{e}");
+        // Stamps every 1 ms printed to 0.1 ms are exact: a step one printed digit (10 %) long is
+        // not rounding.
+        let mut exact_ms: Vec<f64> = (0..100).map(|i| i as f64 * 1e-3).collect();
+        exact_ms[50] += 1e-4;
+        assert!(
+            uniform_time_base(Path::new("r.csv"), &exact_ms, 1e-3, |i| i.to_string(), "").is_err()
+        );
     }
 }
