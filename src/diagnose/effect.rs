@@ -6,6 +6,7 @@ use super::augmented_model::{AugmentedModel, Prediction, Vehicle};
 use super::collinearity::Collinearity;
 use super::evidence::Evidence;
 use super::observation::Observation;
+use super::prediction::UnfittedChannel;
 
 /// A named parameter with physical bounds.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,14 +32,29 @@ pub struct Context<'a> {
     pub evidence: &'a Evidence,
     /// Whether the crash was collinear (`None`: no lateral accelerometer to tell).
     pub collinearity: Option<&'a Collinearity>,
+    /// The recording's channels that no fit uses ([`super::prediction`]).
+    pub unfitted: &'a [UnfittedChannel],
+    /// A vehicle's mass as the other member of a pair fitted it (a mass error), kg, in place of
+    /// the stated one: what a member of a pair reports of that vehicle's parts. `None` in fits.
+    pub fitted_mass: Option<(Vehicle, f64)>,
 }
 
 impl Context<'_> {
-    /// Stated mass of `vehicle`, kg (the bullet's for a barrier).
+    /// Mass of `vehicle`, kg (the bullet's for a barrier): the stated one, or
+    /// [`Context::fitted_mass`] where that gives one.
     pub fn mass_of(&self, vehicle: Vehicle) -> f64 {
-        match vehicle {
-            Vehicle::Bullet => self.observation.bullet_mass_kg,
-            Vehicle::Target => self.observation.target_mass_kg.unwrap_or(0.0),
+        match (self.fitted_mass, vehicle) {
+            (Some((v, m)), _) if v == vehicle => m,
+            (_, Vehicle::Bullet) => self.observation.bullet_mass_kg,
+            (_, Vehicle::Target) => self.observation.target_mass_kg.unwrap_or(0.0),
+        }
+    }
+
+    /// This context with `fitted_mass` in place of a stated mass.
+    pub fn with_fitted_mass(&self, fitted_mass: Option<(Vehicle, f64)>) -> Self {
+        Context {
+            fitted_mass,
+            ..*self
         }
     }
 }
@@ -81,6 +97,11 @@ pub trait Effect: Send + Sync {
     /// ([`super::materiality`]): its name, its relative size at `values` and its tolerance.
     /// `None` when the figures every model reports say all there is.
     fn own_size(&self, _ctx: &Context, _values: &[f64]) -> Option<super::materiality::OwnSize> {
+        None
+    }
+    /// The mass it gives a vehicle in place of the stated one at `values`, kg (a mass error);
+    /// `None` when it leaves the masses as stated.
+    fn fitted_mass(&self, _values: &[f64]) -> Option<(Vehicle, f64)> {
         None
     }
     /// What this effect cannot be told apart from when the recording has no force channel and
@@ -137,18 +158,41 @@ impl Effect for Pair<'_> {
 
     fn reported(&self, ctx: &Context, values: &[f64]) -> Vec<(&'static str, f64)> {
         let (a, b) = values.split_at(values.len() - self.second_len());
-        let mut r = self.first.reported(ctx, a);
-        r.extend(self.second.reported(ctx, b));
+        let (for_first, for_second) = self.member_contexts(ctx, a, b);
+        let mut r = self.first.reported(&for_first, a);
+        r.extend(self.second.reported(&for_second, b));
         r
     }
 
     fn meaning(&self, ctx: &Context, values: &[f64]) -> String {
         let (a, b) = values.split_at(values.len() - self.second_len());
+        let (for_first, for_second) = self.member_contexts(ctx, a, b);
         format!(
             "Two effects act at once. {} {}",
-            self.first.meaning(ctx, a),
-            self.second.meaning(ctx, b)
+            self.first.meaning(&for_first, a),
+            self.second.meaning(&for_second, b)
         )
+    }
+
+    fn fitted_mass(&self, values: &[f64]) -> Option<(Vehicle, f64)> {
+        let (a, b) = values.split_at(values.len() - self.second_len());
+        self.first.fitted_mass(a).or(self.second.fitted_mass(b))
+    }
+
+    /// What the first member's evidence shows (the second's may describe a recording without
+    /// the first).
+    fn observed(&self, ctx: &Context) -> String {
+        self.first.observed(ctx)
+    }
+
+    fn caveats(&self, ctx: &Context) -> Vec<String> {
+        let mut c = self.first.caveats(ctx);
+        for more in self.second.caveats(ctx) {
+            if !c.contains(&more) {
+                c.push(more);
+            }
+        }
+        c
     }
 }
 
@@ -164,6 +208,20 @@ impl<'a> Pair<'a> {
 
     fn second_len(&self) -> usize {
         self.second_parameters
+    }
+
+    /// The contexts each member reports in (values `a` and `b`): with the mass the other member
+    /// fitted, so that a part's mass is its share of the vehicle's fitted mass.
+    fn member_contexts<'c>(
+        &self,
+        ctx: &Context<'c>,
+        a: &[f64],
+        b: &[f64],
+    ) -> (Context<'c>, Context<'c>) {
+        (
+            ctx.with_fitted_mass(self.second.fitted_mass(b)),
+            ctx.with_fitted_mass(self.first.fitted_mass(a)),
+        )
     }
 }
 

@@ -8,12 +8,14 @@
 //! (BIC, adequacy, held-out validation, pairs and the three verdicts), [`materiality`] (whether
 //! an adequate effect changes what a reconstruction reports), [`misfit`] (what an
 //! unexplained residual looks like), [`measurement`] (the sensors' conventions), [`prediction`]
-//! (the channels no fit uses, predicted), [`collinearity`] (whether the crash was collinear), [`sensor_lag`] (each channel's lag) and
+//! (the channels no fit uses, predicted), [`confirmation`] (a part an effect moves on its own,
+//! observed by its own accelerometer), [`collinearity`] (whether the crash was collinear), [`sensor_lag`] (each channel's lag) and
 //! [`report`]
 //! (the JSON and the explanation).
 
 mod augmented_model;
 mod collinearity;
+mod confirmation;
 mod curve_floor;
 mod effect;
 pub mod effects;
@@ -138,6 +140,8 @@ impl Prepared {
             baseline_prediction: &self.baseline_prediction,
             evidence: &self.evidence,
             collinearity: self.collinearity.as_ref(),
+            unfitted: &self.unfitted,
+            fitted_mass: None,
         }
     }
 }

@@ -65,6 +65,9 @@ pub struct Adequacy {
     pub channels_left: Vec<String>,
     /// Whether the held-out check passed.
     pub held_out_passed: bool,
+    /// For a named model that leaves `channels_left`, the accelerometers no fit used on the part
+    /// it moves on its own, which confirm it directly (empty otherwise).
+    pub confirmed_by: Vec<PredictionTest>,
 }
 
 /// Residuals of one channel.
@@ -317,12 +320,22 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                         .zip(sd[r.clone()].to_vec())
                 })
                 .collect();
+            // Each member reports with the mass another named member fitted.
+            let fitted_mass = |except: usize| {
+                named
+                    .iter()
+                    .filter(|(j, _)| *j != except)
+                    .find_map(|(j, r)| library[*j].fitted_mass(&s.fit.values[r.clone()]))
+            };
             let effects: Vec<NamedEffect> = named
                 .iter()
                 .map(|(i, r)| NamedEffect {
                     effect: library[*i].name().into(),
                     vehicle: library[*i].vehicle().map(|v| v.name().into()),
-                    parameters: map(library[*i].reported(ctx, &s.fit.values[r.clone()])),
+                    parameters: map(library[*i].reported(
+                        &ctx.with_fitted_mass(fitted_mass(*i)),
+                        &s.fit.values[r.clone()],
+                    )),
                 })
                 .collect();
             let (text, e, values) = match (&dropped[..], &named[..]) {
@@ -435,11 +448,15 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         .map_or(&none.prediction, |s| &s.fit.prediction);
     let adequacy = Adequacy {
         test: format!(
-            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors (its pre-impact floor, or its quiet tail's scatter after the last contact when that is larger) or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
+            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors (its pre-impact floor, or its quiet tail's scatter after the last contact when that is larger) or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, or, where a channel stays above that, the model moves part of a vehicle on its own and that part's accelerometer, which no fit used, is predicted below {MIN_IMPROVEMENT} of the paper's model's residual, with every other longitudinal channel no fit used predicted better; and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
         ),
         rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
         channels_left: channels_left(obs, adequacy_of, &none.prediction),
         held_out_passed: sel.held_out.passes(),
+        confirmed_by: sel
+            .confirmation
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.direct.clone()),
     };
     Diagnosis {
         effect,
@@ -557,16 +574,36 @@ fn explain_effect(
     sel: &Selection,
 ) -> String {
     let mut s = format!(
-        "The paper's model departs from the recording {}. {} {} The fit with this effect lowers the normalised residual from {:.3} to {:.3} (noise floor {:.3}); held out, {:.3} to {:.3}.",
-        span_words(ctx, window),
-        effect.observed(ctx),
-        effect.meaning(ctx, &fit.values),
+        "The paper's model departs from the recording {}.",
+        span_words(ctx, window)
+    );
+    for part in [effect.observed(ctx), effect.meaning(ctx, &fit.values)] {
+        if !part.is_empty() {
+            s.push(' ');
+            s.push_str(&part);
+        }
+    }
+    s.push_str(&format!(
+        " The fit with this effect lowers the normalised residual from {:.3} to {:.3} (noise floor {:.3}); held out, {:.3} to {:.3}.",
         rms_before,
         fit.rms,
         ctx.observation.noise_floor(),
         sel.held_out.rms_before,
         sel.held_out.rms_after
-    );
+    ));
+    if let Some(c) = &sel.confirmation {
+        let left = channels_left(ctx.observation, &fit.prediction, &sel.none.prediction);
+        s.push_str(&format!(
+            " It does not bring {} within the noise: physics outside the vocabulary (structural ringing of the body, say) is left.",
+            left.join(", ")
+        ));
+        if let Some(m) = describe(ctx.observation, &fit.prediction) {
+            s.push(' ');
+            s.push_str(&m.description);
+        }
+        s.push(' ');
+        s.push_str(&c.words());
+    }
     if !alike.is_empty() {
         s.push_str(&format!(
             " With the channels present it cannot be told apart from {}, which fit almost as well; treat the attribution as uncertain between them.",

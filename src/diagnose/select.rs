@@ -5,9 +5,11 @@
 //!   [`NOISE_GATE`] noise floors, the effect lowers the residual below [`MIN_IMPROVEMENT`] of the
 //!   baseline's and beats it on BIC by [`BIC_MARGIN`] plus the price of the structures tried —
 //!   and it is **adequate**: in every channel its residual is within [`ADEQUATE_NOISE`] of that
-//!   channel's noise floors or below [`ADEQUATE_FRACTION`] of the baseline's residual there, and
-//!   on the held-out blocks it predicts better than the paper's model with no channel clearly
-//!   worse ([`WORSE_CHANNEL`]);
+//!   channel's noise floors or below [`ADEQUATE_FRACTION`] of the baseline's residual there (or,
+//!   where a channel stays above that, the part the candidate moves on its own is confirmed by
+//!   its own accelerometer, a channel no fit used: [`super::confirmation`]), and on the held-out
+//!   blocks it predicts better than the paper's model with no channel clearly worse
+//!   ([`WORSE_CHANNEL`]);
 //! - and it is **material**: it changes a figure a reconstruction reports by more than that
 //!   figure's tolerance ([`super::materiality`]). An adequate effect that is not material leaves
 //!   `none` (verdict `immaterial`); a pair's member that is not material is not named beside the
@@ -22,6 +24,7 @@
 //! figures are reported from other seeds.
 
 use super::augmented_model::Prediction;
+use super::confirmation::DirectEvidence;
 use super::effect::{Context, Effect, Pair};
 use super::fit::{self, Fit};
 use super::materiality::{self, Materiality};
@@ -229,6 +232,18 @@ pub struct Selection {
     pub materiality: Option<Materiality>,
     /// A chosen pair's member that is not named beside the other, and why.
     pub unnamed_member: Option<UnnamedMember>,
+    /// For a chosen model that leaves a fitted channel above its noise, the channels no fit used
+    /// that confirm it directly.
+    pub confirmation: Option<DirectEvidence>,
+}
+
+/// A candidate the selection accepts as adequate.
+struct Accepted {
+    /// Its held-out figures (they pass).
+    held_out: HeldOut,
+    /// `None` when it is within the noise in every fitted channel; otherwise the direct evidence
+    /// that confirms it.
+    confirmation: Option<DirectEvidence>,
 }
 
 /// A member of a chosen pair that is not named: the other member alone is.
@@ -320,9 +335,13 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     // gates already did).
     let finish = |chosen: Option<Scored>,
                   verdict: Verdict,
-                  held: Option<HeldOut>,
+                  accepted: Option<Accepted>,
                   material: Option<Materiality>,
                   unnamed_member: Option<UnnamedMember>| {
+        let (held, confirmation) = match accepted {
+            Some(a) => (Some(a.held_out), a.confirmation),
+            None => (None, None),
+        };
         let held_out = held.unwrap_or_else(|| match &chosen {
             Some(c) => held_out(ctx, effect_of(ctx, library, c).effect(), &c.fit, &baselines),
             None => held_out(ctx, none_effect, &none, &baselines),
@@ -335,6 +354,7 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             none: none.clone(),
             materiality: material,
             unnamed_member,
+            confirmation,
         }
     };
     let against_none = |s: &Scored| {
@@ -361,30 +381,64 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             None
         }
     };
-    // Adequate in every channel, and holding on the held-out blocks: the held-out figures.
-    // An oblique or yawing crash lies outside the one-dimensional vocabulary: nothing is adequate.
+    // Adequate in every channel (or confirmed by the accelerometer of the part it moves on its
+    // own), and holding on the held-out blocks. An oblique or yawing crash lies outside the
+    // one-dimensional vocabulary: nothing is adequate.
     let collinear = ctx.collinearity.is_none_or(|c| c.collinear);
-    let accepted = |s: &Scored| -> Option<HeldOut> {
-        if !collinear || !channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
+    // `None` when not adequate in sample; `Some(None)` within the noise in every channel;
+    // `Some(Some(evidence))` confirmed directly.
+    let adequate = |s: &Scored| -> Option<Option<DirectEvidence>> {
+        if !collinear {
             return None;
         }
+        if channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
+            return Some(None);
+        }
+        let x: Vec<f64> = s
+            .fit
+            .values
+            .iter()
+            .copied()
+            .chain(s.fit.restitution)
+            .collect();
+        let model = fit::augmented(ctx, effect_of(ctx, library, s).effect(), &x);
+        let evidence = DirectEvidence::gather(ctx, &model, &s.fit.prediction)?;
+        evidence.confirms(MIN_IMPROVEMENT).then_some(Some(evidence))
+    };
+    let holds = |s: &Scored, confirmation: Option<DirectEvidence>| -> Option<Accepted> {
         let h = held_out(ctx, effect_of(ctx, library, s).effect(), &s.fit, &baselines);
-        h.passes().then_some(h)
+        h.passes().then_some(Accepted {
+            held_out: h,
+            confirmation,
+        })
+    };
+    let accepted = |s: &Scored| holds(s, adequate(s)?);
+    // An adequate single effect that changes nothing reported leaves the paper's model.
+    let name_single = |s: Scored, a: Accepted| {
+        let m = against_none(&s);
+        if m.material {
+            finish(Some(s), Verdict::Effect, Some(a), Some(m), None)
+        } else {
+            finish(None, Verdict::Immaterial, None, Some(m), None)
+        }
     };
     let best = singles.first().cloned();
     let mut first_failure = Verdict::TooLittleImprovement;
+    // A single confirmed only directly is named when no pair is adequate (its held-out figures
+    // are computed only then).
+    let mut confirmed_single = None;
     if let Some(b) = &best {
         match gates(b, none.rms, none_bic, margin_now) {
             Some(v) => first_failure = v,
             None => {
-                if let Some(h) = accepted(b) {
-                    // An adequate effect that changes nothing reported leaves the paper's model.
-                    let m = against_none(b);
-                    return if m.material {
-                        finish(Some(b.clone()), Verdict::Effect, Some(h), Some(m), None)
-                    } else {
-                        finish(None, Verdict::Immaterial, None, Some(m), None)
-                    };
+                match adequate(b) {
+                    Some(None) => {
+                        if let Some(a) = holds(b, None) {
+                            return name_single(b.clone(), a);
+                        }
+                    }
+                    Some(evidence) => confirmed_single = Some((b, evidence)),
+                    None => {}
                 }
                 first_failure = Verdict::NotAdequate;
             }
@@ -484,6 +538,9 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
                 };
             }
         }
+    }
+    if let Some(a) = confirmed_single.and_then(|(b, evidence)| Some((b, holds(b, evidence)?))) {
+        return name_single(a.0.clone(), a.1);
     }
     // Above the noise: the combined residual, or one channel misfitting by a margin that no
     // imperfection of the QS curve explains.

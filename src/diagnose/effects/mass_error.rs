@@ -71,6 +71,17 @@ impl Effect for MassError {
         )
     }
 
+    fn fitted_mass(&self, v: &[f64]) -> Option<(Vehicle, f64)> {
+        Some((self.vehicle, v[0]))
+    }
+
+    fn caveats(&self, ctx: &Context) -> Vec<String> {
+        if !ctx.observation.force_measured {
+            return Vec::new();
+        }
+        vec!["A constant ratio of M·A to IF is also what a calibration (gain) error between the force and the acceleration channels gives: the test weight and the sensors' calibration records tell the two apart.".into()]
+    }
+
     fn confounded_without_force(&self) -> Option<&'static str> {
         Some("a bumper curve scaled in force (a stiffer or softer system): without a force channel M·A is the only force, so a mass error and a scaled curve both change the accelerations by a constant factor")
     }

@@ -1,0 +1,80 @@
+//! Confirmation by a direct measurement. An effect that gives part of a vehicle a motion of its
+//! own (an engine on its mounts, the stack ahead of the body's accelerometer) predicts what that
+//! part's own accelerometer reads. When the recording has such a channel and no fit used it, the
+//! channel observes the part directly: a model that predicts it much better than the paper's
+//! model (which moves the part with the body), and predicts every other longitudinal channel no
+//! fit used better too, has named physics that is there, even when a misfit the vocabulary lacks
+//! (structural ringing of the body, an unloading path unlike the rebound line) keeps a fitted
+//! channel above its noise floor. The selection ([`super::select`]) judges the figures gathered
+//! here.
+
+use super::augmented_model::{AugmentedModel, Prediction, Vehicle};
+use super::effect::Context;
+use super::prediction::{self, Measures, PredictionTest};
+
+/// The channels no fit used, predicted by a model that moves part of a vehicle on its own.
+#[derive(Debug, Clone)]
+pub struct DirectEvidence {
+    /// The accelerometers on the parts the model moves on their own (an engine accelerometer on
+    /// a vehicle whose model has a second mass).
+    pub direct: Vec<PredictionTest>,
+    /// Every other longitudinal channel no fit used.
+    pub others: Vec<PredictionTest>,
+}
+
+impl DirectEvidence {
+    /// Predicts the channels no fit used with `model` (its prediction `prediction`) and the
+    /// paper's model; `None` when the model moves no part on its own or no channel no fit used
+    /// is an accelerometer on such a part.
+    pub fn gather(ctx: &Context, model: &AugmentedModel, prediction: &Prediction) -> Option<Self> {
+        let moves_on_its_own = |v: Vehicle| match v {
+            Vehicle::Bullet => model.bullet.second_mass.is_some(),
+            Vehicle::Target => model
+                .target
+                .as_ref()
+                .is_some_and(|t| t.second_mass.is_some()),
+        };
+        let time_base = (ctx.observation.start_s, ctx.observation.dt_s);
+        let (mut direct, mut others) = (Vec::new(), Vec::new());
+        for c in ctx.unfitted {
+            let tests = prediction::test(
+                std::slice::from_ref(c),
+                ctx.baseline_prediction,
+                prediction,
+                time_base,
+            );
+            for t in tests {
+                match t.measures {
+                    Measures::EngineLongitudinal if moves_on_its_own(c.vehicle) => direct.push(t),
+                    Measures::EngineLongitudinal | Measures::BodyLongitudinal => others.push(t),
+                    Measures::OffAxis | Measures::Rotation => {}
+                }
+            }
+        }
+        (!direct.is_empty()).then_some(DirectEvidence { direct, others })
+    }
+
+    /// True when every direct channel is predicted with a residual below `improvement` of the
+    /// paper's model's, and every other longitudinal channel no fit used better than by the
+    /// paper's model.
+    pub fn confirms(&self, improvement: f64) -> bool {
+        self.direct
+            .iter()
+            .all(|t| t.rms_diagnosed_model < improvement * t.rms_paper_model)
+            && self
+                .others
+                .iter()
+                .all(|t| t.rms_diagnosed_model < t.rms_paper_model)
+    }
+
+    /// One sentence on the direct channels for the explanation.
+    pub fn words(&self) -> String {
+        let list: Vec<&str> = self.direct.iter().map(|t| t.channel.as_str()).collect();
+        format!(
+            "It is named because the accelerometer{} on the part it moves on its own ({}), which no fit used, confirm{} it directly (their figures close this explanation).",
+            if list.len() == 1 { "" } else { "s" },
+            list.join("; "),
+            if list.len() == 1 { "s" } else { "" }
+        )
+    }
+}
