@@ -200,9 +200,12 @@ pub fn words(tests: &[PredictionTest]) -> Option<String> {
             )
         })
         .collect();
+    let channels = match predicted.len() {
+        1 => "the 1 longitudinal channel".to_string(),
+        n => format!("the {n} longitudinal channels"),
+    };
     Some(format!(
-        "Of the {} longitudinal channels no fit used, the diagnosed model predicts {better} better than the paper's model ({}).",
-        predicted.len(),
+        "Of {channels} no fit used, the diagnosed model predicts {better} better than the paper's model ({}).",
         list.join("; ")
     ))
 }

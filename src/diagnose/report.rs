@@ -349,7 +349,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                         explain_effect(ctx, e, &member, rms_before, window, &alike, &sel);
                     let why = match sel.unnamed_member.map(|u| u.why) {
                         Some(Unnamed::NotSignificant { bic_gain, margin }) => format!(
-                            "Only with it is every channel adequate, but it lowers the BIC by {bic_gain:.1} against the {margin:.1} a second effect must clear, so it is not named."
+                            "Only with it does the fit pass the adequacy test, but it lowers the BIC by {bic_gain:.1} against the {margin:.1} a second effect must clear, so it is not named."
                         ),
                         _ => "It changes no reported figure by more than its tolerance, so it is not named.".into(),
                     };

@@ -180,11 +180,10 @@ fn blind_evaluation_on_concealed_effects() {
 }
 
 /// The real barrier test: the diagnosis must locate where the barrier force departs from
-/// mass × acceleration (near 30 ms) and find its best candidate in the part of the bullet ahead
-/// of the crossmember accelerometers: an engine stack that meets the barrier after a gap. The
-/// model (named, or the best partial of `unexplained`) improves the held-out residual by ≥ 30 %
-/// with no channel worse, and predicts the engine accelerometer, which no fit uses, better than
-/// the paper's model.
+/// mass × acceleration (near 30 ms) and name the part of the bullet ahead of the crossmember
+/// accelerometers: an engine stack that meets the barrier after a gap, confirmed by the engine
+/// accelerometers, which no fit uses. The model improves the held-out residual by ≥ 30 % with
+/// no channel worse.
 #[test]
 fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -212,11 +211,19 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
     assert_eq!(best.vehicle.as_deref(), Some("bullet"));
     assert!(best.parameters.contains_key("stack_gap_m"), "{best:?}");
     assert!(best.rms_after < 0.7 * d.fit.rms_before);
-    assert!(
-        ["sprung_mass", "unexplained"].contains(&d.effect.as_str()),
-        "{}",
-        d.effect
-    );
+    // The fitted channels stay above their noise (ringing of the body, the barrier's unloading),
+    // but the engine accelerometers, which no fit uses, confirm the part directly.
+    assert_eq!(d.effect, "sprung_mass", "{}", d.explanation);
+    assert_eq!(d.vehicle.as_deref(), Some("bullet"));
+    assert!(!d.adequacy.channels_left.is_empty(), "{:?}", d.adequacy);
+    let confirmed: Vec<&str> = d
+        .adequacy
+        .confirmed_by
+        .iter()
+        .map(|p| p.channel.as_str())
+        .collect();
+    assert_eq!(confirmed.len(), 2, "{confirmed:?}");
+    assert!(confirmed.iter().all(|c| c.contains("ENGINE")), "{confirmed:?}");
     let h = &d.fit.held_out;
     assert!(h.rms_after <= 0.7 * h.rms_before, "{h:?}");
     assert!(h.channels.iter().all(|c| !c.worse), "{h:?}");
@@ -972,7 +979,7 @@ fn a_second_effect_adequacy_needs_but_the_evidence_does_not_is_not_named() {
     assert_eq!(d.effects.len(), 1, "{}", d.explanation);
     assert!(
         d.explanation
-            .contains("Only with it is every channel adequate"),
+            .contains("Only with it does the fit pass the adequacy test"),
         "{}",
         d.explanation
     );

@@ -2,6 +2,7 @@
 //! binary builds and links once). One module per subject.
 
 mod collinearity;
+mod confirmation;
 mod common;
 mod diagnosis;
 mod hardening;
