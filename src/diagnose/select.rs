@@ -487,9 +487,8 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
         let with_best = p.first == b.first || p.second == Some(b.first);
         // A pair confirmed only directly does not displace a single so confirmed unless it beats
         // it by the margin.
-        let displaces = |a: &Accepted| {
-            a.confirmation.is_none() || beats_single || confirmed_single.is_none()
-        };
+        let displaces =
+            |a: &Accepted| a.confirmation.is_none() || beats_single || confirmed_single.is_none();
         if gates(p, none.rms, none_bic, margin_now).is_none() && (beats_single || with_best) {
             if let Some(h) = accepted(p).filter(displaces) {
                 let whole = against_none(p);

@@ -127,13 +127,16 @@ fn diagnose(engine: EngineSensor) -> Diagnosis {
 }
 
 #[test]
-fn an_engine_accelerometer_no_fit_uses_confirms_a_sprung_mass_that_ringing_leaves_above_the_noise(
-) {
+fn an_engine_accelerometer_no_fit_uses_confirms_a_sprung_mass_that_ringing_leaves_above_the_noise()
+{
     // Without the engine's own sensor the ringing leaves the body's channel above its noise
     // whatever is fitted: nothing in the vocabulary is adequate.
     let blind = diagnose(EngineSensor::Absent);
     assert_eq!(blind.effect, "unexplained", "{}", blind.explanation);
-    let partial = blind.best_partial.as_ref().expect("a best partial candidate");
+    let partial = blind
+        .best_partial
+        .as_ref()
+        .expect("a best partial candidate");
     assert!(partial.effect.starts_with("sprung_mass"), "{partial:?}");
     assert!(blind.adequacy.confirmed_by.is_empty());
 

@@ -223,7 +223,10 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
         .map(|p| p.channel.as_str())
         .collect();
     assert_eq!(confirmed.len(), 2, "{confirmed:?}");
-    assert!(confirmed.iter().all(|c| c.contains("ENGINE")), "{confirmed:?}");
+    assert!(
+        confirmed.iter().all(|c| c.contains("ENGINE")),
+        "{confirmed:?}"
+    );
     let h = &d.fit.held_out;
     assert!(h.rms_after <= 0.7 * h.rms_before, "{h:?}");
     assert!(h.channels.iter().all(|c| !c.worse), "{h:?}");

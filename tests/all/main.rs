@@ -2,8 +2,8 @@
 //! binary builds and links once). One module per subject.
 
 mod collinearity;
-mod confirmation;
 mod common;
+mod confirmation;
 mod diagnosis;
 mod hardening;
 mod paper_model;
