@@ -15,8 +15,12 @@ use fender::synthetic::{random_scenario, write_case};
 fn prediction(c: &mut Criterion) {
     let curve = PiecewiseLinear::new(&[(0.0, 0.0), (0.2, 300e3), (0.5, 450e3), (0.8, 600e3)])
         .expect("curve");
-    let law = BumperLaw::new(curve, None, ReboundRule::RestitutionLine { restitution: 0.15 })
-        .expect("law");
+    let law = BumperLaw::new(
+        curve,
+        None,
+        ReboundRule::RestitutionLine { restitution: 0.15 },
+    )
+    .expect("law");
     let mut part = SecondMass::coupling(0.82, 2.5, 1.0, true, None);
     part.yield_force_n = Some(8.0 * 9.80665 * 310.0);
     part.stack = Some(Stack {

@@ -54,6 +54,19 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
             .collect();
         s.push_str(&format!("  effects:  {}\n", names.join(" + ")));
     }
+    if !d.adequacy.confirmed_by.is_empty() {
+        let by: Vec<&str> = d
+            .adequacy
+            .confirmed_by
+            .iter()
+            .map(|p| p.channel.as_str())
+            .collect();
+        s.push_str(&format!(
+            "  adequacy: confirmed directly by {} (no fit used them); above the noise still: {}\n",
+            by.join(", "),
+            d.adequacy.channels_left.join(", ")
+        ));
+    }
     for (k, v) in &d.parameters {
         match d.parameter_sd.get(k) {
             Some(sd) => s.push_str(&format!("  {k:<28} {v:.4} ± {sd:.4}\n")),

@@ -21,7 +21,9 @@
 //!   not collinear ([`super::collinearity`]) no candidate is adequate.
 //!
 //! Every threshold here was frozen on the blind seed 1 (and on development runs before it);
-//! figures are reported from other seeds.
+//! figures are reported from other seeds. The direct confirmation (eighth session) was written
+//! knowing that it names NHTSA 10146, the one real recording here with an engine accelerometer;
+//! its only threshold is [`MIN_IMPROVEMENT`], and no generator writes channels no fit uses.
 
 use super::augmented_model::Prediction;
 use super::confirmation::DirectEvidence;
