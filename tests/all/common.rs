@@ -258,17 +258,7 @@ pub fn v2v_case_as(
     }
     let (format_key, file) = match format {
         TestFormat::Ev5 => {
-            write_ev5(
-                dir,
-                "v2v",
-                &[
-                    (s.bullet_mass_kg, s.impact_speed_mps * 3.6),
-                    (s.target_mass_kg, 0.0),
-                ],
-                &channels,
-                trace.start_s,
-                trace.dt_s,
-            );
+            write_scenario_ev5(dir, "v2v", &s, &channels, trace.start_s, trace.dt_s);
             ("ev5", "v2v.EV5")
         }
         TestFormat::Mme => {
@@ -276,11 +266,54 @@ pub fn v2v_case_as(
             ("mme", "v2v.mme")
         }
     };
+    let mapping = "[recording.channels.bullet_accel_mps2]\nnumbers = [1]\n\n[recording.channels.target_accel_mps2]\nnumbers = [2]\n";
+    write_test_case(
+        dir,
+        "v2v",
+        &s,
+        &format!("format = \"{format_key}\"\nfile = \"{file}\""),
+        mapping,
+    )
+}
+
+/// Writes `channels` of the crash `s` as the EV5 test `STEM.EV5` in `dir` ([`write_ev5`]): both
+/// vehicles at their stated masses, the bullet at its impact speed.
+pub fn write_scenario_ev5(
+    dir: &Path,
+    stem: &str,
+    s: &fender::synthetic::Scenario,
+    channels: &[Ev5TestChannel],
+    start_s: f64,
+    dt_s: f64,
+) {
+    write_ev5(
+        dir,
+        stem,
+        &[
+            (s.bullet_mass_kg, s.impact_speed_mps * 3.6),
+            (s.target_mass_kg, 0.0),
+        ],
+        channels,
+        start_s,
+        dt_s,
+    );
+}
+
+/// Writes the case `STEM.toml` in `dir` for the crash `s` (its stated masses and speed, its QS
+/// curve file as [`write_case`] named it) whose `[recording]` has the keys `recording` and the
+/// CFC 60 class, then the channel tables `mapping`; returns it loaded.
+pub fn write_test_case(
+    dir: &Path,
+    stem: &str,
+    s: &fender::synthetic::Scenario,
+    recording: &str,
+    mapping: &str,
+) -> Case {
     let toml = format!(
-        "name = \"v2v\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{}_qs.csv\"\n\n[recording]\nformat = \"{format_key}\"\nfile = \"{file}\"\nfilter_cfc = 60\n\n[recording.channels.bullet_accel_mps2]\nnumbers = [1]\n\n[recording.channels.target_accel_mps2]\nnumbers = [2]\n",
+        "name = \"{stem}\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{}_qs.csv\"\n\n[recording]\n{recording}\nfilter_cfc = 60\n\n{mapping}",
         s.bullet_mass_kg, s.impact_speed_mps, s.target_mass_kg, s.name
     );
-    let case = dir.join("v2v.toml");
+    let case = dir.join(format!("{stem}.toml"));
     std::fs::write(&case, toml).unwrap();
     Case::load(&case).unwrap()
 }

@@ -4,7 +4,7 @@
 //! map and no fit uses, observes the engine directly: when it reads the engine's own motion the
 //! sprung mass is named; when it reads the body's motion, or is absent, nothing is.
 
-use crate::common::{write_ev5, Ev5TestChannel};
+use crate::common::{write_scenario_ev5, write_test_case, Ev5TestChannel};
 use fender::case::Case;
 use fender::diagnose::{diagnose_case, AugmentedModel, Diagnosis, SecondMass, VehicleBlocks};
 use fender::synthetic::{random_scenario, write_case};
@@ -99,24 +99,15 @@ fn ringing_crash(dir: &Path, engine: EngineSensor) -> Case {
         let values = in_g(a, false, &mut noise);
         channels.push(channel(1, "AC", "ENGN", "G'S", "ENGINE X", values));
     }
-    write_ev5(
+    write_scenario_ev5(dir, "ringing", &s, &channels, start_s, dt_s);
+    let mapping = "[recording.channels.contact_force_n]\nnumbers = [1]\n\n[recording.channels.bullet_accel_mps2]\nnumbers = [2]\n\n[recording.channels.target_accel_mps2]\nnumbers = [3]\n";
+    write_test_case(
         dir,
         "ringing",
-        &[
-            (s.bullet_mass_kg, s.impact_speed_mps * 3.6),
-            (s.target_mass_kg, 0.0),
-        ],
-        &channels,
-        start_s,
-        dt_s,
-    );
-    let toml = format!(
-        "name = \"ringing\"\n\n[bullet]\nmass_kg = {:.1}\nimpact_speed_mps = {:.4}\n\n[target]\nmass_kg = {:.1}\n\n[bumper_system]\ncurve = \"{}_qs.csv\"\n\n[recording]\nformat = \"ev5\"\nfile = \"ringing.EV5\"\nfilter_cfc = 60\ncontact_time_s = 0.0\n\n[recording.channels.contact_force_n]\nnumbers = [1]\n\n[recording.channels.bullet_accel_mps2]\nnumbers = [2]\n\n[recording.channels.target_accel_mps2]\nnumbers = [3]\n",
-        s.bullet_mass_kg, s.impact_speed_mps, s.target_mass_kg, s.name
-    );
-    let case = dir.join("ringing.toml");
-    std::fs::write(&case, toml).unwrap();
-    Case::load(&case).unwrap()
+        &s,
+        "format = \"ev5\"\nfile = \"ringing.EV5\"\ncontact_time_s = 0.0",
+        mapping,
+    )
 }
 
 fn diagnose(engine: EngineSensor) -> Diagnosis {
