@@ -4,7 +4,9 @@
 //! - a lateral accelerometer whose velocity change over the contact is a large fraction of its
 //!   vehicle's change along x (an oblique impact);
 //! - a yaw-rate sensor whose change over the contact shows the impulse acting far off the
-//!   vehicle's centre of gravity (an offset, yawing impact).
+//!   vehicle's centre of gravity (an offset, yawing impact);
+//! - a left and a right longitudinal accelerometer of one vehicle whose velocity changes differ
+//!   by as much as such a yaw gives, when the recording has no yaw-rate sensor.
 //!
 //! A misfit is then physics outside the vocabulary, and no effect is named.
 
@@ -28,6 +30,10 @@ pub const OBLIQUE_LIMIT_DEG: f64 = 18.2;
 pub const ECCENTRIC_LIMIT: f64 = 0.05;
 /// Vehicle length assumed when the recording's header states none, m (a mid-size car).
 pub const ASSUMED_LENGTH_M: f64 = 4.5;
+/// Lateral spacing assumed between a left and a right longitudinal accelerometer of one
+/// vehicle, m. Neither EV5 nor ISO-MME states where a sensor sits; the sills and the ends of the
+/// rear-seat crossmember, where such pairs are mounted, are 1.0–1.4 m apart in a passenger car.
+pub const ASSUMED_SIDE_SPACING_M: f64 = 1.2;
 /// Span after separation over which a yaw rate is averaged, s.
 const YAW_SPAN_S: f64 = 0.01;
 /// Pre-impact record used to take out a sensor's zero offset, s.
@@ -59,7 +65,35 @@ pub struct YawMotion {
     pub channel: String,
     /// The vehicle it is on.
     pub vehicle: &'static str,
-    /// Its yaw rate's change from first contact to separation, rad/s (signed).
+    /// Its yaw and what it says of the impulse's lever arm.
+    #[serde(flatten)]
+    pub rotation: Rotation,
+}
+
+/// The yaw a left and a right longitudinal accelerometer of one vehicle show between them: a
+/// point at lateral position y reads a_x − ψ̈·y, so their velocity changes differ by Δω·spacing.
+#[derive(Debug, Clone, Serialize)]
+pub struct SideMotion {
+    /// The left sensor.
+    pub left: String,
+    /// The right sensor.
+    pub right: String,
+    /// The vehicle they are on.
+    pub vehicle: &'static str,
+    /// The left sensor's velocity change along x from first contact to separation, m/s.
+    pub delta_v_left_mps: f64,
+    /// The right sensor's, m/s.
+    pub delta_v_right_mps: f64,
+    /// Their spacing across the vehicle, m ([`ASSUMED_SIDE_SPACING_M`]).
+    pub spacing_assumed_m: f64,
+    /// The yaw and what it says of the impulse's lever arm.
+    pub rotation: Rotation,
+}
+
+/// What a yaw-rate change over the contact says of where the impulse acted.
+#[derive(Debug, Clone, Serialize)]
+pub struct Rotation {
+    /// The yaw rate's change from first contact to separation, rad/s (signed).
     pub delta_yaw_rate_radps: f64,
     /// The vehicle's velocity change along x over the same span, m/s (signed).
     pub delta_v_longitudinal_mps: f64,
@@ -76,6 +110,42 @@ pub struct YawMotion {
     pub rotation_share: f64,
 }
 
+impl Rotation {
+    /// The rotation of a vehicle `length` long (`None`: not stated) whose yaw rate changed by
+    /// `delta_yaw_rate_radps` while its velocity along x changed by `delta_v_longitudinal_mps`.
+    fn new(delta_yaw_rate_radps: f64, delta_v_longitudinal_mps: f64, length: Option<f64>) -> Self {
+        let vehicle_length_m = length.unwrap_or(ASSUMED_LENGTH_M);
+        let k = vehicle_length_m / 12f64.sqrt();
+        let lever_arm_m = delta_yaw_rate_radps.abs() * k * k
+            / delta_v_longitudinal_mps.abs().max(f64::MIN_POSITIVE);
+        Rotation {
+            delta_yaw_rate_radps,
+            delta_v_longitudinal_mps,
+            vehicle_length_m,
+            length_assumed: length.is_none(),
+            radius_of_gyration_m: k,
+            lever_arm_m,
+            rotation_share: (lever_arm_m / k).powi(2),
+        }
+    }
+
+    /// The explanation's words from "the impulse acted" on, beyond `limit` (a share).
+    fn words(&self, limit: f64) -> String {
+        let length = if self.length_assumed {
+            format!("an assumed length of {:.1} m", self.vehicle_length_m)
+        } else {
+            format!("its length of {:.2} m", self.vehicle_length_m)
+        };
+        format!(
+            "With a yaw radius of gyration of {:.2} m (from {length}), the impulse acted {:.2} m from the centre of gravity and rotation added {:.0} % to the contact point's velocity change, above the {:.0} % within which a one-dimensional model holds: an offset, yawing impact that the one-dimensional vocabulary cannot describe, so no effect of it is named.",
+            self.radius_of_gyration_m,
+            self.lever_arm_m,
+            100.0 * self.rotation_share,
+            100.0 * limit
+        )
+    }
+}
+
 /// The collinearity check of one diagnosis (JSON `collinearity`).
 #[derive(Debug, Clone, Serialize)]
 pub struct Collinearity {
@@ -87,6 +157,8 @@ pub struct Collinearity {
     pub rotation_share_limit: f64,
     /// Every yaw-rate sensor read.
     pub yaw: Vec<YawMotion>,
+    /// Every left and right pair of longitudinal accelerometers read.
+    pub sides: Vec<SideMotion>,
     /// False when any of them exceeds its limit.
     pub collinear: bool,
 }
@@ -105,16 +177,37 @@ impl Collinearity {
             .filter(|c| c.measures == Measures::Rotation && c.source.axis == SensorAxis::Vertical)
             .filter_map(|c| yaw_motion(obs, c))
             .collect();
-        if lateral.is_empty() && yaw.is_empty() {
+        let longitudinal: Vec<&UnfittedChannel> = unfitted
+            .iter()
+            .filter(|c| c.measures == Measures::BodyLongitudinal)
+            .collect();
+        let mut sides = Vec::new();
+        for (i, a) in longitudinal.iter().enumerate() {
+            for b in &longitudinal[i + 1..] {
+                let pair = match left_and_right(&a.source.location, &b.source.location) {
+                    Some(true) if a.vehicle == b.vehicle => (a, b),
+                    Some(false) if a.vehicle == b.vehicle => (b, a),
+                    _ => continue,
+                };
+                sides.extend(side_motion(obs, pair.0, pair.1));
+            }
+        }
+        if lateral.is_empty() && yaw.is_empty() && sides.is_empty() {
             return None;
         }
         let collinear = lateral.iter().all(|m| m.angle_deg <= OBLIQUE_LIMIT_DEG)
-            && yaw.iter().all(|m| m.rotation_share <= ECCENTRIC_LIMIT);
+            && yaw
+                .iter()
+                .all(|m| m.rotation.rotation_share <= ECCENTRIC_LIMIT)
+            && sides
+                .iter()
+                .all(|m| m.rotation.rotation_share <= ECCENTRIC_LIMIT);
         Some(Collinearity {
             limit_deg: OBLIQUE_LIMIT_DEG,
             lateral,
             rotation_share_limit: ECCENTRIC_LIMIT,
             yaw,
+            sides,
             collinear,
         })
     }
@@ -130,15 +223,23 @@ impl Collinearity {
             .iter()
             .filter(|m| m.angle_deg > self.limit_deg)
             .max_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
+        let limit = self.rotation_share_limit;
+        let share = |r: &Rotation| r.rotation_share;
         let yawing = self
             .yaw
             .iter()
-            .filter(|m| m.rotation_share > self.rotation_share_limit)
-            .max_by(|a, b| a.rotation_share.total_cmp(&b.rotation_share));
-        match (oblique, yawing) {
-            (Some(m), _) => Some(m.words(self.limit_deg)),
-            (None, Some(m)) => Some(m.words(self.rotation_share_limit)),
-            (None, None) => None,
+            .filter(|m| share(&m.rotation) > limit)
+            .max_by(|a, b| share(&a.rotation).total_cmp(&share(&b.rotation)));
+        let sides = self
+            .sides
+            .iter()
+            .filter(|m| share(&m.rotation) > limit)
+            .max_by(|a, b| share(&a.rotation).total_cmp(&share(&b.rotation)));
+        match (oblique, yawing, sides) {
+            (Some(m), _, _) => Some(m.words(self.limit_deg)),
+            (None, Some(m), _) => Some(m.words(limit)),
+            (None, None, Some(m)) => Some(m.words(limit)),
+            (None, None, None) => None,
         }
     }
 }
@@ -161,21 +262,33 @@ impl LateralMotion {
 impl YawMotion {
     /// The explanation's sentence on this sensor, beyond `limit` (a share).
     fn words(&self, limit: f64) -> String {
-        let length = if self.length_assumed {
-            format!("an assumed length of {:.1} m", self.vehicle_length_m)
-        } else {
-            format!("its length of {:.2} m", self.vehicle_length_m)
-        };
+        let r = &self.rotation;
         format!(
-            " The crash was not collinear: {} on the {} changed its yaw rate by {:.1}°/s during the contact against a velocity change of {:.2} m/s along x. With a yaw radius of gyration of {:.2} m (from {length}), the impulse acted {:.2} m from the centre of gravity and rotation added {:.0} % to the contact point's velocity change, above the {:.0} % within which a one-dimensional model holds: an offset, yawing impact that the one-dimensional vocabulary cannot describe, so no effect of it is named.",
+            " The crash was not collinear: {} on the {} changed its yaw rate by {:.1}°/s during the contact against a velocity change of {:.2} m/s along x. {}",
             self.channel,
             self.vehicle,
-            self.delta_yaw_rate_radps.abs().to_degrees(),
-            self.delta_v_longitudinal_mps.abs(),
-            self.radius_of_gyration_m,
-            self.lever_arm_m,
-            100.0 * self.rotation_share,
-            100.0 * limit
+            r.delta_yaw_rate_radps.abs().to_degrees(),
+            r.delta_v_longitudinal_mps.abs(),
+            r.words(limit)
+        )
+    }
+}
+
+impl SideMotion {
+    /// The explanation's sentence on this pair, beyond `limit` (a share).
+    fn words(&self, limit: f64) -> String {
+        let r = &self.rotation;
+        format!(
+            " The crash was not collinear: on the {}, {} and {} changed velocity along x by {:.2} and {:.2} m/s during the contact (the vehicle by {:.2} m/s). Taken {:.1} m apart (the file gives no spacing), that is a yaw-rate change of {:.1}°/s. {}",
+            self.vehicle,
+            self.left,
+            self.right,
+            self.delta_v_left_mps,
+            self.delta_v_right_mps,
+            r.delta_v_longitudinal_mps,
+            self.spacing_assumed_m,
+            r.delta_yaw_rate_radps.abs().to_degrees(),
+            r.words(limit)
         )
     }
 }
@@ -218,6 +331,15 @@ impl OverContact {
             offset_removed,
         })
     }
+
+    /// Its velocity change, offset removed, from first contact to `obs`'s separation (samples
+    /// `dt_s` apart), m/s.
+    fn delta_v(&self, obs: &Observation, dt_s: f64) -> f64 {
+        (0..self.x.len())
+            .filter(|&k| self.times[k] >= 0.0 && self.times[k] <= obs.separation_s)
+            .map(|k| (self.x[k] - self.offset) * dt_s)
+            .sum()
+    }
 }
 
 /// The yaw-rate change of `c` over the contact, and what it says of the impulse's lever arm;
@@ -234,22 +356,55 @@ fn yaw_motion(obs: &Observation, c: &UnfittedChannel) -> Option<YawMotion> {
         return None;
     }
     let delta_yaw_rate_radps = after.iter().sum::<f64>() / after.len() as f64 - r.offset;
-    let delta_v_longitudinal_mps = longitudinal_delta_v(obs, c.vehicle);
-    let length = c.source.vehicle_length_m;
-    let vehicle_length_m = length.unwrap_or(ASSUMED_LENGTH_M);
-    let k = vehicle_length_m / 12f64.sqrt();
-    let lever_arm_m =
-        delta_yaw_rate_radps.abs() * k * k / delta_v_longitudinal_mps.abs().max(f64::MIN_POSITIVE);
     Some(YawMotion {
         channel: c.source.label.clone(),
         vehicle: c.vehicle.name(),
-        delta_yaw_rate_radps,
-        delta_v_longitudinal_mps,
-        vehicle_length_m,
-        length_assumed: length.is_none(),
-        radius_of_gyration_m: k,
-        lever_arm_m,
-        rotation_share: (lever_arm_m / k).powi(2),
+        rotation: Rotation::new(
+            delta_yaw_rate_radps,
+            longitudinal_delta_v(obs, c.vehicle),
+            c.source.vehicle_length_m,
+        ),
+    })
+}
+
+/// Whether location codes `a` and `b` name the two sides of one place: of equal length, they
+/// differ in one character only, `L` in one and `R` in the other (EV5's `FLLR` and `FLRR`).
+/// `Some(true)` when `a` is the left one.
+fn left_and_right(a: &str, b: &str) -> Option<bool> {
+    if a.len() != b.len() {
+        return None;
+    }
+    let mut differing = a.chars().zip(b.chars()).filter(|(x, y)| x != y);
+    match (differing.next(), differing.next()) {
+        (Some(('L', 'R')), None) => Some(true),
+        (Some(('R', 'L')), None) => Some(false),
+        _ => None,
+    }
+}
+
+/// The yaw that `left` and `right`, longitudinal accelerometers of one vehicle, show between
+/// them over the contact; `None` when either is not valid over the whole contact.
+fn side_motion(
+    obs: &Observation,
+    left: &UnfittedChannel,
+    right: &UnfittedChannel,
+) -> Option<SideMotion> {
+    let delta_v_left_mps = OverContact::of(obs, left)?.delta_v(obs, left.source.dt_s);
+    let delta_v_right_mps = OverContact::of(obs, right)?.delta_v(obs, right.source.dt_s);
+    // a_left − a_right = −ψ̈·(y_left − y_right): the yaw acceleration integrates to Δω.
+    let delta_yaw_rate_radps = (delta_v_right_mps - delta_v_left_mps) / ASSUMED_SIDE_SPACING_M;
+    Some(SideMotion {
+        left: left.source.label.clone(),
+        right: right.source.label.clone(),
+        vehicle: left.vehicle.name(),
+        delta_v_left_mps,
+        delta_v_right_mps,
+        spacing_assumed_m: ASSUMED_SIDE_SPACING_M,
+        rotation: Rotation::new(
+            delta_yaw_rate_radps,
+            longitudinal_delta_v(obs, left.vehicle),
+            left.source.vehicle_length_m,
+        ),
     })
 }
 
@@ -257,17 +412,9 @@ fn yaw_motion(obs: &Observation, c: &UnfittedChannel) -> Option<YawMotion> {
 /// `None` when the channel is not valid over the whole contact.
 fn lateral_motion(obs: &Observation, c: &UnfittedChannel) -> Option<LateralMotion> {
     let s = &c.source;
-    let contact_end = obs.separation_s;
-    let OverContact {
-        x,
-        times,
-        offset,
-        offset_removed,
-    } = OverContact::of(obs, c)?;
-    let delta_v_lateral_mps: f64 = (0..x.len())
-        .filter(|&k| times[k] >= 0.0 && times[k] <= contact_end)
-        .map(|k| (x[k] - offset) * s.dt_s)
-        .sum();
+    let record = OverContact::of(obs, c)?;
+    let delta_v_lateral_mps = record.delta_v(obs, s.dt_s);
+    let offset_removed = record.offset_removed;
     let delta_v_longitudinal_mps = longitudinal_delta_v(obs, c.vehicle);
     let angle_deg = delta_v_lateral_mps
         .abs()

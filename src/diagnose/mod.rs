@@ -35,7 +35,8 @@ pub use augmented_model::{
     AugmentedModel, Prediction, SecondMass, Stack, TireForce, VehicleBlocks,
 };
 pub use collinearity::{
-    Collinearity, LateralMotion, YawMotion, ASSUMED_LENGTH_M, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG,
+    Collinearity, LateralMotion, Rotation, SideMotion, YawMotion, ASSUMED_LENGTH_M,
+    ASSUMED_SIDE_SPACING_M, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG,
 };
 pub use fit::predict;
 pub use prediction::{Measures, PredictionTest};

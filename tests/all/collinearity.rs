@@ -1,10 +1,13 @@
 //! The collinearity check of the diagnosis: an accelerometer-only vehicle-to-vehicle test in EV5
-//! whose unmapped lateral accelerometers show an oblique impact, or whose yaw-rate sensor shows
-//! an impulse far off the centre of gravity, is not explained by any one-dimensional effect; the
-//! same test with little lateral motion or yaw is.
+//! whose unmapped lateral accelerometers show an oblique impact, or whose yaw-rate sensor (or
+//! pair of left and right longitudinal accelerometers) shows an impulse far off the centre of
+//! gravity, is not explained by any one-dimensional effect; the same test with little lateral
+//! motion or yaw is.
 
-use crate::common::{v2v_case, v2v_case_as, Sideways, TestFormat, LENGTH_M};
-use fender::diagnose::{diagnose_case, Diagnosis, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG};
+use crate::common::{v2v_case, v2v_case_as, Sideways, TestFormat, LENGTH_M, SIDE_SPACING_M};
+use fender::diagnose::{
+    diagnose_case, Diagnosis, ASSUMED_SIDE_SPACING_M, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG,
+};
 
 fn diagnose_v2v(sideways: Sideways) -> Diagnosis {
     let dir = tempfile::tempdir().unwrap();
@@ -57,7 +60,7 @@ fn a_yawing_crash_is_not_explained_by_a_one_dimensional_effect() {
     let check = central.collinearity.as_ref().expect("yaw rate read");
     assert!(check.lateral.is_empty());
     assert_eq!(check.yaw.len(), 1, "{check:?}");
-    let yaw = &check.yaw[0];
+    let yaw = &check.yaw[0].rotation;
     assert!(!yaw.length_assumed && (yaw.vehicle_length_m - LENGTH_M).abs() < 1e-9);
     assert!((yaw.lever_arm_m - 0.1).abs() < 0.01, "{yaw:?}");
     assert!(check.collinear, "{check:?}");
@@ -66,7 +69,7 @@ fn a_yawing_crash_is_not_explained_by_a_one_dimensional_effect() {
     // model; the misfit is not put down to an effect of the vocabulary.
     let offset = diagnose_v2v(Sideways::Yaw(0.6));
     let check = offset.collinearity.as_ref().expect("yaw rate read");
-    let yaw = &check.yaw[0];
+    let yaw = &check.yaw[0].rotation;
     assert!((yaw.lever_arm_m - 0.6).abs() < 0.03, "{yaw:?}");
     assert!(yaw.rotation_share > ECCENTRIC_LIMIT && !check.collinear);
     assert_eq!(offset.effect, "unexplained", "{}", offset.explanation);
@@ -96,7 +99,7 @@ fn an_iso_mme_yaw_rate_sensor_is_read_with_an_assumed_length() {
     let d = diagnose_case(&case).unwrap();
     let check = d.collinearity.as_ref().expect("yaw rate read");
     assert_eq!(check.yaw.len(), 1, "{check:?}");
-    let yaw = &check.yaw[0];
+    let yaw = &check.yaw[0].rotation;
     assert!(yaw.length_assumed);
     assert_eq!(yaw.vehicle_length_m, fender::diagnose::ASSUMED_LENGTH_M);
     assert!((yaw.lever_arm_m - 0.6).abs() < 0.03, "{yaw:?}");
@@ -107,4 +110,37 @@ fn an_iso_mme_yaw_rate_sensor_is_read_with_an_assumed_length() {
         "{}",
         d.explanation
     );
+}
+
+#[test]
+fn left_and_right_accelerometers_show_a_yawing_crash_without_a_yaw_rate_sensor() {
+    assert_eq!(SIDE_SPACING_M, ASSUMED_SIDE_SPACING_M);
+    // The impulse 0.1 m off the centre of gravity: the sills' velocity changes differ by
+    // ΔV·e·spacing/k² (about 7 % of ΔV), rotation adds 0.6 %, and the concealed mass error is
+    // named.
+    let central = diagnose_v2v(Sideways::Sides(0.1));
+    let check = central.collinearity.as_ref().expect("sill pair read");
+    assert!(check.lateral.is_empty() && check.yaw.is_empty());
+    assert_eq!(check.sides.len(), 1, "{check:?}");
+    let sides = &check.sides[0];
+    assert!(sides.left.contains("LEFT"), "{sides:?}");
+    assert!((sides.rotation.lever_arm_m - 0.1).abs() < 0.01, "{sides:?}");
+    assert!(check.collinear, "{check:?}");
+    assert_eq!(central.effect, "mass_error", "{}", central.explanation);
+    // 0.6 m off: rotation adds about 20 %; nothing of the vocabulary is named.
+    let offset = diagnose_v2v(Sideways::Sides(0.6));
+    let check = offset.collinearity.as_ref().expect("sill pair read");
+    let sides = &check.sides[0];
+    assert!((sides.rotation.lever_arm_m - 0.6).abs() < 0.03, "{sides:?}");
+    assert!(sides.rotation.rotation_share > ECCENTRIC_LIMIT && !check.collinear);
+    assert_eq!(offset.effect, "unexplained", "{}", offset.explanation);
+    assert!(
+        offset
+            .explanation
+            .contains("apart (the file gives no spacing)"),
+        "{}",
+        offset.explanation
+    );
+    // The sills are read, not fitted; each is predicted as the body's acceleration.
+    assert_eq!(offset.fit.rms_before, central.fit.rms_before);
 }

@@ -156,7 +156,13 @@ pub enum Sideways {
     /// centre of gravity, m (the EV5 header gives a length of [`LENGTH_M`]), plus a 0.3°/s
     /// zero offset.
     Yaw(f64),
+    /// Left and right sill x accelerometers on the bullet, [`SIDE_SPACING_M`] apart, reading
+    /// the yaw of an impulse acting this far from its centre of gravity, m.
+    Sides(f64),
 }
+
+/// The spacing of the sill accelerometers [`Sideways::Sides`] writes, m.
+pub const SIDE_SPACING_M: f64 = 1.2;
 
 /// The vehicle length [`write_ev5`] writes, m.
 pub const LENGTH_M: f64 = 4.6;
@@ -209,7 +215,7 @@ pub fn v2v_case_as(
         channel(2, "XG", "TARGET RIGHT REAR SILL X", in_g(&target_x)),
     ];
     match sideways {
-        Sideways::Nothing => {}
+        Sideways::Nothing | Sideways::Sides(_) => {}
         Sideways::Lateral(fraction) => {
             let lateral =
                 |a: &[f64]| -> Vec<f64> { a.iter().map(|v| (fraction * v + 0.5) / G).collect() };
@@ -255,6 +261,23 @@ pub fn v2v_case_as(
                 values: yaw_dps,
             });
         }
+    }
+    if let Sideways::Sides(lever_arm_m) = sideways {
+        // A point at lateral position y reads a_x − ψ̈·y, with ψ̈ = a_x·e/k² for an impulse e off
+        // the centre of gravity (k = length/√12).
+        let k2 = LENGTH_M * LENGTH_M / 12.0;
+        let side = |y: f64| -> Vec<f64> {
+            bullet_x
+                .iter()
+                .map(|a| (a - a * lever_arm_m / k2 * y) / G)
+                .collect()
+        };
+        let sill = |location, description, y| Ev5TestChannel {
+            location,
+            ..channel(1, "XG", description, side(y))
+        };
+        channels.push(sill("FLLR", "BULLET LEFT SILL X", SIDE_SPACING_M / 2.0));
+        channels.push(sill("FLRR", "BULLET RIGHT SILL X", -SIDE_SPACING_M / 2.0));
     }
     let (format_key, file) = match format {
         TestFormat::Ev5 => {
