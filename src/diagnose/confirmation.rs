@@ -56,15 +56,18 @@ impl DirectEvidence {
 
     /// True when every direct channel is predicted with a residual below `improvement` of the
     /// paper's model's, and every other longitudinal channel no fit used better than by the
-    /// paper's model.
+    /// paper's model. A direct channel's residual must also be below its own peak (the
+    /// normalisation): a model that misses a channel by as much as the channel moves predicts
+    /// nothing of it, and a dead sensor, flat or noise only, confirms nothing (a soft-mounted
+    /// engine's small predicted pulse would otherwise "predict" its silence better than the
+    /// body's).
     pub fn confirms(&self, improvement: f64) -> bool {
-        self.direct
+        self.direct.iter().all(|t| {
+            t.rms_diagnosed_model < improvement * t.rms_paper_model && t.rms_diagnosed_model < 1.0
+        }) && self
+            .others
             .iter()
-            .all(|t| t.rms_diagnosed_model < improvement * t.rms_paper_model)
-            && self
-                .others
-                .iter()
-                .all(|t| t.rms_diagnosed_model < t.rms_paper_model)
+            .all(|t| t.rms_diagnosed_model < t.rms_paper_model)
     }
 
     /// One sentence on the direct channels for the explanation.
@@ -76,5 +79,38 @@ impl DirectEvidence {
             list.join("; "),
             if list.len() == 1 { "s" } else { "" }
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn engine(rms_paper_model: f64, rms_diagnosed_model: f64) -> PredictionTest {
+        PredictionTest {
+            channel: "95: TOP OF ENGINE X".into(),
+            measures: Measures::EngineLongitudinal,
+            compared_s: [0.0, 0.2],
+            rms_paper_model,
+            rms_diagnosed_model,
+            diagnosed_predicts_better: Some(rms_diagnosed_model < rms_paper_model),
+        }
+    }
+
+    /// An engine channel predicted well confirms; one both models miss by more than it moves
+    /// (a dead sensor against a soft-mounted engine's small pulse) does not, however much
+    /// smaller the diagnosed model's miss; nor does a redundant channel predicted worse.
+    #[test]
+    fn only_a_channel_the_model_predicts_confirms_it() {
+        let evidence = |direct, others| DirectEvidence { direct, others };
+        assert!(evidence(vec![engine(0.264, 0.078)], vec![]).confirms(0.9));
+        assert!(!evidence(vec![engine(0.173, 0.160)], vec![]).confirms(0.9));
+        assert!(!evidence(vec![engine(40.0, 12.0)], vec![]).confirms(0.9));
+        let redundant = |paper, diagnosed| PredictionTest {
+            measures: Measures::BodyLongitudinal,
+            ..engine(paper, diagnosed)
+        };
+        assert!(evidence(vec![engine(0.264, 0.078)], vec![redundant(0.12, 0.06)]).confirms(0.9));
+        assert!(!evidence(vec![engine(0.264, 0.078)], vec![redundant(0.12, 0.13)]).confirms(0.9));
     }
 }
