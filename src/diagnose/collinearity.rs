@@ -12,7 +12,7 @@
 
 use super::augmented_model::Vehicle;
 use super::observation::{ChannelKind, Observation};
-use super::prediction::{in_comparison_band, Measures, UnfittedChannel};
+use super::prediction::{Band, Measures, UnfittedChannel};
 use crate::recording::SensorAxis;
 use serde::Serialize;
 
@@ -295,19 +295,24 @@ impl SideMotion {
 
 /// An unmapped channel over the contact, in the comparison band: its samples, their times, and
 /// its zero offset from the pre-impact record.
-struct OverContact {
-    x: Vec<f64>,
+struct OverContact<'a> {
+    x: &'a [f64],
     times: Vec<f64>,
     offset: f64,
     offset_removed: bool,
 }
 
-impl OverContact {
+impl<'a> OverContact<'a> {
     /// `c`'s record; `None` when it is not valid over the whole contact (first contact to
     /// `obs`'s separation).
-    fn of(obs: &Observation, c: &UnfittedChannel) -> Option<Self> {
+    fn of(obs: &Observation, c: &'a UnfittedChannel) -> Option<Self> {
         let s = &c.source;
-        let (first, last, x) = in_comparison_band(s)?;
+        let Band {
+            first,
+            last,
+            values: x,
+        } = c.band.as_ref()?;
+        let (first, last) = (*first, *last);
         let times: Vec<f64> = (0..x.len())
             .map(|k| s.start_s + (first + k) as f64 * s.dt_s)
             .collect();

@@ -37,18 +37,15 @@ impl DirectEvidence {
         let time_base = (ctx.observation.start_s, ctx.observation.dt_s);
         let (mut direct, mut others) = (Vec::new(), Vec::new());
         for c in ctx.unfitted {
-            let tests = prediction::test(
-                std::slice::from_ref(c),
-                ctx.baseline_prediction,
-                prediction,
-                time_base,
-            );
-            for t in tests {
-                match t.measures {
-                    Measures::EngineLongitudinal if moves_on_its_own(c.vehicle) => direct.push(t),
-                    Measures::EngineLongitudinal | Measures::BodyLongitudinal => others.push(t),
-                    Measures::OffAxis | Measures::Rotation => {}
-                }
+            let Some(t) =
+                prediction::test_channel(c, ctx.baseline_prediction, prediction, time_base)
+            else {
+                continue;
+            };
+            match t.measures {
+                Measures::EngineLongitudinal if moves_on_its_own(c.vehicle) => direct.push(t),
+                Measures::EngineLongitudinal | Measures::BodyLongitudinal => others.push(t),
+                Measures::OffAxis | Measures::Rotation => {}
             }
         }
         (!direct.is_empty()).then_some(DirectEvidence { direct, others })
@@ -67,7 +64,7 @@ impl DirectEvidence {
         }) && self
             .others
             .iter()
-            .all(|t| t.rms_diagnosed_model < t.rms_paper_model)
+            .all(|t| t.diagnosed_predicts_better == Some(true))
     }
 
     /// One sentence on the direct channels for the explanation.

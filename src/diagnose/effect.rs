@@ -51,7 +51,7 @@ impl Context<'_> {
     }
 
     /// This context with `fitted_mass` in place of a stated mass.
-    pub fn with_fitted_mass(&self, fitted_mass: Option<(Vehicle, f64)>) -> Self {
+    fn with_fitted_mass(&self, fitted_mass: Option<(Vehicle, f64)>) -> Self {
         Context {
             fitted_mass,
             ..*self
@@ -157,11 +157,7 @@ impl Effect for Pair<'_> {
     }
 
     fn reported(&self, ctx: &Context, values: &[f64]) -> Vec<(&'static str, f64)> {
-        let (a, b) = values.split_at(values.len() - self.second_len());
-        let (for_first, for_second) = self.member_contexts(ctx, a, b);
-        let mut r = self.first.reported(&for_first, a);
-        r.extend(self.second.reported(&for_second, b));
-        r
+        self.members_reported(ctx, values).concat()
     }
 
     fn meaning(&self, ctx: &Context, values: &[f64]) -> String {
@@ -208,6 +204,16 @@ impl<'a> Pair<'a> {
 
     fn second_len(&self) -> usize {
         self.second_parameters
+    }
+
+    /// What each member reports at the pair's `values`, each with the mass the other fitted.
+    pub fn members_reported(&self, ctx: &Context, values: &[f64]) -> [Vec<(&'static str, f64)>; 2] {
+        let (a, b) = values.split_at(values.len() - self.second_len());
+        let (for_first, for_second) = self.member_contexts(ctx, a, b);
+        [
+            self.first.reported(&for_first, a),
+            self.second.reported(&for_second, b),
+        ]
     }
 
     /// The contexts each member reports in (values `a` and `b`): with the mass the other member

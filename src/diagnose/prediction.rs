@@ -34,6 +34,20 @@ pub struct UnfittedChannel {
     pub vehicle: Vehicle,
     /// What it measures.
     pub measures: Measures,
+    /// Its valid samples in the comparison band ([`in_comparison_band`]), filtered once.
+    pub band: Option<Band>,
+}
+
+/// A channel's valid span (first and last sample of its record) and its samples there, filtered
+/// to the comparison band.
+#[derive(Debug, Clone)]
+pub struct Band {
+    /// First valid sample.
+    pub first: usize,
+    /// Last valid sample.
+    pub last: usize,
+    /// The samples `first..=last`, in the comparison band.
+    pub values: Vec<f64>,
 }
 
 /// The prediction test of one unfitted channel (JSON `prediction_test`).
@@ -65,9 +79,9 @@ fn predicted(p: &Prediction, vehicle: Vehicle, m: Measures) -> Option<&[f64]> {
     }
 }
 
-/// The valid span of `c` (first and last sample) and its samples there filtered to the
-/// comparison band, as the fitted channels were; `None` when fewer than a dozen are valid.
-pub fn in_comparison_band(c: &UnmappedSensor) -> Option<(usize, usize, Vec<f64>)> {
+/// The valid span of `c` and its samples there filtered to the comparison band, as the fitted
+/// channels were; `None` when fewer than a dozen are valid.
+fn in_comparison_band(c: &UnmappedSensor) -> Option<Band> {
     let first = ((c.valid_s[0] - c.start_s) / c.dt_s).ceil().max(0.0) as usize;
     let last = (((c.valid_s[1] - c.start_s) / c.dt_s).floor().max(0.0) as usize)
         .min(c.values.len().checked_sub(1)?);
@@ -78,7 +92,11 @@ pub fn in_comparison_band(c: &UnmappedSensor) -> Option<(usize, usize, Vec<f64>)
     if COMPARISON_CFC.supports(c.dt_s) {
         x = cfc_filter(&x, c.dt_s, COMPARISON_CFC);
     }
-    Some((first, last, x))
+    Some(Band {
+        first,
+        last,
+        values: x,
+    })
 }
 
 /// Predicts each of `channels` with the paper's model (`paper`) and the diagnosed model
@@ -91,56 +109,72 @@ pub fn test(
     diagnosed: &Prediction,
     time_base_s: (f64, f64),
 ) -> Vec<PredictionTest> {
-    let (start_s, dt_s) = time_base_s;
     channels
         .iter()
-        .filter(|c| c.measures != Measures::Rotation)
-        .filter_map(|c| {
-            let (first, last, x) = in_comparison_band(&c.source)?;
-            let source = &c.source;
-            let t0 = source.start_s + first as f64 * source.dt_s + FILTER_GUARD_S;
-            let t1 = source.start_s + last as f64 * source.dt_s - FILTER_GUARD_S;
-            let n = paper.bullet_accel_mps2.len();
-            let samples: Vec<(usize, f64)> = (0..n)
-                .filter_map(|i| {
-                    let t = start_s + i as f64 * dt_s;
-                    if t < t0.max(0.0) || t > t1 {
-                        return None;
-                    }
-                    let j = ((t - source.start_s) / source.dt_s).round() as usize;
-                    x.get(j.checked_sub(first)?).map(|&v| (i, v))
-                })
-                .collect();
-            if samples.len() < 10 {
+        .filter_map(|c| test_channel(c, paper, diagnosed, time_base_s))
+        .collect()
+}
+
+/// [`test`] of one channel; `None` for an angular rate, or a channel with too few valid samples
+/// on the time base.
+pub fn test_channel(
+    c: &UnfittedChannel,
+    paper: &Prediction,
+    diagnosed: &Prediction,
+    time_base_s: (f64, f64),
+) -> Option<PredictionTest> {
+    let (start_s, dt_s) = time_base_s;
+    if c.measures == Measures::Rotation {
+        return None;
+    }
+    let Band {
+        first,
+        last,
+        values: x,
+    } = c.band.as_ref()?;
+    let (first, last) = (*first, *last);
+    let source = &c.source;
+    let t0 = source.start_s + first as f64 * source.dt_s + FILTER_GUARD_S;
+    let t1 = source.start_s + last as f64 * source.dt_s - FILTER_GUARD_S;
+    let n = paper.bullet_accel_mps2.len();
+    let samples: Vec<(usize, f64)> = (0..n)
+        .filter_map(|i| {
+            let t = start_s + i as f64 * dt_s;
+            if t < t0.max(0.0) || t > t1 {
                 return None;
             }
-            let scale = samples
-                .iter()
-                .fold(0.0f64, |m, (_, v)| m.max(v.abs()))
-                .max(f64::MIN_POSITIVE);
-            let rms = |p: Option<&[f64]>| {
-                let ms = samples
-                    .iter()
-                    .map(|&(i, v)| ((p.map_or(0.0, |p| p[i]) - v) / scale).powi(2))
-                    .sum::<f64>()
-                    / samples.len() as f64;
-                ms.sqrt()
-            };
-            let a = rms(predicted(paper, c.vehicle, c.measures));
-            let b = rms(predicted(diagnosed, c.vehicle, c.measures));
-            Some(PredictionTest {
-                channel: source.label.clone(),
-                measures: c.measures,
-                compared_s: [
-                    start_s + samples[0].0 as f64 * dt_s,
-                    start_s + samples[samples.len() - 1].0 as f64 * dt_s,
-                ],
-                rms_paper_model: a,
-                rms_diagnosed_model: b,
-                diagnosed_predicts_better: (c.measures != Measures::OffAxis).then_some(b < a),
-            })
+            let j = ((t - source.start_s) / source.dt_s).round() as usize;
+            x.get(j.checked_sub(first)?).map(|&v| (i, v))
         })
-        .collect()
+        .collect();
+    if samples.len() < 10 {
+        return None;
+    }
+    let scale = samples
+        .iter()
+        .fold(0.0f64, |m, (_, v)| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    let rms = |p: Option<&[f64]>| {
+        let ms = samples
+            .iter()
+            .map(|&(i, v)| ((p.map_or(0.0, |p| p[i]) - v) / scale).powi(2))
+            .sum::<f64>()
+            / samples.len() as f64;
+        ms.sqrt()
+    };
+    let a = rms(predicted(paper, c.vehicle, c.measures));
+    let b = rms(predicted(diagnosed, c.vehicle, c.measures));
+    Some(PredictionTest {
+        channel: source.label.clone(),
+        measures: c.measures,
+        compared_s: [
+            start_s + samples[0].0 as f64 * dt_s,
+            start_s + samples[samples.len() - 1].0 as f64 * dt_s,
+        ],
+        rms_paper_model: a,
+        rms_diagnosed_model: b,
+        diagnosed_predicts_better: (c.measures != Measures::OffAxis).then_some(b < a),
+    })
 }
 
 /// The structure sensors of the case's recording that its channel mapping leaves out
@@ -169,6 +203,7 @@ pub fn unfitted_channels(case: &Case) -> Result<(Vec<UnfittedChannel>, Vec<Strin
                 (_, SensorAxis::Longitudinal, _) => Measures::BodyLongitudinal,
             };
             Some(UnfittedChannel {
+                band: in_comparison_band(&source),
                 source,
                 vehicle,
                 measures,

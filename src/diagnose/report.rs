@@ -11,8 +11,8 @@ use super::misfit::{describe, Misfit};
 use super::prediction::PredictionTest;
 use super::residual::{channel_rms, locate, phases, rms, Phase};
 use super::select::{
-    bic, channels_left, effect_of, HeldOut, Scored, Selection, Unnamed, Verdict, ADEQUATE_FRACTION,
-    ADEQUATE_NOISE, INDISTINGUISHABLE, MIN_IMPROVEMENT,
+    bic, channels_left, effect_of, Chosen, HeldOut, Scored, Selection, Unnamed, Verdict,
+    ADEQUATE_FRACTION, ADEQUATE_NOISE, INDISTINGUISHABLE, MIN_IMPROVEMENT,
 };
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -320,22 +320,24 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
                         .zip(sd[r.clone()].to_vec())
                 })
                 .collect();
-            // Each member reports with the mass another named member fitted.
-            let fitted_mass = |except: usize| {
-                named
+            // Both members of a pair report with the mass the other fitted; one named alone
+            // reports by itself.
+            let reported: Vec<Vec<(&'static str, f64)>> = match &chosen {
+                Chosen::Pair(p) if named.len() == 2 => {
+                    p.members_reported(ctx, &s.fit.values).into()
+                }
+                _ => named
                     .iter()
-                    .filter(|(j, _)| *j != except)
-                    .find_map(|(j, r)| library[*j].fitted_mass(&s.fit.values[r.clone()]))
+                    .map(|(i, r)| library[*i].reported(ctx, &s.fit.values[r.clone()]))
+                    .collect(),
             };
             let effects: Vec<NamedEffect> = named
                 .iter()
-                .map(|(i, r)| NamedEffect {
+                .zip(reported)
+                .map(|((i, _), parameters)| NamedEffect {
                     effect: library[*i].name().into(),
                     vehicle: library[*i].vehicle().map(|v| v.name().into()),
-                    parameters: map(library[*i].reported(
-                        &ctx.with_fitted_mass(fitted_mass(*i)),
-                        &s.fit.values[r.clone()],
-                    )),
+                    parameters: map(parameters),
                 })
                 .collect();
             let (text, e, values) = match (&dropped[..], &named[..]) {
