@@ -12,7 +12,7 @@
 
 use super::augmented_model::Vehicle;
 use super::observation::{ChannelKind, Observation};
-use super::prediction::{Band, Measures, UnfittedChannel};
+use super::prediction::{Measures, UnfittedChannel};
 use crate::recording::SensorAxis;
 use serde::Serialize;
 
@@ -307,12 +307,8 @@ impl<'a> OverContact<'a> {
     /// `obs`'s separation).
     fn of(obs: &Observation, c: &'a UnfittedChannel) -> Option<Self> {
         let s = &c.source;
-        let Band {
-            first,
-            last,
-            values: x,
-        } = c.band.as_ref()?;
-        let (first, last) = (*first, *last);
+        let band = c.band.as_ref()?;
+        let (first, last, x) = (band.first, band.last, &band.values);
         let times: Vec<f64> = (0..x.len())
             .map(|k| s.start_s + (first + k) as f64 * s.dt_s)
             .collect();

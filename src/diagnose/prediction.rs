@@ -127,12 +127,8 @@ pub fn test_channel(
     if c.measures == Measures::Rotation {
         return None;
     }
-    let Band {
-        first,
-        last,
-        values: x,
-    } = c.band.as_ref()?;
-    let (first, last) = (*first, *last);
+    let band = c.band.as_ref()?;
+    let (first, last, x) = (band.first, band.last, &band.values);
     let source = &c.source;
     let t0 = source.start_s + first as f64 * source.dt_s + FILTER_GUARD_S;
     let t1 = source.start_s + last as f64 * source.dt_s - FILTER_GUARD_S;
