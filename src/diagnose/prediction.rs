@@ -34,7 +34,7 @@ pub struct UnfittedChannel {
     pub vehicle: Vehicle,
     /// What it measures.
     pub measures: Measures,
-    /// Its valid samples in the comparison band ([`in_comparison_band`]), filtered once.
+    /// Its valid samples in the comparison band, filtered once when the channel is read.
     pub band: Option<Band>,
 }
 
