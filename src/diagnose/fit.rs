@@ -108,6 +108,17 @@ fn eq1_reads_accelerometer_offset(o: &Observation, model: &AugmentedModel, p: &m
 /// Starting points descended from, after screening all of them by their initial residual.
 const DESCENTS: usize = 2;
 
+/// A descent stops when a step changes the sum of squares by less than this fraction of it
+/// (MINPACK's `ftol`). The gates read that sum through BIC, N·ln(rms²): an error δ in it moves
+/// the BIC by N·δ, under one unit (a tenth of [`super::select::BIC_MARGIN`]) for up to 10 000
+/// independent samples, and every residual ratio the gates compare by under 10⁻⁴. A tighter
+/// stop (10⁻⁵ until the ninth session) bought nothing those figures can show, for about 1.5 times the
+/// predictions on NHTSA 10146.
+const SUM_OF_SQUARES_TOLERANCE: f64 = 1e-4;
+/// A descent also stops when a step moves the (unbounded) parameters by less than this
+/// fraction of their size (MINPACK's `xtol`).
+const PARAMETER_TOLERANCE: f64 = 1e-5;
+
 /// The model run at one point of the fit: the (unbounded) parameters, its prediction and the
 /// fit's residuals.
 struct Evaluated {
@@ -300,8 +311,8 @@ pub fn fit_from(
             }
             let (solved, _report) = LevenbergMarquardt::new()
                 .with_patience(15)
-                .with_ftol(1e-5)
-                .with_xtol(1e-5)
+                .with_ftol(SUM_OF_SQUARES_TOLERANCE)
+                .with_xtol(PARAMETER_TOLERANCE)
                 .minimize(problem);
             let cost = solved.cost();
             (solved, cost)
