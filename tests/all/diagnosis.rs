@@ -295,18 +295,23 @@ fn diagnose_scenario(s: &fender::synthetic::Scenario, seed: u64) -> Diagnosis {
     diagnose_case(&Case::load(&files.case).unwrap()).unwrap()
 }
 
+/// A generated recording without an effect (seed `seed`), prepared for diagnosis.
+fn prepared_without_effect(seed: u64) -> fender::diagnose::Prepared {
+    let dir = tempfile::tempdir().unwrap();
+    let s = random_scenario(seed, "none");
+    let files = write_case(&s, seed, dir.path()).unwrap();
+    let case = Case::load(&files.case).unwrap();
+    let recording = fender::recording::load_recording(case.recording.as_ref().unwrap()).unwrap();
+    fender::diagnose::Prepared::new(&case, &recording).unwrap()
+}
+
 /// One test over every effect of the library: bounded parameters with names, starting points
 /// inside the bounds, `augment` changing the prediction, and a finite own materiality figure
 /// with a positive tolerance where the effect reports one.
 #[test]
 fn every_effect_in_the_library_is_well_formed() {
-    use fender::diagnose::{effects, predict, Prepared};
-    let dir = tempfile::tempdir().unwrap();
-    let s = random_scenario(11, "none");
-    let files = write_case(&s, 11, dir.path()).unwrap();
-    let case = Case::load(&files.case).unwrap();
-    let recording = fender::recording::load_recording(case.recording.as_ref().unwrap()).unwrap();
-    let prepared = Prepared::new(&case, &recording).unwrap();
+    use fender::diagnose::{effects, predict};
+    let prepared = prepared_without_effect(11);
     let ctx = prepared.context();
     let library = effects::catalogue(&prepared.observation);
     assert!(library.len() >= 10, "{} effects", library.len());
@@ -374,6 +379,33 @@ fn every_effect_in_the_library_is_well_formed() {
             );
         }
     }
+}
+
+/// The building brake force says when it began: before first contact the bullet decelerated
+/// before the impact, after it the brake acts during the crash only.
+#[test]
+fn a_brake_force_is_described_before_or_after_first_contact_as_fitted() {
+    use fender::diagnose::effects;
+    let prepared = prepared_without_effect(11);
+    let ctx = prepared.context();
+    let library = effects::catalogue(&prepared.observation);
+    let building = library
+        .iter()
+        .find(|e| {
+            e.name() == "tire_forces"
+                && e.parameters(&ctx).iter().any(|p| p.name == "brake_onset_s")
+        })
+        .expect("the building brake force is in the library");
+    let before = building.meaning(&ctx, &[2000.0, -0.1, 0.05]);
+    assert!(
+        before.contains("100 ms before first contact") && before.contains("before the impact"),
+        "{before}"
+    );
+    let after = building.meaning(&ctx, &[2000.0, 0.03, 0.05]);
+    assert!(
+        after.contains("30 ms after first contact") && !after.contains("before the impact"),
+        "{after}"
+    );
 }
 
 /// A deformation sensor that reads zero, or holds its last value, after separation is no crash

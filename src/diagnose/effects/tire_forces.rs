@@ -135,10 +135,16 @@ impl Effect for TireForces {
     fn meaning(&self, ctx: &Context, v: &[f64]) -> String {
         let w = weight_n(ctx.mass_of(self.vehicle));
         if self.building {
+            // An onset after first contact is a driver braking in the crash, not before it.
+            let (onset, consequence) = if v[1] < 0.0 {
+                ("before", "it decelerated before the impact")
+            } else {
+                ("after", "it acts during the crash only")
+            };
             return format!(
-                "The {} was braking: its brake force built from {:.0} ms (relative to first contact) over {:.0} ms to {:.1} kN ({:.2} × its weight), so it decelerated before the impact and its velocity keeps changing after the bumpers separate.",
+                "The {} was braking: its brake force built from {:.0} ms {onset} first contact over {:.0} ms to {:.1} kN ({:.2} × its weight), so {consequence}, and its velocity keeps changing after the bumpers separate.",
                 self.vehicle.name(),
-                v[1] * 1e3,
+                v[1].abs() * 1e3,
                 v[2] * 1e3,
                 v[0] / 1e3,
                 v[0] / w
