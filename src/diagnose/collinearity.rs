@@ -19,7 +19,7 @@ use serde::Serialize;
 /// The largest angle between a vehicle's velocity change and the x axis for which the crash
 /// still counts as collinear, degrees. At 18.2° the cosine is 0.95: a one-dimensional model then
 /// misses 5 % of the impulse, the size of misfit that is gross in any channel
-/// ([`super::select::GROSS_MISFIT`]). Set from that argument, not from a recording.
+/// (`GROSS_MISFIT` in the selection). Set from that argument, not from a recording.
 pub const OBLIQUE_LIMIT_DEG: f64 = 18.2;
 /// The largest share of the contact point's velocity change that rotation may add for the crash
 /// to count as collinear. An impulse J along x acting e from the centre of gravity changes the

@@ -1,17 +1,17 @@
 //! Diagnosis: compare the paper's model with a recording, locate where they differ, name the
 //! physics the model left out, add it, fit it, and report how much the fit improved.
 //!
-//! The parts: [`observation`] (the recording with scales and noise floors), [`augmented_model`]
-//! (the paper's model plus optional blocks), [`residual`] (normalisation and location),
-//! [`evidence`] (the recording's internal consistency), [`effect`] and [`effects`] (the candidate
-//! library), [`fit`] (Levenberg-Marquardt, multi-start, parameter uncertainties), [`select`]
-//! (BIC, adequacy, held-out validation, pairs and the three verdicts), [`materiality`] (whether
-//! an adequate effect changes what a reconstruction reports), [`misfit`] (what an
-//! unexplained residual looks like), [`measurement`] (the sensors' conventions), [`prediction`]
-//! (the channels no fit uses, predicted), [`confirmation`] (a part an effect moves on its own,
-//! observed by its own accelerometer), [`collinearity`] (whether the crash was collinear), [`sensor_lag`] (each channel's lag) and
-//! [`report`]
-//! (the JSON and the explanation).
+//! The parts, one private module each (their items are re-exported below where the crate's
+//! users need them): `observation` (the recording with scales and noise floors),
+//! `augmented_model` (the paper's model plus optional blocks), `residual` (normalisation and
+//! location), `evidence` (the recording's internal consistency), `effect` and [`effects`] (the
+//! candidate library), `fit` (Levenberg-Marquardt, multi-start, parameter uncertainties),
+//! `select` (BIC, adequacy, held-out validation, pairs and the three verdicts), `materiality`
+//! (whether an adequate effect changes what a reconstruction reports), `misfit` (what an
+//! unexplained residual looks like), `measurement` (the sensors' conventions), `prediction` (the
+//! channels no fit uses, predicted), `confirmation` (a part an effect moves on its own, observed
+//! by its own accelerometer), `collinearity` (whether the crash was collinear), `sensor_lag`
+//! (each channel's lag) and `report` (the JSON and the explanation).
 
 mod augmented_model;
 mod collinearity;
@@ -71,7 +71,7 @@ pub struct Prepared {
     pub baseline_prediction: augmented_model::Prediction,
     /// The recording's internal consistency.
     pub evidence: evidence::Evidence,
-    /// The recording's channels that no fit uses ([`prediction`]).
+    /// The recording's channels that no fit uses (the `prediction` module).
     pub unfitted: Vec<prediction::UnfittedChannel>,
     /// Declared channels that could not be read for the prediction test, with why.
     pub unfitted_skipped: Vec<String>,
@@ -148,7 +148,7 @@ impl Prepared {
 }
 
 /// Diagnoses `case` against `recording`, the case's, and predicts the recording's channels that
-/// no fit uses ([`prediction`]).
+/// no fit uses (the `prediction` module).
 pub fn diagnose(case: &Case, recording: &Recording) -> Result<Diagnosis> {
     let prepared = Prepared::new(case, recording)?;
     let ctx = prepared.context();

@@ -45,7 +45,7 @@ pub struct Summary {
     /// Things the user should know about this result (e.g. deformation past the measured curve).
     pub warnings: Vec<String>,
     /// Mean bullet acceleration magnitude over the pulse, g: |ΔV_B| / pulse duration / g
-    /// (interchange v2; [`mean_accel_g`]).
+    /// (interchange v2; `mean_accel_g`).
     pub mean_accel_bullet_g: f64,
     /// Mean target acceleration magnitude over the pulse, g (0 for a barrier).
     pub mean_accel_target_g: f64,

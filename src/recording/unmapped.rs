@@ -158,7 +158,7 @@ fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
 
 /// The unmapped structure sensors of the recording `spec` points at: those an EV5 header lists
 /// (sensor type `AC` or `AV`, occupant `NA`) or an ISO-MME channel list codes
-/// ([`iso_structure_sensor`]); a CSV recording gives none. A declared channel whose file
+/// (`iso_structure_sensor`); a CSV recording gives none. A declared channel whose file
 /// is absent, unreadable or in an unknown unit is left out and listed in [`Unmapped::skipped`];
 /// an unreadable header is an error.
 pub fn unmapped_sensors(spec: &RecordingSpec) -> Result<Unmapped> {

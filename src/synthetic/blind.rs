@@ -25,7 +25,7 @@ pub struct CaseResult {
     pub found_effects: Vec<(String, Option<String>)>,
     /// The case kind: the effect's name, `pair` or `unexplained`.
     pub kind: String,
-    /// The paper's model's residual over the noise floor (strong cases ≥ [`STRONG`]).
+    /// The paper's model's residual over the noise floor (strong cases ≥ `STRONG`).
     pub signal_to_noise: f64,
     /// Held-out rms_after / rms_before.
     pub held_out_ratio: f64,
@@ -63,7 +63,7 @@ impl CaseResult {
         self.found_effects.len() <= 1 && self.found_effect == self.scenario.expected_name()
     }
 
-    /// True when the case's effect is strong (the paper's model misfits by ≥ [`STRONG`]
+    /// True when the case's effect is strong (the paper's model misfits by ≥ `STRONG`
     /// noise floors).
     pub fn strong(&self) -> bool {
         self.signal_to_noise >= STRONG

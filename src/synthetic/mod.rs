@@ -1,9 +1,9 @@
 //! A generator of crash recordings with concealed effects, for proving the diagnosis blind.
 //!
-//! [`scenario`] randomises a test, [`truth_model`] integrates its physics (a separate code path
+//! `scenario` randomises a test, `truth_model` integrates its physics (a separate code path
 //! from the diagnosis), and this module turns the truth into a recording like a real test's —
 //! noise on every channel, then its CFC class — and writes the case, its QS curve, its recording and,
-//! apart, the truth. [`blind`] runs the diagnosis on such cases and scores it.
+//! apart, the truth. `blind` runs the diagnosis on such cases and scores it.
 
 mod blind;
 mod scenario;

@@ -72,7 +72,7 @@ pub struct Spec {
     pub inputs: Vec<Input>,
     /// Declared correlations.
     pub correlations: Vec<Correlation>,
-    /// The second measured curve of [`CURVE_ENVELOPE`], resolved against the case file.
+    /// The second measured curve of `CURVE_ENVELOPE`, resolved against the case file.
     pub envelope_curve: Option<PathBuf>,
 }
 

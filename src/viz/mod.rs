@@ -1,7 +1,7 @@
 //! Visual replay and headless inspection: rerun `.rrd` files and PNG reports.
 //!
 //! Both read the same [`RunView`] (a run's trace, replay, law, recording and diagnosis) and the
-//! same [`series`] table, so a quantity has one name, unit and colour everywhere.
+//! same `series` table, so a quantity has one name, unit and colour everywhere.
 
 pub(crate) mod report;
 pub(crate) mod rrd;

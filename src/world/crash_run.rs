@@ -208,7 +208,7 @@ pub struct Simulation3d {
     pub summary: Summary,
     /// The 3-D results beyond the summary.
     pub results: Results3d,
-    /// The 1-D channels plus [`channels`].
+    /// The 1-D channels plus the 3-D channels (`crash_recorder::channels`).
     pub trace: Trace,
     /// Bodies and contact per trace sample.
     pub replay: Replay,

@@ -1,4 +1,4 @@
-//! The candidate library: one module per effect, each behind [`super::effect::Effect`].
+//! The candidate library: one module per effect, each behind the `Effect` trait.
 
 mod engine_stack;
 mod fracture;
