@@ -239,6 +239,15 @@ pub struct Selection {
     pub confirmation: Option<DirectEvidence>,
 }
 
+/// How a candidate passes the adequacy test on the samples it was fitted to.
+enum InSample {
+    /// Within the noise in every fitted channel.
+    WithinNoise,
+    /// A fitted channel stays above its noise, but the part the candidate moves on its own is
+    /// confirmed by its own accelerometer, a channel no fit used.
+    Confirmed(DirectEvidence),
+}
+
 /// A candidate the selection accepts as adequate.
 struct Accepted {
     /// Its held-out figures (they pass).
@@ -387,14 +396,13 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
     // own), and holding on the held-out blocks. An oblique or yawing crash lies outside the
     // one-dimensional vocabulary: nothing is adequate.
     let collinear = ctx.collinearity.is_none_or(|c| c.collinear);
-    // `None` when not adequate in sample; `Some(None)` within the noise in every channel;
-    // `Some(Some(evidence))` confirmed directly.
-    let adequate = |s: &Scored| -> Option<Option<DirectEvidence>> {
+    // `None` when not adequate in sample.
+    let adequate = |s: &Scored| -> Option<InSample> {
         if !collinear {
             return None;
         }
         if channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
-            return Some(None);
+            return Some(InSample::WithinNoise);
         }
         let x: Vec<f64> = s
             .fit
@@ -405,13 +413,18 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             .collect();
         let model = fit::augmented(ctx, effect_of(ctx, library, s).effect(), &x);
         let evidence = DirectEvidence::gather(ctx, &model, &s.fit.prediction)?;
-        evidence.confirms(MIN_IMPROVEMENT).then_some(Some(evidence))
+        evidence
+            .confirms(MIN_IMPROVEMENT)
+            .then_some(InSample::Confirmed(evidence))
     };
-    let holds = |s: &Scored, confirmation: Option<DirectEvidence>| -> Option<Accepted> {
+    let holds = |s: &Scored, in_sample: InSample| -> Option<Accepted> {
         let h = held_out(ctx, effect_of(ctx, library, s).effect(), &s.fit, &baselines);
         h.passes().then_some(Accepted {
             held_out: h,
-            confirmation,
+            confirmation: match in_sample {
+                InSample::WithinNoise => None,
+                InSample::Confirmed(evidence) => Some(evidence),
+            },
         })
     };
     let accepted = |s: &Scored| holds(s, adequate(s)?);
@@ -434,12 +447,12 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             Some(v) => first_failure = v,
             None => {
                 match adequate(b) {
-                    Some(None) => {
-                        if let Some(a) = holds(b, None) {
+                    Some(InSample::WithinNoise) => {
+                        if let Some(a) = holds(b, InSample::WithinNoise) {
                             return name_single(b.clone(), a);
                         }
                     }
-                    Some(evidence) => confirmed_single = Some((b, evidence)),
+                    Some(confirmed) => confirmed_single = Some((b, confirmed)),
                     None => {}
                 }
                 first_failure = Verdict::NotAdequate;
