@@ -369,7 +369,8 @@ fn yaw_motion(obs: &Observation, c: &UnfittedChannel) -> Option<YawMotion> {
 }
 
 /// Whether location codes `a` and `b` name the two sides of one place: of equal length, they
-/// differ in one character only, `L` in one and `R` in the other (EV5's `FLLR` and `FLRR`).
+/// differ in one character only, `L` in one and `R` in the other (EV5's `FLLR` and `FLRR`;
+/// an ISO 13499 code's side `LE` or `RI` in the first fine location is read as `L` or `R`).
 /// `Some(true)` when `a` is the left one.
 fn left_and_right(a: &str, b: &str) -> Option<bool> {
     if a.len() != b.len() {

@@ -118,10 +118,13 @@ fn declared_ev5(header: &ev5::Ev5Header) -> Vec<Declared> {
         .collect()
 }
 
-/// The vehicle, main location, quantity and axis an ISO 13499 channel code gives for a
-/// structure sensor: test object `1` or `2`, position `0` (the structure, not an occupant),
-/// physical dimension `AC` or `AV` at characters 13–14 and the direction at 15. `None` for any
-/// other channel.
+/// The vehicle, location, quantity and axis an ISO 13499 channel code gives for a structure
+/// sensor: test object `1` or `2`, position `0` (the structure, not an occupant), physical
+/// dimension `AC` or `AV` at characters 13–14 and the direction at 15. The location is the main
+/// location (characters 3–6) followed by the three fine locations (7–12), the side codes `LE`
+/// and `RI` of the first written `L` and `R`, so that a left and a right sensor of one place
+/// differ in one letter as EV5's location codes do (`SILLLE0000` reads `SILLL0000`). `None` for
+/// any other channel.
 pub fn iso_structure_sensor(code: &str) -> Option<(u32, String, SensorQuantity, char)> {
     let c: Vec<char> = code.trim().to_uppercase().chars().collect();
     if c.len() < 15 || c[1] != '0' {
@@ -129,7 +132,18 @@ pub fn iso_structure_sensor(code: &str) -> Option<(u32, String, SensorQuantity, 
     }
     let quantity = SensorQuantity::of_code(&c[12..14].iter().collect::<String>())?;
     let vehicle = c[0].to_digit(10).filter(|v| (1..=2).contains(v))?;
-    Some((vehicle, c[2..6].iter().collect(), quantity, c[14]))
+    let fine: String = c[6..8].iter().collect();
+    let side = match fine.as_str() {
+        "LE" => "L",
+        "RI" => "R",
+        other => other,
+    };
+    let location = format!(
+        "{}{side}{}",
+        c[2..6].iter().collect::<String>(),
+        c[8..12].iter().collect::<String>()
+    );
+    Some((vehicle, location, quantity, c[14]))
 }
 
 /// The structure sensors an ISO-MME channel list declares, from their channel codes.
@@ -264,15 +278,20 @@ mod tests {
     fn iso_codes_of_structure_sensors_are_told_from_the_rest() {
         assert_eq!(
             iso_structure_sensor("10SILLLE0000ACYD"),
-            Some((1, "SILL".into(), SensorQuantity::Acceleration, 'Y'))
+            Some((1, "SILLL0000".into(), SensorQuantity::Acceleration, 'Y'))
+        );
+        // The right sill reads one letter apart from the left.
+        assert_eq!(
+            iso_structure_sensor("10SILLRI0000ACXD"),
+            Some((1, "SILLR0000".into(), SensorQuantity::Acceleration, 'X'))
         );
         assert_eq!(
             iso_structure_sensor("20ENGI000000ACXP"),
-            Some((2, "ENGI".into(), SensorQuantity::Acceleration, 'X'))
+            Some((2, "ENGI000000".into(), SensorQuantity::Acceleration, 'X'))
         );
         assert_eq!(
             iso_structure_sensor("10VEHCCG0000AVZP"),
-            Some((1, "VEHC".into(), SensorQuantity::AngularRate, 'Z'))
+            Some((1, "VEHCCG0000".into(), SensorQuantity::AngularRate, 'Z'))
         );
         // A driver's head, a barrier force, a displacement: not structure sensors.
         assert_eq!(iso_structure_sensor("11HEAD0000H3ACXA"), None);

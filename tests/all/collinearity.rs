@@ -144,3 +144,25 @@ fn left_and_right_accelerometers_show_a_yawing_crash_without_a_yaw_rate_sensor()
     // The sills are read, not fitted; each is predicted as the body's acceleration.
     assert_eq!(offset.fit.rms_before, central.fit.rms_before);
 }
+
+#[test]
+fn an_iso_mme_pair_of_left_and_right_sill_accelerometers_shows_the_yaw() {
+    // The offset crash above as an ISO-MME test: the sills are `SILL` with the side in the
+    // first fine location (`LE`, `RI`), not in one letter of a location code.
+    let dir = tempfile::tempdir().unwrap();
+    let case = v2v_case_as(
+        dir.path(),
+        "mass_error",
+        11,
+        Sideways::Sides(0.6),
+        TestFormat::Mme,
+    );
+    let d = diagnose_case(&case).unwrap();
+    let check = d.collinearity.as_ref().expect("sill pair read");
+    assert_eq!(check.sides.len(), 1, "{check:?}");
+    let sides = &check.sides[0];
+    assert!(sides.left.contains("LEFT"), "{sides:?}");
+    assert!((sides.rotation.lever_arm_m - 0.6).abs() < 0.03, "{sides:?}");
+    assert!(!check.collinear);
+    assert_eq!(d.effect, "unexplained", "{}", d.explanation);
+}

@@ -276,8 +276,13 @@ pub fn v2v_case_as(
             location,
             ..channel(1, "XG", description, side(y))
         };
-        channels.push(sill("FLLR", "BULLET LEFT SILL X", SIDE_SPACING_M / 2.0));
-        channels.push(sill("FLRR", "BULLET RIGHT SILL X", -SIDE_SPACING_M / 2.0));
+        // EV5's location codes; ISO 13499's main location and first fine location.
+        let (left, right) = match format {
+            TestFormat::Ev5 => ("FLLR", "FLRR"),
+            TestFormat::Mme => ("SILLLE", "SILLRI"),
+        };
+        channels.push(sill(left, "BULLET LEFT SILL X", SIDE_SPACING_M / 2.0));
+        channels.push(sill(right, "BULLET RIGHT SILL X", -SIDE_SPACING_M / 2.0));
     }
     let (format_key, file) = match format {
         TestFormat::Ev5 => {
@@ -343,8 +348,8 @@ pub fn write_test_case(
 
 /// Writes `channels` as an ISO-MME test into `dir`: `STEM.mme`, and in `Channel/` the channel
 /// list `STEM.chn` and one `STEM.NNN` file per channel. Each EV5 channel becomes an ISO 13499
-/// code (test object, position 0, its location, dimension `AC` or `AV`, its axis), in `g` or
-/// `deg/s`.
+/// code (test object, position 0, its location as the main location and any fine locations
+/// after it, padded with `0`, dimension `AC` or `AV`, its axis), in `g` or `deg/s`.
 pub fn write_mme(
     dir: &Path,
     stem: &str,
@@ -358,7 +363,7 @@ pub fn write_mme(
     for (i, c) in channels.iter().enumerate() {
         let axis = c.axis.chars().next().unwrap();
         let code = format!(
-            "{}0{:<4.4}000000{}{axis}P",
+            "{}0{:0<10.10}{}{axis}P",
             c.vehicle, c.location, c.sensor_type
         );
         let unit = if c.sensor_type == "AV" { "deg/s" } else { "g" };
