@@ -14,6 +14,19 @@ fn diagnose_v2v(sideways: Sideways) -> Diagnosis {
     diagnose_case(&v2v_case(dir.path(), "mass_error", 11, sideways)).unwrap()
 }
 
+/// [`diagnose_v2v`] on the test written as ISO-MME.
+fn diagnose_v2v_mme(sideways: Sideways) -> Diagnosis {
+    let dir = tempfile::tempdir().unwrap();
+    diagnose_case(&v2v_case_as(
+        dir.path(),
+        "mass_error",
+        11,
+        sideways,
+        TestFormat::Mme,
+    ))
+    .unwrap()
+}
+
 #[test]
 fn an_oblique_crash_is_not_explained_by_a_one_dimensional_effect() {
     // Nearly collinear (lateral 5 % of x, 2.9°): the concealed mass error is named.
@@ -88,15 +101,7 @@ fn an_iso_mme_yaw_rate_sensor_is_read_with_an_assumed_length() {
     // The same crash as an ISO-MME test: its yaw-rate sensor is found by its ISO 13499 code
     // (dimension AV, direction Z), in deg/s; MME states no vehicle length, so fender assumes
     // one, says so, and the test's yaw was made with that length.
-    let dir = tempfile::tempdir().unwrap();
-    let case = v2v_case_as(
-        dir.path(),
-        "mass_error",
-        11,
-        Sideways::Yaw(0.6),
-        TestFormat::Mme,
-    );
-    let d = diagnose_case(&case).unwrap();
+    let d = diagnose_v2v_mme(Sideways::Yaw(0.6));
     let check = d.collinearity.as_ref().expect("yaw rate read");
     assert_eq!(check.yaw.len(), 1, "{check:?}");
     let yaw = &check.yaw[0].rotation;
@@ -149,15 +154,7 @@ fn left_and_right_accelerometers_show_a_yawing_crash_without_a_yaw_rate_sensor()
 fn an_iso_mme_pair_of_left_and_right_sill_accelerometers_shows_the_yaw() {
     // The offset crash above as an ISO-MME test: the sills are `SILL` with the side in the
     // first fine location (`LE`, `RI`), not in one letter of a location code.
-    let dir = tempfile::tempdir().unwrap();
-    let case = v2v_case_as(
-        dir.path(),
-        "mass_error",
-        11,
-        Sideways::Sides(0.6),
-        TestFormat::Mme,
-    );
-    let d = diagnose_case(&case).unwrap();
+    let d = diagnose_v2v_mme(Sideways::Sides(0.6));
     let check = d.collinearity.as_ref().expect("sill pair read");
     assert_eq!(check.sides.len(), 1, "{check:?}");
     let sides = &check.sides[0];
