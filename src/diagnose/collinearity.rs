@@ -213,7 +213,8 @@ impl Collinearity {
     }
 
     /// One sentence for the explanation when the crash was not collinear: on the lateral
-    /// accelerometer furthest beyond its limit, else on the yaw-rate sensor.
+    /// accelerometer furthest beyond its limit, else on the yaw-rate sensor, else on the pair of
+    /// left and right accelerometers.
     pub fn words(&self) -> Option<String> {
         if self.collinear {
             return None;
@@ -224,17 +225,8 @@ impl Collinearity {
             .filter(|m| m.angle_deg > self.limit_deg)
             .max_by(|a, b| a.angle_deg.total_cmp(&b.angle_deg));
         let limit = self.rotation_share_limit;
-        let share = |r: &Rotation| r.rotation_share;
-        let yawing = self
-            .yaw
-            .iter()
-            .filter(|m| share(&m.rotation) > limit)
-            .max_by(|a, b| share(&a.rotation).total_cmp(&share(&b.rotation)));
-        let sides = self
-            .sides
-            .iter()
-            .filter(|m| share(&m.rotation) > limit)
-            .max_by(|a, b| share(&a.rotation).total_cmp(&share(&b.rotation)));
+        let yawing = most_eccentric(&self.yaw, |m| &m.rotation, limit);
+        let sides = most_eccentric(&self.sides, |m| &m.rotation, limit);
         match (oblique, yawing, sides) {
             (Some(m), _, _) => Some(m.words(self.limit_deg)),
             (None, Some(m), _) => Some(m.words(limit)),
@@ -293,11 +285,21 @@ impl SideMotion {
     }
 }
 
-/// An unmapped channel over the contact, in the comparison band: its samples, their times, and
-/// its zero offset from the pre-impact record.
+/// Of `motions`, the one whose rotation (`rotation`) adds the largest share beyond `limit`.
+fn most_eccentric<T>(motions: &[T], rotation: impl Fn(&T) -> &Rotation, limit: f64) -> Option<&T> {
+    let share = |m: &T| rotation(m).rotation_share;
+    motions
+        .iter()
+        .filter(|m| share(m) > limit)
+        .max_by(|a, b| share(a).total_cmp(&share(b)))
+}
+
+/// An unmapped channel over the contact, in the comparison band: its samples, their times, its
+/// sampling interval and its zero offset from the pre-impact record.
 struct OverContact<'a> {
     x: &'a [f64],
     times: Vec<f64>,
+    dt_s: f64,
     offset: f64,
     offset_removed: bool,
 }
@@ -328,17 +330,17 @@ impl<'a> OverContact<'a> {
         Some(OverContact {
             x,
             times,
+            dt_s: s.dt_s,
             offset,
             offset_removed,
         })
     }
 
-    /// Its velocity change, offset removed, from first contact to `obs`'s separation (samples
-    /// `dt_s` apart), m/s.
-    fn delta_v(&self, obs: &Observation, dt_s: f64) -> f64 {
+    /// Its velocity change, offset removed, from first contact to `obs`'s separation, m/s.
+    fn delta_v(&self, obs: &Observation) -> f64 {
         (0..self.x.len())
             .filter(|&k| self.times[k] >= 0.0 && self.times[k] <= obs.separation_s)
-            .map(|k| (self.x[k] - self.offset) * dt_s)
+            .map(|k| (self.x[k] - self.offset) * self.dt_s)
             .sum()
     }
 }
@@ -391,8 +393,8 @@ fn side_motion(
     left: &UnfittedChannel,
     right: &UnfittedChannel,
 ) -> Option<SideMotion> {
-    let delta_v_left_mps = OverContact::of(obs, left)?.delta_v(obs, left.source.dt_s);
-    let delta_v_right_mps = OverContact::of(obs, right)?.delta_v(obs, right.source.dt_s);
+    let delta_v_left_mps = OverContact::of(obs, left)?.delta_v(obs);
+    let delta_v_right_mps = OverContact::of(obs, right)?.delta_v(obs);
     // a_left − a_right = −ψ̈·(y_left − y_right): the yaw acceleration integrates to Δω.
     let delta_yaw_rate_radps = (delta_v_right_mps - delta_v_left_mps) / ASSUMED_SIDE_SPACING_M;
     Some(SideMotion {
@@ -415,7 +417,7 @@ fn side_motion(
 fn lateral_motion(obs: &Observation, c: &UnfittedChannel) -> Option<LateralMotion> {
     let s = &c.source;
     let record = OverContact::of(obs, c)?;
-    let delta_v_lateral_mps = record.delta_v(obs, s.dt_s);
+    let delta_v_lateral_mps = record.delta_v(obs);
     let offset_removed = record.offset_removed;
     let delta_v_longitudinal_mps = longitudinal_delta_v(obs, c.vehicle);
     let angle_deg = delta_v_lateral_mps
