@@ -78,18 +78,17 @@ fn a_body_on_its_suspension_reads_more_than_if_over_m_early_and_conserves_moment
     assert!((p.target_velocity_mps[1499] - rigid.target_velocity_mps[1499]).abs() > 1e-3);
 }
 
+/// The diagnosis of the case file `case` (one input registry for the case and its recording).
+fn diagnose_file(case: &Path) -> Diagnosis {
+    let inputs = Inputs::new();
+    diagnose_case(&inputs, &Case::load(&inputs, case).unwrap()).unwrap()
+}
+
 fn diagnose_generated(effect: &str, seed: u64) -> (Diagnosis, fender_synthetic::Scenario) {
     let dir = tempfile::tempdir().unwrap();
     let s = random_scenario(seed, effect);
     let files = write_case(&s, seed, dir.path()).unwrap();
-    (
-        diagnose_case(
-            &Inputs::new(),
-            &Case::load(&Inputs::new(), &files.case).unwrap(),
-        )
-        .unwrap(),
-        s,
-    )
+    (diagnose_file(&files.case), s)
 }
 
 /// Every `effect` value of the interchange (the generator's effects and `unexplained`).
@@ -199,7 +198,7 @@ fn nhtsa_10146_engine_and_front_move_separately_from_the_crossmember() {
         return;
     }
     let case = root.join("models/cases/nhtsa-10146.toml");
-    let d = diagnose_case(&Inputs::new(), &Case::load(&Inputs::new(), &case).unwrap()).unwrap();
+    let d = diagnose_file(&case);
     println!("{}", d.explanation);
     assert_contract(&d);
     let bullet = &d.evidence.vehicles[0];
@@ -300,11 +299,7 @@ fn an_engine_stack_engages_after_its_gap_and_conserves_momentum() {
 fn diagnose_scenario(s: &fender_synthetic::Scenario, seed: u64) -> Diagnosis {
     let dir = tempfile::tempdir().unwrap();
     let files = write_case(s, seed, dir.path()).unwrap();
-    diagnose_case(
-        &Inputs::new(),
-        &Case::load(&Inputs::new(), &files.case).unwrap(),
-    )
-    .unwrap()
+    diagnose_file(&files.case)
 }
 
 /// A generated recording without an effect (seed `seed`), prepared for diagnosis.
@@ -555,11 +550,7 @@ fn an_all_zero_force_channel_is_dropped_and_the_force_inferred() {
         out.push('\n');
     }
     std::fs::write(&rec, out).unwrap();
-    let d = diagnose_case(
-        &Inputs::new(),
-        &Case::load(&Inputs::new(), &files.case).unwrap(),
-    )
-    .unwrap();
+    let d = diagnose_file(&files.case);
     let json = d.to_json();
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     let source = v["measurement"]["force_source"]
@@ -679,11 +670,7 @@ fn a_recording_without_an_eq8_restitution_is_diagnosed_not_refused() {
     let dir = tempfile::tempdir().unwrap();
     let s = harder_scenario(10_000_064, "sensor_bias");
     let files = write_case(&s, 10_000_064, dir.path()).unwrap();
-    let d = diagnose_case(
-        &Inputs::new(),
-        &Case::load(&Inputs::new(), &files.case).unwrap(),
-    )
-    .unwrap();
+    let d = diagnose_file(&files.case);
     assert!(
         d.explanation.contains("Eq. 8 gives no restitution"),
         "{}",
@@ -761,11 +748,7 @@ fn a_sensor_that_runs_late_is_aligned_not_explained() {
     let dir = tempfile::tempdir().unwrap();
     let files = write_case(&s, 33, dir.path()).unwrap();
     delay_column(&files.case, "deformation_m", 3);
-    let d = diagnose_case(
-        &Inputs::new(),
-        &Case::load(&Inputs::new(), &files.case).unwrap(),
-    )
-    .unwrap();
+    let d = diagnose_file(&files.case);
     assert_eq!(d.effect, "none", "{}", d.explanation);
     let lag = d.sensor_lag_s["deformation"];
     assert!((lag - 6e-4).abs() < 1e-4, "deformation lag {lag} s");
@@ -951,11 +934,7 @@ fn eq8_without_a_bullet_accelerometer_comes_from_the_force_impulse() {
     let dir = tempfile::tempdir().unwrap();
     let files = write_case(&s, 17, dir.path()).unwrap();
     drop_column(&files.case, names::BULLET_ACCEL);
-    let d = diagnose_case(
-        &Inputs::new(),
-        &Case::load(&Inputs::new(), &files.case).unwrap(),
-    )
-    .unwrap();
+    let d = diagnose_file(&files.case);
     assert!(
         !d.explanation.contains("Eq. 8 gives no restitution"),
         "{}",
@@ -1014,11 +993,7 @@ fn load_cells_without_a_bullet_accelerometer_carry_the_plate_with_the_bullet() {
     let dir = tempfile::tempdir().unwrap();
     let files = write_case(&s, 17, dir.path()).unwrap();
     drop_column(&files.case, names::BULLET_ACCEL);
-    let d = diagnose_case(
-        &Inputs::new(),
-        &Case::load(&Inputs::new(), &files.case).unwrap(),
-    )
-    .unwrap();
+    let d = diagnose_file(&files.case);
     assert_eq!(d.effect, "none", "{}", d.explanation);
     assert!(d.effects.is_empty(), "{}", d.explanation);
 }
@@ -1029,7 +1004,7 @@ fn independent_case(name: &str) -> Diagnosis {
         .join("tests/independent/cases")
         .join(name)
         .join("case.toml");
-    diagnose_case(&Inputs::new(), &Case::load(&Inputs::new(), &case).unwrap()).unwrap()
+    diagnose_file(&case)
 }
 
 /// A recording of the independent generator (`tests/independent/gen.py --seed 8 --deformation
