@@ -240,8 +240,14 @@ def simulate(p, dt=DT, post=0.1, t_max=1.5):
 
     p keys: Mb, Mt (None = rigid barrier), v0, curve, e (law restitution),
             rate None|('kelvin', c, chi_e)|('power', Dr, q), fracture None|(chi_f, dF, delta),
-            sprung None|(veh, m_s, k, c), brake None|(veh, mu, t_on, ramp, v_reg)
-    Returns dict of arrays (t >= 0) and scalars.
+            sprung None|(veh, m_s, k, c), brake None|(veh, mu, t_on, ramp, v_reg),
+            extra None|element: physics outside the effects above, an object with
+              reset(); forces(t, chi, chid, f_law, xb, vb, xt, vt) -> (f_bumpers, f_bullet, f_target)
+              (f_bumpers + pushes the bumpers apart, the others + along x; the bumper total is
+              kept >= 0); advance(t, dt, s_old, s_new) after each step; carried_mass(veh) (mass
+              the element moves itself, taken off that rigid vehicle); log() once per output
+              sample; momentum(veh, i) of its carried mass at sample i.
+    Returns dict of arrays (t >= 0) and scalars; F is the whole bumper force, F_law the law's part.
     """
     Mb, Mt, v0, curve, e = p["Mb"], p["Mt"], p["v0"], p["curve"], p["e"]
     barrier = Mt is None
@@ -252,6 +258,12 @@ def simulate(p, dt=DT, post=0.1, t_max=1.5):
     cs = sprung[3] if sprung else 0.0
     mbc = Mb - (ms if sv == "bullet" else 0.0)
     mtc = (Mt - (ms if sv == "target" else 0.0)) if not barrier else 1.0
+    extra = p.get("extra")
+    if extra:
+        extra.reset()
+        mbc -= extra.carried_mass("bullet")
+        if not barrier:
+            mtc -= extra.carried_mass("target")
     if brake:
         bveh, bmu, bton, bramp, bvreg = brake
         bM = Mb if bveh == "bullet" else Mt
@@ -294,8 +306,15 @@ def simulate(p, dt=DT, post=0.1, t_max=1.5):
         xb, vb, xt, vt, xs_, vs_ = s
         chi = xb - xt
         F, _, _ = bumper(chi, vb - vt)
+        f_law = F
+        if extra:
+            f_add, fx_b, fx_t = extra.forces(t, chi, vb - vt, f_law, xb, vb, xt, vt)
+            F = max(0.0, F + f_add)
         ab_f = -F
         at_f = F
+        if extra:
+            ab_f += fx_b
+            at_f += fx_t
         as_ = 0.0
         if sv:
             xc, vc = (xb, vb) if sv == "bullet" else (xt, vt)
@@ -318,18 +337,20 @@ def simulate(p, dt=DT, post=0.1, t_max=1.5):
                 at_f += fb
         ab = ab_f / mbc
         at = 0.0 if barrier else at_f / mtc
-        return (vb, ab, vt, at, vs_, as_), F, ab, at
+        return (vb, ab, vt, at, vs_, as_), F, ab, at, f_law
 
     s = (0.0, v0, 0.0, 0.0, 0.0, v0 if sv == "bullet" else 0.0)
     t = 0.0
-    T, AB, AT, FF, CH, VB, VT, VS = [], [], [], [], [], [], [], []
+    T, AB, AT, FF, CH, VB, VT, VS, FL = [], [], [], [], [], [], [], [], []
     t_sep = None
     started = False
     e2 = e * e
     h2 = dt / 2
     while True:
-        d1, F, ab, at = deriv(t, s)
-        T.append(t); AB.append(ab); AT.append(at); FF.append(F)
+        d1, F, ab, at, f_law = deriv(t, s)
+        T.append(t); AB.append(ab); AT.append(at); FF.append(F); FL.append(f_law)
+        if extra:
+            extra.log()
         CH.append(s[0] - s[2]); VB.append(s[1]); VT.append(s[3]); VS.append(s[5])
         if F > 0:
             started = True
@@ -358,9 +379,12 @@ def simulate(p, dt=DT, post=0.1, t_max=1.5):
             hist[2] = f_load_el(chi_n) if not (rate and rate[0] == "power") else fe_n
             if hist[1] > 0 and e2 > 0:
                 hist[3] = hist[2] ** 2 / (2 * e2 * hist[1])
+        if extra:
+            extra.advance(t + dt, dt, s, sn)
         s = sn
         t += dt
-    r = dict(t=np.array(T), ab=np.array(AB), at=np.array(AT), F=np.array(FF), chi=np.array(CH),
+    r = dict(t=np.array(T), ab=np.array(AB), at=np.array(AT), F=np.array(FF), F_law=np.array(FL),
+             chi=np.array(CH),
              vb=np.array(VB), vt=np.array(VT), vs=np.array(VS), t_sep=t_sep, chi_max=hist[0],
              W=hist[1], F_m=hist[2])
     i = min(int(round(t_sep / dt)), len(T) - 1)
@@ -369,6 +393,10 @@ def simulate(p, dt=DT, post=0.1, t_max=1.5):
         vbc = (mbc * VB[i] + ms * VS[i]) / Mb
     if sv == "target":
         vtc = (mtc * VT[i] + ms * VS[i]) / Mt
+    if extra:
+        vbc += (extra.momentum("bullet", i) - extra.carried_mass("bullet") * VB[i]) / Mb
+        if not barrier:
+            vtc += (extra.momentum("target", i) - extra.carried_mass("target") * VT[i]) / Mt
     r["vb_sep"], r["vt_sep"] = vbc, vtc
     r["e_kin"] = ((0.0 if barrier else vtc) - vbc) / v0
     r["chi_p"] = hist[0] - (hist[2] / hist[3] if hist[3] > 0 else 0.0)
@@ -417,20 +445,26 @@ def pre_impact(p, tpre_fine):
 
 
 def sensor_chain(rng, y_fine, t_fine, fs, spec, keep=None):
-    """lag -> bias -> ADC block average -> noise -> quantise -> CFC60 -> cut to keep=(t0, t1).
+    """timing -> lag -> bias -> ADC block average -> noise -> quantise -> CFC60 -> cut to keep=(t0, t1).
+
+    spec["timing"] (s, optional) shifts the whole record: + runs late, as a channel whose
+    trigger or recorder clock is off.
 
     The chain runs over a record longer than the one written (as a DAQ filters its whole
     pre-trigger buffer), so the written record has no filter start-up artefacts.
     Returns (t_s, clean, noisy)."""
     y = y_fine.copy()
+    shift = spec.get("timing")
+    if shift:
+        y = np.interp(t_fine - shift, t_fine, y)
     lag = spec.get("lag")
     if lag:
         kind, tau = lag
         if kind == "delay":
-            y = np.interp(t_fine - tau, t_fine, y_fine, left=y_fine[0])
+            y = np.interp(t_fine - tau, t_fine, y, left=y[0])
         else:   # first-order transducer/amplifier response
             a = math.exp(-DT / tau)
-            y, _ = lfilter([1 - a], [1, -a], y_fine, zi=[y_fine[0] * a])
+            y, _ = lfilter([1 - a], [1, -a], y, zi=[y[0] * a])
     y = y + spec.get("bias", 0.0)
     dec = FS_SIM // fs
     i0 = int(round(-t_fine[0] * FS_SIM))     # index of t=0
@@ -504,15 +538,22 @@ def loguni(rng, a, b):
     return float(math.exp(rng.uniform(math.log(a), math.log(b))))
 
 
-def build_case(rng, cid, effect, strength, vehicle, barrier, defmode):
+def build_case(rng, cid, effect, strength, vehicle, barrier, defmode, family=None):
     for attempt in range(40):
-        res = try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt)
+        res = try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt, family)
         if res is not None:
             return res
     raise RuntimeError(f"could not build {cid} {effect} {strength}")
 
 
-def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt):
+def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt, family=None):
+    """One draw of a case; None when the draw is redone.
+
+    family (optional) adds physics or sensor findings outside EFFECTS, through three calls:
+    physics(rng, p, strong, vehicle, chi_target) -> truth parameters or None (redraw), after the
+    crash inputs are drawn; instrument(rng, specs, chans, truth_par) -> False to redraw, after the
+    sensors are drawn; finish(truth, sim, p, rec_t, fs) adds to truth.json.
+    """
     curve, cinfo = make_true_curve(rng)
     Mb = rng.uniform(1000, 2500)
     Mt = None if barrier else rng.uniform(900, 2000)
@@ -593,6 +634,10 @@ def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt):
         p["fracture"] = (chi_f, dF, delta)
         truth_par = dict(chi_fail_m=chi_f, drop_fraction=d, drop_n=dF, over_m=delta,
                          note="a component carrying drop_n lets go; force = QS - drop_n beyond chi_fail")
+    if family is not None:
+        truth_par = family.physics(rng, p, strong, vehicle, chi_target)
+        if truth_par is None:
+            return None
     sim = simulate(p, post=post_len + GUARD + 0.002)
     if sim["t_sep"] is None or sim["chi_p"] < 0 or sim["t_sep"] > 1.0:
         return None
@@ -637,6 +682,8 @@ def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt):
         if rng.random() < 0.3:
             sp["lag"] = (str(rng.choice(["delay", "first_order"])), float(rng.uniform(1e-4, 1e-3)))
         specs[ch] = sp
+    if family is not None and not family.instrument(rng, specs, chans, truth_par):
+        return None
     # ------------------------------------------------------------ QS curve as the lab measured it
     chi_need = sim["chi_max"]
     stated = dict(Mb=round(m_stated["bullet"], 1), Mt=None if barrier else round(m_stated["target"], 1))
@@ -658,6 +705,7 @@ def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt):
             sp = dict(specs[ch])
             if spec_over is not None:
                 sp.pop("bias", None)
+                sp.pop("timing", None)
             out[ch] = sensor_chain(np.random.default_rng(seed), tr[ch], tf, fs, sp, keep=(-tpre, t_end))
         return out
 
@@ -765,6 +813,8 @@ def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt):
                            sensors={k: {kk: vv for kk, vv in v.items()} for k, v in specs.items()},
                            extra_column=extra, effect_snr=snr, baseline_misfit_snr=mis,
                            attempt=attempt))
+    if family is not None:
+        family.finish(truth, sim, p, rec_t, fs)
     return files, truth
 
 
