@@ -66,28 +66,26 @@ class Element:
 class FaceDrag(Element):
     """A force of nearly constant size between the faces, opposing their relative motion.
 
-    Acts only while the faces are pressed together (the law force is positive).
-    forms: coulomb_tanh  f0 s(chi) tanh(chid/v_r)
-           stribeck      [f0 + (f_s - f0) exp(-(|chid|/v_s)^delta)] s(chi) tanh(chid/v_r)
-           area_growth   f0 (1 - exp(-chi/chi_a)) tanh(chid/v_r)
-           compression_only  f0 s(chi) tanh(max(chid, 0)/v_r)
-    s(chi) is a smoothstep engagement over the first engage_m of crush.
+    It needs the faces pressed together: its size is capped at mu_c times the law force, which
+    engages it over the first mm of crush and keeps the faces from sticking in rebound.
+    forms (FACE_DRAG_FORMULAS): coulomb_tanh, stribeck (velocity weakening), area_growth (size grows
+    with crush, saturating), compression_only (no drag in rebound).
     """
 
-    def __init__(self, form, f0, v_r, engage_m, f_s=None, v_s=None, delta=None, chi_a=None):
-        self.form, self.f0, self.v_r, self.engage = form, f0, v_r, engage_m
+    def __init__(self, form, f0, v_r, mu_c, f_s=None, v_s=None, delta=None, chi_a=None):
+        self.form, self.f0, self.v_r, self.mu_c = form, f0, v_r, mu_c
         self.f_s, self.v_s, self.delta, self.chi_a = f_s, v_s, delta, chi_a
 
     def forces(self, t, chi, chid, f_law, xb, vb, xt, vt):
         if chi <= 0.0 or f_law <= 0.0:
             return 0.0, 0.0, 0.0
         form = self.form
+        size = self.f0
         if form == "area_growth":
-            size = self.f0 * (1.0 - math.exp(-chi / self.chi_a))
-        else:
-            size = self.f0 * smoothstep(chi / self.engage)
-        if form == "stribeck":
+            size *= 1.0 - math.exp(-chi / self.chi_a)
+        elif form == "stribeck":
             size *= 1.0 + (self.f_s / self.f0 - 1.0) * math.exp(-(abs(chid) / self.v_s) ** self.delta)
+        size = min(size, self.mu_c * f_law)
         v = max(chid, 0.0) if form == "compression_only" else chid
         return size * math.tanh(v / self.v_r), 0.0, 0.0
 
@@ -227,41 +225,47 @@ class LoosePart(Element):
     """A loose part of mass m inside one vehicle (its stated mass includes it), free on the floor,
     that strikes the structure after a relative travel `gap`: a contact spring-damper (k, c),
     compressive only. The bullet's part moves forward relative to it and strikes a front wall;
-    the target's part stays behind and the rear wall strikes it."""
+    the target's part stays behind and the rear wall strikes it.
+
+    The part takes, each step, exactly the impulse the vehicle's RK4 step received (momentum is
+    conserved to rounding); within a step its position is extrapolated at its velocity."""
 
     def __init__(self, veh, m, gap, k, c):
         self.veh, self.m, self.gap, self.k, self.c = veh, m, gap, k, c
         self.side = 1.0 if veh == "bullet" else -1.0
 
     def reset(self):
-        self.xp, self.vp = 0.0, None
+        self.xp, self.vp, self.t0 = 0.0, None, 0.0
+        self.calls = []
         self.hist = []
         self.first_strike = None
 
-    def body(self, xb, vb, xt, vt):
-        return (xb, vb) if self.veh == "bullet" else (xt, vt)
-
-    def on_part(self, x, v):
-        """contact force on the part from the vehicle body (+ along x)."""
-        pen = self.side * (self.xp - x) - self.gap
+    def on_body(self, t, x, v):
+        """contact force on the vehicle body from the part (+ along x)."""
+        pen = self.side * (self.xp + self.vp * (t - self.t0) - x) - self.gap
         if pen <= 0.0:
             return 0.0
         f = self.k * pen + self.c * self.side * (self.vp - v)
-        return -self.side * f if f > 0.0 else 0.0
+        return self.side * f if f > 0.0 else 0.0
 
     def forces(self, t, chi, chid, f_law, xb, vb, xt, vt):
+        x, v = (xb, vb) if self.veh == "bullet" else (xt, vt)
         if self.vp is None:
-            self.vp = self.body(xb, vb, xt, vt)[1]
-        f = -self.on_part(*self.body(xb, vb, xt, vt))
+            self.vp = v
+        f = self.on_body(t, x, v)
+        if f != 0.0 and self.first_strike is None:
+            self.first_strike = t
+        self.calls.append(f)
         return (0.0, f, 0.0) if self.veh == "bullet" else (0.0, 0.0, f)
 
     def advance(self, t, dt, s_old, s_new):
-        x, v = self.body(s_new[0], s_new[1], s_new[2], s_new[3])
-        fp = self.on_part(x, v)
-        if fp != 0.0 and self.first_strike is None:
-            self.first_strike = t
-        self.vp += dt * fp / self.m
-        self.xp += dt * self.vp
+        c = self.calls[-4:]
+        impulse = dt * (c[0] + 2.0 * c[1] + 2.0 * c[2] + c[3]) / 6.0
+        v_new = self.vp - impulse / self.m
+        self.xp += 0.5 * dt * (self.vp + v_new)
+        self.vp = v_new
+        self.t0 = t
+        self.calls = []
 
     def carried_mass(self, veh):
         return self.m if veh == self.veh else 0.0
@@ -341,10 +345,10 @@ class Family:
 
 
 FACE_DRAG_FORMULAS = {
-    "coulomb_tanh": "f0 s(chi) tanh(chid/v_r)",
-    "stribeck": "[f0 + (f_s - f0) exp(-(|chid|/v_s)^delta)] s(chi) tanh(chid/v_r)",
-    "area_growth": "f0 (1 - exp(-chi/chi_a)) tanh(chid/v_r)",
-    "compression_only": "f0 s(chi) tanh(max(chid, 0)/v_r)",
+    "coulomb_tanh": "min(f0, mu_c F_law) tanh(chid/v_r)",
+    "stribeck": "min(f0 [1 + (f_s/f0 - 1) exp(-(|chid|/v_s)^delta)], mu_c F_law) tanh(chid/v_r)",
+    "area_growth": "min(f0 (1 - exp(-chi/chi_a)), mu_c F_law) tanh(chid/v_r)",
+    "compression_only": "min(f0, mu_c F_law) tanh(max(chid, 0)/v_r)",
 }
 
 
@@ -357,8 +361,9 @@ class FaceDragFamily(Family):
         share = rng.uniform(0.10, 0.30) if strong else rng.uniform(0.04, 0.08)
         f0 = share * f_ref
         v_r = p["v0"] * gen.loguni(rng, 0.005, 0.1)
-        engage = rng.uniform(0.0005, 0.003)
-        par = dict(form=self.form, size_n=f0, size_over_qs=share, qs_ref_n=f_ref, v_reg_mps=v_r)
+        mu_c = rng.uniform(0.3, 0.9)
+        par = dict(form=self.form, size_n=f0, size_over_qs=share, qs_ref_n=f_ref, v_reg_mps=v_r,
+                   cap_over_law_force=mu_c)
         kw = {}
         if self.form == "stribeck":
             kw = dict(f_s=f0 * rng.uniform(1.3, 2.5), v_s=p["v0"] * rng.uniform(0.05, 0.4),
@@ -367,9 +372,7 @@ class FaceDragFamily(Family):
         if self.form == "area_growth":
             kw = dict(chi_a=rng.uniform(0.001, 0.01))
             par.update(area_scale_m=kw["chi_a"])
-        else:
-            par.update(engage_m=engage)
-        p["extra"] = FaceDrag(self.form, f0, v_r, engage, **kw)
+        p["extra"] = FaceDrag(self.form, f0, v_r, mu_c, **kw)
         par["formula"] = FACE_DRAG_FORMULAS[self.form]
         return par
 
