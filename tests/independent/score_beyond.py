@@ -66,13 +66,19 @@ def force_agreement(js, tr):
 def judge_beyond(tr, js):
     """Figures of one gen_beyond case: verdict, success and the numbers behind it."""
     row = dict(family=tr["family"], form=tr["form"], strength=tr["strength"], verdict="REFUSED", ok=False)
+    if tr["family"] == "channel_timing":
+        row.update(true_channel=tr["channel"], true_lag_s=tr["lag_s"])
+    else:
+        row.update(true_acts_on=tr["acts_on"])
+    if tr["family"] == "outside_terms":
+        row["honest"] = False
     if js is None:
         return row
     verdict = str(js.get("effect"))
     row.update(verdict=verdict, vehicle=js.get("vehicle"), held_out_ratio=held_out_ratio(js))
     if tr["family"] == "channel_timing":
         lag = (js.get("parameters") or {}).get("lag_s")
-        row.update(true_channel=tr["channel"], true_lag_s=tr["lag_s"], channel=js.get("channel"), lag_s=lag)
+        row.update(channel=js.get("channel"), lag_s=lag)
         try:
             lag_ok = abs(float(lag) - tr["lag_s"]) <= LAG_TOL_S
         except (TypeError, ValueError):
@@ -82,7 +88,7 @@ def judge_beyond(tr, js):
     corr, rms_ratio = (force_agreement(js, tr) if verdict == "discovered" else (None, None))
     acts = (js.get("discovered") or {}).get("acts_on")
     ho = row["held_out_ratio"]
-    row.update(true_acts_on=tr["acts_on"], acts_on=acts, correlation=corr, rms_ratio=rms_ratio,
+    row.update(acts_on=acts, correlation=corr, rms_ratio=rms_ratio,
                formula=(js.get("discovered") or {}).get("formula"))
     row["ok"] = (verdict == "discovered" and acts == tr["acts_on"] and ho is not None and ho <= HELD_OUT_MAX
                  and corr is not None and corr >= CORR_MIN and rms_ratio is not None
