@@ -818,6 +818,15 @@ def try_case(rng, cid, effect, strength, vehicle, barrier, defmode, attempt, fam
     return files, truth
 
 
+def write_case(out, cid, files):
+    """Write one case's files to out/cid/."""
+    d = os.path.join(out, cid)
+    os.makedirs(d, exist_ok=True)
+    for fn, txt in files.items():
+        with open(os.path.join(d, fn), "w") as fh:
+            fh.write(txt)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--seed", type=int, required=True)
@@ -846,11 +855,7 @@ def main():
         barrier = (veh in (None, "bullet")) and rng.random() < 0.25
         crng = np.random.default_rng([a.seed, int(k), 99])
         files, tr = build_case(crng, cid, eff, st, veh, barrier, a.deformation if a.deformation != "mixed" else "mixed")
-        d = os.path.join(a.out, cid)
-        os.makedirs(d, exist_ok=True)
-        for fn, txt in files.items():
-            with open(os.path.join(d, fn), "w") as fh:
-                fh.write(txt)
+        write_case(a.out, cid, files)
         truth[cid] = tr
         print(f"{cid} {eff:16s} {st:7s} {str(veh):7s} barrier={barrier} snr={max(tr['case']['effect_snr'].values()):.1f} "
               f"misfit={max(tr['case']['baseline_misfit_snr'].values()):.2f} try={tr['case']['attempt']}",

@@ -593,11 +593,7 @@ def main():
         crng = np.random.default_rng([a.seed, int(k), 77])
         family = make_family(fam, form, veh, extra)
         files, tr = gen.build_case(crng, cid, fam, st, veh, barrier, a.deformation, family)
-        d = os.path.join(a.out, cid)
-        os.makedirs(d, exist_ok=True)
-        for fn, txt in files.items():
-            with open(os.path.join(d, fn), "w") as fh:
-                fh.write(txt)
+        gen.write_case(a.out, cid, files)
         truth[cid] = tr
         what = tr.get("channel", "") + (f" lag={1e3 * tr['lag_s']:+.2f}ms" if "lag_s" in tr else
                                          f" peak={tr.get('concealed_peak_n', 0):.0f}N")
