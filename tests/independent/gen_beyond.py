@@ -568,7 +568,7 @@ def make_family(fam, form, veh, extra):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[1])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seed", type=int, required=True)
     ap.add_argument("--out", required=True)
     ap.add_argument("--deformation", choices=["with", "without", "mixed"], default="mixed")
