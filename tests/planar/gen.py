@@ -46,7 +46,7 @@ def load_names():
 
 def draw_test(rng, kind, role, index_in_role):
     """The physical parameters of one test."""
-    p = dict(kind=kind, role=role)
+    p = dict(kind=kind, role=role, tilt_deg=0.0)
     if kind == "rear":
         p["bullet"] = scenarios.draw_vehicle(rng)
         p["target"] = scenarios.draw_vehicle(rng)
@@ -75,7 +75,8 @@ def draw_test(rng, kind, role, index_in_role):
     elif role == "small_overlap":
         p["angle_deg"] = sgn * rng.uniform(0.0, 15.0)
         p["shift_m"] = sgn * (wmin - rng.uniform(0.25, 0.45))
-        p["mu"] = rng.uniform(0.2, 0.35)
+        p["mu"] = rng.uniform(0.1, 0.35)
+        p["tilt_deg"] = rng.uniform(10.0, 30.0)
     elif role == "sill_pair":
         if index_in_role == 0:           # as NHTSA 4429: head-on, 0 % offset
             p["angle_deg"], p["shift_m"] = 0.0, 0.0
@@ -237,7 +238,7 @@ def truth_of(p, crash, geo, run):
         bullet=vars(p["bullet"]), target=vars(p["target"]),
         closing_speed_mps=vrel, angle_deg=p["angle_deg"], lateral_shift_m=p["shift_m"],
         target_share_of_closing_speed=p["target_share"], face_friction_mu=p["mu"],
-        law_restitution=p["restitution"], curve_family=p["curve_family"],
+        law_restitution=p["restitution"], normal_tilt_deg=p["tilt_deg"], curve_family=p["curve_family"],
         contact_offset_m=0.5 * (abs(arm_b) + abs(arm_t)),
         contact_offset_definition="mean over both vehicles of the perpendicular distance from the CG to the "
                                   "line of action (contact point, contact normal) at first contact",
@@ -293,7 +294,8 @@ def build_one(rng, seed, idx, name, kind, role, k, out_dir, names):
         p = draw_test(rng, kind, role, k)
         try:
             crash, geo = scenarios.build_crash(kind, p["bullet"], p["target"], p["v_close"], p["angle_deg"],
-                                               p["shift_m"], p["target_share"], p["law_maker"], p["mu"])
+                                               p["shift_m"], p["target_share"], p["law_maker"], p["mu"],
+                                               p["tilt_deg"])
         except ValueError:
             continue
         pk_law = max(crash.c.law.f[:int(len(crash.c.law.f) / 2.2)])

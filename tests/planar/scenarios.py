@@ -77,7 +77,8 @@ def scaled_law(shape, energy_j, d_target, d_end, restitution, n=200):
 
 
 # ----------------------------------------------------------------------------- geometry
-def build_crash(kind, bullet, target, v_close, angle_deg, shift_m, target_share, law_maker, mu):
+def build_crash(kind, bullet, target, v_close, angle_deg, shift_m, target_share, law_maker, mu,
+                tilt_deg=0.0):
     """Place two vehicles at first contact.
 
     kind: "rear" (bullet front into target rear, target at rest) or "frontal" (front to front,
@@ -86,6 +87,9 @@ def build_crash(kind, bullet, target, v_close, angle_deg, shift_m, target_share,
     heading (frontal); + turns the bullet to the right.
     shift_m: the bullet face centre's offset along the target face's lateral axis.
     law_maker(energy_along_normal_J) -> CrushLaw.
+    tilt_deg: the crushed faces' inclination (a corner, a wheel): the normal turns by this much
+    so that the normal force pushes the bullet out towards the side it overhangs (small overlap:
+    the vehicles are deflected sideways and may slide past each other).
     Returns (Crash, geometry dict)."""
     th = math.radians(angle_deg)
     if kind == "rear":
@@ -115,6 +119,16 @@ def build_crash(kind, bullet, target, v_close, angle_deg, shift_m, target_share,
     nx, ny = 1.0 + n_in[0], 0.0 + n_in[1]
     nn = math.hypot(nx, ny)
     nx, ny = nx / nn, ny / nn
+    if tilt_deg and shift_m:
+        uw = (-s, c)                              # the target face's lateral axis, world
+        side = 1.0 if shift_m > 0 else -1.0
+        # turn n away from the overhang side: n . u_world . side < 0
+        for sgn_rot in (1.0, -1.0):
+            a = sgn_rot * math.radians(tilt_deg)
+            mx, my = math.cos(a) * nx - math.sin(a) * ny, math.sin(a) * nx + math.cos(a) * ny
+            if (mx * uw[0] + my * uw[1]) * side < 0:
+                nx, ny = mx, my
+                break
     heading_t = (c, s)
     if kind == "rear":
         vb, vt = (v_close, 0.0), (0.0, 0.0)
@@ -146,5 +160,5 @@ def build_crash(kind, bullet, target, v_close, angle_deg, shift_m, target_share,
                moment_arm_bullet_m=arm_b, moment_arm_target_m=arm_t,
                effective_mass_kg=m_eff, reduced_mass_kg=m_red, closing_normal_mps=v_n,
                bullet_velocity_mps=list(vb), target_velocity_mps=list(vt),
-               target_heading_deg=math.degrees(psi_t), k_t=k_t, c_t=c_t)
+               target_heading_deg=math.degrees(psi_t), k_t=k_t, c_t=c_t, normal_tilt_deg=tilt_deg)
     return Crash(bullet, target, state0, contact), geo
