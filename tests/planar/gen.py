@@ -309,6 +309,8 @@ def build_one(rng, seed, idx, name, kind, role, k, out_dir, names):
         run = crash.run(dt=DT)
         if run["outcome"] == "record_end":
             continue
+        if role == "small_overlap" and k == 1 and run["outcome"] != "slid_past":
+            continue        # the second small-overlap test is one where the vehicles slide past
         break
     else:
         raise RuntimeError("no valid draw for %s" % name)
