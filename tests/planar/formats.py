@@ -8,7 +8,6 @@ Every file is written to a temporary name and renamed.
 """
 import os
 
-import numpy as np
 
 G = 9.80665
 

@@ -229,7 +229,6 @@ def truth_of(p, crash, geo, run):
                                                          float(np.sum(sig[v]["ay"][:-1]) * DT)]
     pk = run["peak"]
     common = run["outcome"] == "separated" and abs(pk["sdot"]) < max(0.05 * vrel, 0.1)
-    delta = run["delta"]
     fn = run["fn"]
     arm_b, arm_t = geo["moment_arm_bullet_m"], geo["moment_arm_target_m"]
     out.update(
@@ -401,7 +400,6 @@ def main(argv=None):
         sys.exit("gen.py: --seed must be 1-99 (test numbers are 90000 + 100 x seed + index)")
     names = load_names()
     os.makedirs(a.out, exist_ok=True)
-    rng = np.random.default_rng(a.seed)
     truth = {}
     idx = 0
     total = sum(c for *_, c in PLAN)
@@ -415,7 +413,6 @@ def main(argv=None):
             print("[%2d/%d] %s" % (idx, total, label), file=sys.stderr, flush=True)
             folder, t, _ = build_one(sub, a.seed, idx, label, kind, role, k, a.out, names)
             truth[folder] = t
-    del rng
     path = os.path.join(a.out, "truth.json")
     formats._atomic_write(path, json.dumps(truth, indent=1, default=float) + "\n")
     print("wrote %d tests and %s" % (len(truth), path), file=sys.stderr)
