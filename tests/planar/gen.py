@@ -190,7 +190,7 @@ def make_channels(rng, p, inst, crash, run):
                     side = "LEFT" if where == "left_sill" else "RIGHT"
                     desc = "%s %s REAR SILL X (X %.2f M, Y %.2f M FROM CG)" % (vname, side, r[0], r[1])
                     senloc = "LRSL" if side == "LEFT" else "RRSL"
-                    mme = "%sSILL%sRE00ACX0" % (code, "LE" if side == "LEFT" else "RI")
+                    mme = "%sSILB%sRE00ACX0" % (code, "LE" if side == "LEFT" else "RI")
                     role = "%s_accel_x_" + ("left" if side == "LEFT" else "right")
                 chans.append(dict(vehicle=no[v], role=(role % v) if role else "%s_accel_z" % v, desc=desc,
                                   senloc=senloc, axis=axis + "G", sentyp="AC", unit_ev5="G'S", unit_mme="g",
