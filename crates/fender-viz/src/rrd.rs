@@ -18,11 +18,12 @@ use super::series::{self, Quantity, Rgb, Series};
 use fender_core::law::PiecewiseLinear;
 use fender_core::{names, Trace};
 use fender_core::{BodyTrack, Replay};
-use rerun::archetypes::{
+use re_log_types::EntityPath;
+use re_sdk_types::archetypes::{
     Arrows3D, Boxes3D, LineStrips2D, Points2D, Points3D, Scalars, SeriesLines, TextDocument,
-    TextLog, Transform3D, ViewCoordinates,
+    RecordingInfo, TextLog, Transform3D, ViewCoordinates,
 };
-use rerun::components::{Color, FillMode, MediaType};
+use re_sdk_types::components::{Color, FillMode, MediaType};
 
 /// Length of the force arrow per newton, m (1 m for 50 kN).
 pub const ARROW_M_PER_N: f64 = 1.0 / 50_000.0;
@@ -82,8 +83,8 @@ fn encode_all(runs: &[RunView]) -> EncodeResult<Vec<u8>> {
 fn log_run(recording_id: &str, run: &RunView) -> EncodeResult<RecordingStream> {
     let mut rec = RecordingStream::new(recording_id);
     rec.log_static(
-        &rerun::EntityPath::properties().to_string(),
-        &rerun::RecordingInfo::update_fields().with_name(run.name),
+        &EntityPath::properties().to_string(),
+        &RecordingInfo::update_fields().with_name(run.name),
     )?;
     if let Some(replay) = run.replay {
         log_world(&mut rec, replay)?;
@@ -242,7 +243,7 @@ fn log_body(rec: &mut RecordingStream, times: &[f64], body: &BodyTrack) -> Encod
         .with_many_translation(body.poses.iter().map(|p| f32x3(p.translation_m)))
         .with_many_quaternion(body.poses.iter().map(|p| {
             let [x, y, z, w] = p.rotation_xyzw;
-            rerun::Quaternion::from_xyzw([x as f32, y as f32, z as f32, w as f32])
+            re_sdk_types::datatypes::Quaternion::from_xyzw([x as f32, y as f32, z as f32, w as f32])
         }));
     rec.log_columns(
         &entity,

@@ -5,15 +5,15 @@
 
 use super::rrd_stream::{EncodeResult, RecordingStream};
 use super::series::Quantity;
-use rerun::external::re_sdk_types::blueprint::archetypes::{
+use re_sdk_types::blueprint::archetypes::{
     ContainerBlueprint, ViewBlueprint, ViewContents, ViewportBlueprint,
 };
-use rerun::external::re_sdk_types::blueprint::components::{
+use re_sdk_types::blueprint::components::{
     ColumnShare, ContainerKind, IncludedContent, QueryExpression, RootContainer, RowShare,
     ViewClass,
 };
-use rerun::external::re_sdk_types::components::Name;
-use rerun::external::re_sdk_types::datatypes::{Float32, Uuid};
+use re_sdk_types::components::Name;
+use re_sdk_types::datatypes::{Float32, Uuid};
 
 /// Id of the blueprint store.
 pub const LAYOUT_ID: &str = "fender-layout";

@@ -3,11 +3,12 @@
 
 use super::rrd_stream::TIMELINE;
 use fender_core::{Error, Result};
-use rerun::archetypes::{Arrows3D, Scalars, Transform3D};
-use rerun::components::{Scalar, Translation3D, Vector3D};
-use rerun::external::re_log_encoding::rrd::DecoderApp;
-use rerun::log::{Chunk, LogMsg};
-use rerun::{Component, ComponentIdentifier, StoreKind, TimelineName};
+use re_chunk::Chunk;
+use re_log_encoding::rrd::DecoderApp;
+use re_log_types::{LogMsg, StoreKind, TimelineName};
+use re_sdk_types::archetypes::{Arrows3D, Scalars, Transform3D};
+use re_sdk_types::components::{Scalar, Translation3D, Vector3D};
+use re_sdk_types::{Component, ComponentIdentifier};
 use std::collections::BTreeSet;
 use std::path::Path;
 

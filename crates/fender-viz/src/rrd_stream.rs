@@ -2,19 +2,18 @@
 //! every id comes from a counter and the only timeline is `sim_time`, so the same input always
 //! encodes to the same bytes.
 
-use rerun::external::arrow::datatypes::Schema;
-use rerun::external::re_log_encoding::rrd::{
+use re_chunk::{Chunk, ChunkComponents, ChunkId, RowId, TimeColumn};
+use re_log_encoding::rrd::{
     CrateVersion, Encodable, Encoder, EncodingOptions, MessageHeader, MessageKind, RrdFooter,
     RrdManifestBuilder, StreamFooter,
 };
-use rerun::external::re_log_encoding::ToTransport;
-use rerun::external::re_log_types::{
-    BlueprintActivationCommand, SetStoreInfo, StoreInfo, StoreSource,
+use re_log_encoding::ToTransport;
+use re_log_types::external::arrow::datatypes::Schema;
+use re_log_types::{
+    BlueprintActivationCommand, EntityPath, LogMsg, SetStoreInfo, StoreId, StoreInfo, StoreKind,
+    StoreSource, TimePoint, Timeline,
 };
-use rerun::log::{Chunk, ChunkComponents, ChunkId, LogMsg, RowId, TimeColumn};
-use rerun::{
-    AsComponents, EntityPath, SerializedComponentColumn, StoreId, StoreKind, TimePoint, Timeline,
-};
+use re_sdk_types::{AsComponents, SerializedComponentColumn};
 
 /// Application id of every fender recording.
 pub const APPLICATION_ID: &str = "fender";
