@@ -21,6 +21,7 @@ pub struct Args {
 /// Runs `check`: prints each check with its figures, pass or warn; exits 0 when the checks ran.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
+    super::warn_envelope(&case);
     let spec = case.require_recording("to check")?;
     let recording = load_recording(inputs, spec)?;
     outputs.check(args.json.as_deref())?;

@@ -23,6 +23,7 @@ pub struct Args {
 /// Runs `derive-curve`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
+    super::warn_envelope(&case);
     let spec = case.require_recording("to derive a curve from")?;
     let recording = load_recording(inputs, spec)?;
     let curve = derive_curve(&case.test_inputs(), &recording, &case.path)?;

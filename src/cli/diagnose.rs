@@ -107,6 +107,7 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
 /// Runs `diagnose`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
+    super::warn_envelope(&case);
     let recording = fender_core::recording::load_recording(
         inputs,
         case.require_recording("to diagnose against")?,

@@ -99,6 +99,14 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
     }
 }
 
+/// Prints on stderr the warnings for the case's inputs outside the paper's validated envelope
+/// (commands whose JSON has no `warnings` array; a run's summary carries its own).
+fn warn_envelope(case: &fender_core::Case) {
+    for warning in case.envelope_warnings() {
+        eprintln!("warning: {}: {warning}", case.path.display());
+    }
+}
+
 /// Stages JSON text for `path`.
 fn write_json(outputs: &mut Outputs, path: &Path, json: &str) -> Result<()> {
     outputs.write(path, format!("{json}\n").as_bytes())

@@ -3,6 +3,7 @@
 
 use super::tables::{mer_table, summary_table};
 use crate::output::Outputs;
+use fender_core::bounds::{check_1d, check_extent};
 use fender_core::model::reconstruct_with_resistance;
 use fender_core::model::{Collision, Resistance, SimOptions};
 use fender_core::Case;
@@ -31,14 +32,23 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         super::simulate::recording_restitution(inputs, &case)?,
     )?;
     outputs.check(args.json.as_deref())?;
+    let (collision, resistance) = (Collision::from_case(&case), Resistance::from_case(&case));
+    check_extent(&args.case, &law, args.max_deformation)?;
     let mut r = reconstruct_with_resistance(
-        &Collision::from_case(&case),
-        &Resistance::from_case(&case),
+        &collision,
+        &resistance,
         &law,
         args.max_deformation,
         &SimOptions::default(),
     )?;
     super::vet_summary(&args.case, &mut r.simulation.summary)?;
+    check_1d(
+        &args.case,
+        &collision.at_speed(r.impact_speed_mps),
+        &resistance,
+        &law,
+        &mut r.simulation.summary,
+    )?;
     println!(
         "Impact speed that reaches D_max = {:.1} mm: {:.3} m/s ({:.1} km/h)\n",
         args.max_deformation * 1e3,

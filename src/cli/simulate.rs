@@ -10,7 +10,8 @@ use fender_core::Inputs;
 use fender_core::Result;
 use fender_core::Trace;
 use fender_viz::RunView;
-use fender_world::{simulate_3d, Crash3d, Options3d, OrientationRule, Suspension};
+use fender_core::bounds::check_1d;
+use fender_world::{simulate_3d_checked, Crash3d, Options3d, OrientationRule, Suspension};
 use std::path::PathBuf;
 
 /// Arguments of `simulate`.
@@ -162,6 +163,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             let resistance = Resistance::from_case(&case);
             let mut sim = simulate_with_resistance(&collision, &resistance, &law, &options)?;
             finish(&mut sim.summary)?;
+            check_1d(&args.case, &collision, &resistance, &law, &mut sim.summary)?;
             let replay = replay_1d(&sim, &collision);
             let json = sim.summary.to_json();
             let table = summary_table(&case.name, &sim.summary);
@@ -170,7 +172,8 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         Model::ThreeD => {
             let crash = Crash3d::from_case(inputs, &case)?;
             let rule = OrientationRule::for_case(inputs, &case)?;
-            let mut sim = simulate_3d(&crash, &law, &rule, &args.suspension.options(args.dt))?;
+            let mut sim =
+                simulate_3d_checked(&crash, &law, &rule, &args.suspension.options(args.dt))?;
             finish(&mut sim.summary)?;
             let json = sim.to_json();
             let table = summary_table_3d(&case.name, &sim.summary, &sim.results);

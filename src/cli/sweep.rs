@@ -39,6 +39,7 @@ pub struct Args {
 /// Runs `sweep`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
+    super::warn_envelope(&case);
     require_axis(
         &args.case,
         args.vertical_offset.is_some(),

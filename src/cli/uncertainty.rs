@@ -68,6 +68,9 @@ pub struct Args {
 /// Runs `uncertainty`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
+    if args.max_deformation.is_none() {
+        super::warn_envelope(&case);
+    }
     let fallback = super::simulate::recording_restitution(inputs, &case)?;
     let (model, default_samples, default_base) = match args.model {
         Model::OneD => (ModelRun::OneD, 10_000, 1024),

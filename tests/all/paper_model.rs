@@ -923,7 +923,7 @@ fn bad_input_negative_brake_mu_on_the_command_line() {
         &[("curve.csv", CURVE)],
     );
     assert!(!ok && !wrote);
-    assert_one_line_error(&err, &["case.toml", "bullet.brake_mu", "≥ 0"]);
+    assert_one_line_error(&err, &["case.toml", "bullet.brake_mu", "[0, 2]"]);
 }
 
 #[test]

@@ -25,7 +25,7 @@ pub struct Bullet {
     /// 3-D only: the bullet's bumper shifted to its left (+) or right (−), m.
     #[serde(default)]
     pub lateral_offset_m: f64,
-    /// Friction coefficient the bullet's brakes develop at its wheels, ≥ 0 (default 0: rolling
+    /// Friction coefficient the bullet's brakes develop at its wheels, in [0, 2] (default 0: rolling
     /// free). Interchange v2.
     #[serde(default)]
     pub brake_mu: f64,
@@ -33,7 +33,7 @@ pub struct Bullet {
     /// Default 0. The closing speed at first contact is still `impact_speed_mps`. Interchange v2.
     #[serde(default)]
     pub brake_onset_s: f64,
-    /// Rolling-resistance coefficient, ≥ 0 (default 0). Interchange v2.
+    /// Rolling-resistance coefficient, in [0, 0.5] (default 0). Interchange v2.
     #[serde(default)]
     pub rolling_resistance: f64,
 }
@@ -49,11 +49,11 @@ pub struct Target {
     pub rigid_barrier: bool,
     /// Optional 3-D description (URDF), relative to the case file.
     pub urdf: Option<PathBuf>,
-    /// Friction coefficient of the target's brakes at its wheels, ≥ 0 (default 0: free rolling).
+    /// Friction coefficient of the target's brakes at its wheels, in [0, 2] (default 0: free rolling).
     /// It also expresses "in gear" as an equivalent coefficient (docs/model.md). Interchange v2.
     #[serde(default)]
     pub brake_mu: f64,
-    /// Rolling-resistance coefficient, ≥ 0 (default 0). Interchange v2.
+    /// Rolling-resistance coefficient, in [0, 0.5] (default 0). Interchange v2.
     #[serde(default)]
     pub rolling_resistance: f64,
 }
@@ -75,7 +75,7 @@ pub struct BumperSystem {
     /// Extension (3-D): curves measured at several vertical offsets, interpolated at the
     /// bullet's `vertical_offset_m` (format: crates/fender-world/src/orientation.rs). Relative to the case file.
     pub orientations: Option<PathBuf>,
-    /// Coulomb friction coefficient between the two bumpers' faces, ≥ 0 (3-D model;
+    /// Coulomb friction coefficient between the two bumpers' faces, in [0, 2] (3-D model;
     /// interchange v2). Absent: the bumpers' URDF `face_friction`, else the 3-D model's documented
     /// default (`fender_world::DEFAULT_FACE_FRICTION`).
     pub face_friction: Option<f64>,
@@ -277,33 +277,36 @@ impl Case {
             (
                 "bullet.brake_mu",
                 self.bullet.brake_mu,
+                limits::BRAKE_MU,
                 "give the braking friction coefficient at the wheels (0 = rolling free)",
             ),
             (
                 "bullet.rolling_resistance",
                 self.bullet.rolling_resistance,
+                limits::ROLLING_RESISTANCE,
                 "give the rolling-resistance coefficient (typically 0.01-0.02)",
             ),
             (
                 "target.brake_mu",
                 self.target.brake_mu,
+                limits::BRAKE_MU,
                 "give the braking friction coefficient at the wheels (0 = free rolling)",
             ),
             (
                 "target.rolling_resistance",
                 self.target.rolling_resistance,
+                limits::ROLLING_RESISTANCE,
                 "give the rolling-resistance coefficient (typically 0.01-0.02)",
             ),
             (
                 "bumper_system.face_friction",
                 self.bumper_system.face_friction.unwrap_or(0.0),
+                limits::FACE_FRICTION,
                 "give the Coulomb friction coefficient between the bumper faces",
             ),
         ];
-        for (key, value, fix) in coefficients {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(bad(key, format!("must be ≥ 0, got {value}"), fix));
-            }
+        for (key, value, range, fix) in coefficients {
+            range.check(value).map_err(|problem| bad(key, problem, fix))?;
         }
         if !self.bullet.brake_onset_s.is_finite() {
             return Err(bad(
@@ -359,6 +362,17 @@ impl Case {
                 .as_ref()
                 .map_or(0.0, |i| i.plate_mass_kg),
         }
+    }
+
+    /// Warnings for the case's inputs outside the paper's validated envelope (impact speed,
+    /// masses; [`crate::envelope`]).
+    pub fn envelope_warnings(&self) -> Vec<String> {
+        crate::envelope::warnings(
+            self.bullet.mass_kg,
+            self.target_mass(),
+            self.bullet.impact_speed_mps,
+            None,
+        )
     }
 
     /// Target mass, kg; `None` for a rigid barrier.

@@ -1,6 +1,8 @@
-//! The physical range of every number fender reads (case, command line, curve, recording). A
-//! value outside its range is refused with the key, the range and the unit; docs/hardening.md
-//! tabulates them.
+//! The physical range of every number fender reads (case, command line, curve, recording, URDF).
+//! A value outside its range is refused with the key, the range and the unit; docs/hardening.md
+//! tabulates them with the physical reason of each bound. A range says what is physically
+//! impossible or cannot be computed; what lies outside the paper's validated envelope but is
+//! possible runs with a warning ([`crate::envelope`]).
 
 /// A closed interval of acceptable values of one quantity, with its unit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -66,19 +68,21 @@ const fn range(min: f64, max: f64, unit: &'static str) -> Range {
 
 /// A vehicle's mass: a motorcycle-and-rider to a loaded heavy truck.
 pub const MASS_KG: Range = range(1.0, 1e5, "kg");
-/// Closing speed at first contact: beyond 30 m/s a bumper-to-bumper model means nothing, below
-/// 1 mm/s nothing is measurable.
-pub const IMPACT_SPEED_MPS: Range = range(1e-3, 30.0, "m/s");
+/// Closing speed at first contact: up to 100 m/s (360 km/h), beyond any closing speed of road
+/// vehicles in a crash test or a road crash; below 1 mm/s nothing is measurable. Speeds above
+/// the paper's low-speed tests run with a warning ([`crate::envelope`]).
+pub const IMPACT_SPEED_MPS: Range = range(1e-3, 100.0, "m/s");
 /// Mass between the load cells and the bumper face (M_BP of Eq. 1).
 pub const PLATE_MASS_KG: Range = range(0.0, 1e4, "kg");
 /// 3-D bumper offsets from the matched orientation.
 pub const OFFSET_M: Range = range(-1.0, 1.0, "m");
 /// Straight-line segments fitted to a compression branch.
 pub const SEGMENTS: Range = range(1.0, 1000.0, "segments");
-/// Bumper deformation in a curve or a recording: at most 2 m of crush. Below zero it is a
-/// signed sensor's growing distance after separation (metres per second of record), so only a
-/// gross error is refused; a curve drops its rows below zero anyway.
-pub const DEFORMATION_M: Range = range(-1e3, 2.0, "m");
+/// Bumper deformation in a curve or a recording: at most 10 m, more than the crushable length of
+/// two vehicles together (crush beyond bumper depths runs with a warning, [`crate::envelope`]).
+/// Below zero it is a signed sensor's growing distance after separation (metres per second of
+/// record), so only a gross error is refused; a curve drops its rows below zero anyway.
+pub const DEFORMATION_M: Range = range(-1e3, 10.0, "m");
 /// Bumper or load-cell force in a curve or a recording.
 pub const FORCE_N: Range = range(-1e7, 1e7, "N");
 /// Accelerometer reading in a recording (about ±10 000 g).
@@ -107,8 +111,30 @@ pub fn of_channel(name: &str) -> Range {
     }
 }
 
-/// A damage-matched maximum deformation (`reconstruct --max-deformation`).
-pub const MAX_DEFORMATION_M: Range = range(1e-4, 2.0, "m");
+/// A damage-matched maximum deformation (`reconstruct --max-deformation`): 0.1 mm to the
+/// deformation limit of [`DEFORMATION_M`]. How far it may lie beyond the case's curve is the
+/// answer check's rule ([`crate::bounds`]).
+pub const MAX_DEFORMATION_M: Range = range(1e-4, 10.0, "m");
+
+/// A braking coefficient at the wheels (`brake_mu`): a brake can pass to the road at most what
+/// the tyre's friction allows, below 1.2 for road tyres on dry asphalt and about 2 for racing
+/// slicks; "in gear" is an equivalent coefficient below it.
+pub const BRAKE_MU: Range = range(0.0, 2.0, "");
+/// A rolling-resistance coefficient: 0.01–0.02 for car tyres on asphalt, about 0.3 in loose
+/// sand; 0.5 is a flat tyre in soft ground.
+pub const ROLLING_RESISTANCE: Range = range(0.0, 0.5, "");
+/// Coulomb friction between the bumper faces (case and URDF): painted steel and plastics on
+/// steel lie at 0.2–0.4, rubber on rubber near 1; beyond 2 no dry contact of vehicle
+/// materials reaches.
+pub const FACE_FRICTION: Range = range(0.0, 2.0, "");
+/// A wheel's suspension spring (URDF `stiffness_npm`): cars have 15–60 kN/m, heavy trucks up to
+/// about 500 kN/m; beyond 10⁶ N/m the spring is stiffer than the tyre under it (a rigid mount:
+/// use the locked suspension), and the 0.4 ms crash step resolves springs up to that rate on the
+/// lightest wheel (1 kg: period 6 ms).
+pub const SUSPENSION_STIFFNESS_NPM: Range = range(1e2, 1e6, "N/m");
+/// A wheel's suspension damper (URDF `damping_nspm`): cars have 1–5 kN·s/m; 10⁵ N·s/m is
+/// twenty times any road vehicle's damper.
+pub const SUSPENSION_DAMPING_NSPM: Range = range(1.0, 1e5, "N·s/m");
 
 /// Parses a number on the command line and checks it against `range`.
 fn parse_within(text: &str, range: Range) -> Result<f64, String> {

@@ -13,7 +13,8 @@ use fender_core::Inputs;
 use fender_core::Replay;
 use fender_core::Trace;
 use fender_core::{Error, InputError, Result};
-use fender_world::{simulate_3d, Crash3d, Options3d, OrientationRule, OrientationSet};
+use fender_core::bounds::check_1d;
+use fender_world::{simulate_3d_checked, Crash3d, Options3d, OrientationRule, OrientationSet};
 
 /// The outputs every sample reports, by their interchange names.
 pub const OUTPUTS: [&str; 13] = [
@@ -115,13 +116,23 @@ impl Sampled {
     /// mode, else simulated at its impact speed; braking and rolling resistance as the case says.
     fn run_1d(&self, collision: &Collision, options: &SimOptions) -> Result<Simulation> {
         let resistance = Resistance::from_case(&self.case);
-        Ok(match self.max_deformation_m {
+        let mut sim = match self.max_deformation_m {
             Some(d) => {
                 reconstruct_with_resistance(collision, &resistance, &self.law, d, options)?
                     .simulation
             }
             None => simulate_with_resistance(collision, &resistance, &self.law, options)?,
-        })
+        };
+        // A reconstruction runs at the speed it found.
+        let ran = collision.at_speed(sim.summary.impact_speed_mps);
+        check_1d(
+            &self.case.path,
+            &ran,
+            &resistance,
+            &self.law,
+            &mut sim.summary,
+        )?;
+        Ok(sim)
     }
 
     /// The 3-D run of the sample.
@@ -131,7 +142,7 @@ impl Sampled {
         options: &Options3d,
         orientation: &OrientationRule,
     ) -> Result<fender_world::Simulation3d> {
-        simulate_3d(
+        simulate_3d_checked(
             &Crash3d::from_case(files, &self.case)?,
             &self.law,
             orientation,

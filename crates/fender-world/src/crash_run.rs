@@ -22,6 +22,7 @@ use fender_core::Trace;
 use fender_core::STANDARD_GRAVITY_MPS2;
 use fender_core::{Error, Result};
 use serde::Serialize;
+use std::path::PathBuf;
 
 /// One crash for the 3-D model: the two vehicles, the impact speed and the orientation.
 #[derive(Debug, Clone)]
@@ -41,6 +42,8 @@ pub struct Crash3d {
     pub face_friction: Option<f64>,
     /// Brakes and rolling resistance of [bullet, target].
     pub drivetrains: [Drivetrain; 2],
+    /// The case file the crash comes from, for messages.
+    pub case: PathBuf,
 }
 
 impl Crash3d {
@@ -98,6 +101,7 @@ impl Crash3d {
                     rolling_resistance: case.target.rolling_resistance,
                 },
             ],
+            case: case.path.clone(),
         })
     }
 

@@ -7,6 +7,7 @@
 //! the force along the normal, regularised Coulomb friction ([`FaceFriction`]) the tangential
 //! force, and a stiff law the body-to-body force once the bumpers ride over each other.
 
+mod answer_bounds;
 mod bumper_contact;
 mod crash_recorder;
 mod crash_run;
@@ -22,6 +23,7 @@ mod urdf_loader;
 mod vehicle;
 mod vehicle_catalog;
 
+pub use answer_bounds::{bounds_3d, simulate_3d_checked, ENERGY_TOLERANCE, MOMENTUM_TOLERANCE};
 pub use bumper_contact::BumperContact;
 pub use crash_run::{simulate_3d, Crash3d, Options3d, Results3d, Simulation3d};
 pub use crash_steps::Override;

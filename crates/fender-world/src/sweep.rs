@@ -1,7 +1,8 @@
 //! Orientation sweeps: the same crash at a grid of vertical and lateral bumper offsets, run in
 //! parallel with rayon, tabulated for CSV and JSON.
 
-use super::crash_run::{simulate_3d, Crash3d, Options3d, Results3d};
+use super::answer_bounds::simulate_3d_checked;
+use super::crash_run::{Crash3d, Options3d, Results3d};
 use super::crash_world::Offsets;
 use super::orientation::OrientationRule;
 use fender_core::law::BumperLaw;
@@ -123,7 +124,7 @@ pub fn run_sweep(
                 vertical_m: v,
                 lateral_m: l,
             };
-            let result = simulate_3d(&crash.with_offsets(offsets), law, rule, options);
+            let result = simulate_3d_checked(&crash.with_offsets(offsets), law, rule, options);
             on_done();
             let (summary, results, error, run) = match result {
                 Ok(sim) => (

@@ -2,6 +2,7 @@
 //! branches, read from the interchange CSV (`deformation_m,force_n`).
 
 use super::curve::PiecewiseLinear;
+use super::rebound::DEFORMATION_RESOLUTION;
 use crate::csv_input;
 use crate::error::{Error, InputError, Result};
 use crate::inputs::Inputs;
@@ -106,8 +107,10 @@ impl QsMeasurement {
         };
         let compression = PiecewiseLinear::new(&compression_points)
             .map_err(|e| Error::Input(InputError::new(path, e, "check the compression rows")))?;
+        check_resolution(path, "compression", &compression)?;
         let rebound = rebound_branch(&rows[peak..]);
         if let Some(r) = &rebound {
+            check_resolution(path, "rebound", r)?;
             check_rebound(path, &compression, r)?;
         }
         Ok(QsMeasurement {
@@ -180,6 +183,32 @@ fn check_rebound(
         .into());
     }
     Ok(())
+}
+
+/// Refuses a branch with two points closer in deformation than the solver resolves
+/// ([`DEFORMATION_RESOLUTION`] of the deformation, at least 1 nm): the law could not tell the
+/// segment between them from the vertical drops it builds itself, and its slope would be
+/// beyond any structure's.
+fn check_resolution(path: &Path, branch: &str, curve: &PiecewiseLinear) -> Result<()> {
+    let points = curve.breakpoints();
+    let Some(w) = points
+        .windows(2)
+        .find(|w| w[1] - w[0] < DEFORMATION_RESOLUTION * w[1].abs().max(1.0))
+    else {
+        return Ok(());
+    };
+    Err(InputError::at(
+        path,
+        format!("{branch} rows"),
+        format!(
+            "two points lie {:e} m apart in deformation (at {:e} m and {:e} m), closer than the 1 nm the solver resolves",
+            w[1] - w[0],
+            w[0],
+            w[1]
+        ),
+        "give deformation_m in metres and merge rows closer than a micrometre",
+    )
+    .into())
 }
 
 /// Parses `deformation_m,force_n` rows, naming the row and column of any bad cell.

@@ -61,10 +61,14 @@ pub fn rebound_curve(
     }
 }
 
+/// The solver's resolution in deformation, relative to the deformation (at least 1 nm): the width
+/// of the vertical drops the rebound branch is built with.
+pub(crate) const DEFORMATION_RESOLUTION: f64 = 1e-9;
+
 /// A deformation just below `d` that floating point still tells apart from it (1 nm at the
 /// scale of a bumper).
 fn just_below(d: f64) -> f64 {
-    d - 1e-9 * d.abs().max(1.0)
+    d - DEFORMATION_RESOLUTION * d.abs().max(1.0)
 }
 
 /// The part of the measured rebound branch below `force_at_max_n`, shifted so that it ends at
