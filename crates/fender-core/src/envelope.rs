@@ -26,7 +26,7 @@ pub fn warnings(
     if impact_speed_mps > VALIDATED_SPEED_MPS {
         out.push(format!(
             "impact speed {impact_speed_mps:.2} m/s ({:.0} km/h) lies above the paper's validated \
-             low-speed envelope (crash tests at 0.9-{VALIDATED_SPEED_MPS} m/s): the QS curve's \
+             low-speed envelope (crash tests at 0.9-{VALIDATED_SPEED_MPS} m/s): the bumper law's \
              validity at this rate is not established",
             impact_speed_mps * 3.6
         ));

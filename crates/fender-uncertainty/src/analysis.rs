@@ -105,12 +105,20 @@ fn run_all(
             r
         })
         .collect();
+    // A failed sample (an error, or an answer that breaks the physics bounds) is counted, never
+    // dropped: percentiles of the samples that ran would be conditional on the model's failures.
+    let failed = results.iter().filter(|r| r.is_err()).count();
     let mut outputs = Vec::with_capacity(results.len());
     for (i, r) in results.into_iter().enumerate() {
         match r {
             Ok(o) => outputs.push(o),
             Err(e) => {
-                return Err(in_sample(e, first_index + i, runner.inputs(), &values[i]));
+                let first = in_sample(e, first_index + i, runner.inputs(), &values[i]);
+                return Err(Error::Solver(format!(
+                    "{failed} of the {} samples from sample {first_index} on failed, the first: \
+                     {first}",
+                    values.len()
+                )));
             }
         }
     }

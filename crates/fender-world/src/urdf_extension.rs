@@ -13,7 +13,9 @@
 //! The pass also records which links have an `<inertial>` element, because urdf-rs silently
 //! gives a link without one zero mass.
 
-use super::urdf_geometry::{check, FACE_FRICTION};
+use super::urdf_geometry::{
+    check, Range, FACE_FRICTION, SUSPENSION_DAMPING, SUSPENSION_STIFFNESS,
+};
 use super::vehicle::BumperFace;
 use fender_core::{InputError, Result};
 use quick_xml::events::{BytesStart, Event};
@@ -217,6 +219,20 @@ fn positive(path: &Path, line: usize, element: &BytesStart, label: &str, key: &s
     }
 }
 
+/// A required attribute that is a number within `range`.
+fn ranged(
+    path: &Path,
+    line: usize,
+    element: &BytesStart,
+    label: &str,
+    key: &str,
+    range: Range,
+) -> Result<f64> {
+    let text = attribute(path, line, element, label, key)?;
+    let value = text.trim().parse::<f64>().unwrap_or(f64::NAN);
+    check(path, &format!("line {line}, {label}"), key, value, range)
+}
+
 fn bumper(path: &Path, line: usize, link: &str, e: &BytesStart) -> Result<BumperExtension> {
     let label = format!("link `{link}`, element <fender:bumper>");
     let face_text = attribute(path, line, e, &label, "face")?;
@@ -263,7 +279,7 @@ fn suspension(
 ) -> Result<SuspensionExtension> {
     let label = format!("joint `{joint}`, element <fender:suspension>");
     Ok(SuspensionExtension {
-        stiffness_npm: positive(path, line, e, &label, "stiffness_npm")?,
-        damping_nspm: positive(path, line, e, &label, "damping_nspm")?,
+        stiffness_npm: ranged(path, line, e, &label, "stiffness_npm", SUSPENSION_STIFFNESS)?,
+        damping_nspm: ranged(path, line, e, &label, "damping_nspm", SUSPENSION_DAMPING)?,
     })
 }

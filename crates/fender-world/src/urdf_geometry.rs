@@ -4,6 +4,7 @@
 
 use super::vehicle::{BumperPart, PartShape, VehicleBox};
 use super::vehicle_catalog::read_text;
+use fender_core::limits;
 use fender_core::Inputs;
 use fender_core::{InputError, Result};
 use rapier3d_f64::glamx::EulerRot;
@@ -25,6 +26,11 @@ pub struct Range {
 }
 
 impl Range {
+    /// The range of fender-core's table ([`fender_core::limits`]) that both readers share.
+    const fn from_limits(what: &'static str, range: limits::Range) -> Range {
+        Range::new(what, range.min, range.max, range.unit)
+    }
+
     const fn new(what: &'static str, low: f64, high: f64, unit: &'static str) -> Range {
         Range {
             what,
@@ -51,8 +57,14 @@ pub const BOX_SIZE: Range = Range::new("box size", 0.001, 30.0, "m");
 pub const POSITION: Range = Range::new("position", -30.0, 30.0, "m");
 /// A part's roll, pitch or yaw, rad.
 pub const ANGLE: Range = Range::new("angle", -std::f64::consts::PI, std::f64::consts::PI, "rad");
-/// Face friction coefficient of a bumper.
-pub const FACE_FRICTION: Range = Range::new("face friction coefficient", 0.0, 2.0, "");
+/// Face friction coefficient of a bumper: the case's range ([`limits::FACE_FRICTION`]).
+pub const FACE_FRICTION: Range = Range::from_limits("face friction coefficient", limits::FACE_FRICTION);
+/// A wheel's suspension spring rate ([`limits::SUSPENSION_STIFFNESS_NPM`]).
+pub const SUSPENSION_STIFFNESS: Range =
+    Range::from_limits("suspension stiffness", limits::SUSPENSION_STIFFNESS_NPM);
+/// A wheel's suspension damping ([`limits::SUSPENSION_DAMPING_NSPM`]).
+pub const SUSPENSION_DAMPING: Range =
+    Range::from_limits("suspension damping", limits::SUSPENSION_DAMPING_NSPM);
 
 /// Checks `value` against `range`; the error names `location` (link and element) and `key`.
 pub fn check(path: &Path, location: &str, key: &str, value: f64, range: Range) -> Result<f64> {
