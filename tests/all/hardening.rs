@@ -512,13 +512,13 @@ fn out_of_range_case_numbers_name_the_key_and_the_range() {
             "impact_speed_mps = 1.7",
             "impact_speed_mps = 1e308",
             "bullet.impact_speed_mps",
-            "[0.001, 30] m/s",
+            "[0.001, 100] m/s",
         ),
         (
             "impact_speed_mps = 1.7",
             "impact_speed_mps = 1e-300",
             "bullet.impact_speed_mps",
-            "[0.001, 30] m/s",
+            "[0.001, 100] m/s",
         ),
         (
             "mass_kg = 2453.0",

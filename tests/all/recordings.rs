@@ -785,11 +785,11 @@ fn a_signed_deformation_far_below_zero_after_separation_is_read_but_a_huge_crush
     let apart = fender_core::recording::parse_recording_csv(path, &csv(-3.0)).unwrap();
     let chi = apart.values(fender_core::names::DEFORMATION).unwrap();
     assert!((chi.last().unwrap() + 3.0).abs() < 1e-9);
-    let e = fender_core::recording::parse_recording_csv(path, &csv(5.0))
+    let e = fender_core::recording::parse_recording_csv(path, &csv(12.0))
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("deformation_m") && e.contains("[-1000, 2] m"),
+        e.contains("deformation_m") && e.contains("[-1000, 10] m"),
         "{e}"
     );
 }
