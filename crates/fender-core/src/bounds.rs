@@ -65,20 +65,25 @@ pub struct AnswerBounds {
     pub stiffest_contact_npm: f64,
     /// The time step that had to resolve the contact, s; `None` for the exact 1-D solver.
     pub time_step_s: Option<f64>,
+    /// The deepest deformation the law was loaded to, m: the answer rests on the curve up to
+    /// there (in 3-D the bumpers may go on interpenetrating after an override, the law then no
+    /// longer acting).
+    pub law_max_deformation_m: f64,
     /// Causes the model itself knows of (e.g. a 3-D chassis lighter than its wheels).
     pub known_causes: Vec<String>,
 }
 
 impl AnswerBounds {
-    /// The bounds of a 1-D run of `collision` with `resistance` and `law` whose pulse lasted
-    /// `pulse_s`: the brakes and rolling resistance give each vehicle at most (μ + c_rr)·m·g
+    /// The bounds of the 1-D run of `collision` with `resistance` and `law` that answered
+    /// `summary`: the brakes and rolling resistance give each vehicle at most (μ + c_rr)·m·g
     /// over the pulse.
     pub fn one_d(
         collision: &Collision,
         resistance: &Resistance,
         law: &BumperLaw,
-        pulse_s: f64,
+        summary: &Summary,
     ) -> AnswerBounds {
+        let pulse_s = summary.pulse_duration_s;
         let impulse = |coefficient: f64, mass: f64| {
             coefficient * mass * STANDARD_GRAVITY_MPS2 * pulse_s.max(0.0)
         };
@@ -102,6 +107,7 @@ impl AnswerBounds {
             body_penetration_m: None,
             stiffest_contact_npm: stiffest_slope(law),
             time_step_s: None,
+            law_max_deformation_m: summary.max_deformation_m,
             known_causes: Vec::new(),
         }
     }
@@ -128,7 +134,7 @@ pub fn check_1d(
     law: &BumperLaw,
     summary: &mut Summary,
 ) -> Result<()> {
-    let bounds = AnswerBounds::one_d(collision, resistance, law, summary.pulse_duration_s);
+    let bounds = AnswerBounds::one_d(collision, resistance, law, summary);
     check_answer(case, &bounds, law, summary)
 }
 
@@ -155,12 +161,12 @@ pub fn check_answer(
             likely_cause(bounds, law)
         )));
     }
-    check_extent(case, law, summary.max_deformation_m)?;
+    check_extent(case, law, bounds.law_max_deformation_m)?;
     for warning in envelope::warnings(
         bounds.bullet_mass_kg,
         bounds.target_mass_kg,
         summary.impact_speed_mps,
-        Some(summary.max_deformation_m),
+        Some(bounds.law_max_deformation_m),
     ) {
         if !summary.warnings.contains(&warning) {
             summary.warnings.push(warning);

@@ -106,6 +106,7 @@ pub fn bounds_3d(
         body_penetration_m: Some((penetration, allowance)),
         stiffest_contact_npm: stiffest,
         time_step_s: Some(options.world.step_s),
+        law_max_deformation_m: sim.law_max_deformation_m,
         known_causes: [("bullet", Some(&crash.bullet)), ("target", crash.target.as_ref())]
             .into_iter()
             .filter_map(|(name, v)| chassis_note(name, v?))

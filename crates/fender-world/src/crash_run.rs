@@ -231,6 +231,9 @@ pub struct Simulation3d {
     pub replay: Replay,
     /// Steps taken at the crash step and at the coarse step after separation.
     pub steps: [usize; 2],
+    /// The deepest deformation the bumper law was loaded to while the bumpers were engaged, m
+    /// (`max_deformation_m` is the geometric one, which grows on after an override).
+    pub law_max_deformation_m: f64,
 }
 
 impl Simulation3d {
@@ -495,6 +498,7 @@ fn summarise(
         trace,
         replay,
         steps: record.steps,
+        law_max_deformation_m: record.law_max_deformation_m,
     }
 }
 

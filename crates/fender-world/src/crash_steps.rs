@@ -50,6 +50,8 @@ pub struct StepRecord {
     pub recorder: Recorder,
     /// Largest deformation before separation, its time, and the force there.
     pub max_deformation: (f64, f64, f64),
+    /// The deepest deformation the bumper law was loaded to while engaged, m.
+    pub law_max_deformation_m: f64,
     /// Peak law (normal) force, N, and when it acted, s.
     pub peak_force_n: f64,
     /// Time of the peak law force, s.
@@ -308,6 +310,7 @@ pub fn run_steps(
     Ok(StepRecord {
         recorder,
         max_deformation,
+        law_max_deformation_m: state.max_deformation(),
         peak_force_n,
         peak_force_time_s,
         peak_accel,
