@@ -2,7 +2,7 @@
 //! branches, read from the interchange CSV (`deformation_m,force_n`).
 
 use super::curve::PiecewiseLinear;
-use super::rebound::DEFORMATION_RESOLUTION;
+use super::DEFORMATION_RESOLUTION;
 use crate::csv_input;
 use crate::error::{Error, InputError, Result};
 use crate::inputs::Inputs;

@@ -4,6 +4,7 @@
 //! NHTSA tests.
 
 use crate::error::{InputError, Result};
+use crate::law::DEFORMATION_RESOLUTION;
 use crate::recording::quantities::TestInputs;
 use crate::recording::quantities::{DeformationSource, PaperQuantities};
 use crate::recording::Recording;
@@ -48,6 +49,9 @@ pub fn derive_curve(
             .filter(|(d, _)| *d > 0.0)
             .map(|(d, f)| (d, f.max(0.0))),
     );
+    // Samples closer in χ than the solver resolves (about the turn of the pulse) would make
+    // the curve one that fender refuses to read: the later of two such samples is dropped.
+    rows.dedup_by(|b, a| (b.0 - a.0).abs() < DEFORMATION_RESOLUTION * b.0.abs().max(1.0));
     if let Some(last) = rows.last_mut() {
         last.1 = 0.0;
     }
