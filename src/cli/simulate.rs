@@ -2,6 +2,7 @@
 
 use super::tables::{summary_table, summary_table_3d};
 use crate::output::Outputs;
+use fender_core::bounds::check_1d;
 use fender_core::model::replay_1d;
 use fender_core::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
 use fender_core::recording::{self, PaperQuantities};
@@ -10,7 +11,6 @@ use fender_core::Inputs;
 use fender_core::Result;
 use fender_core::Trace;
 use fender_viz::RunView;
-use fender_core::bounds::check_1d;
 use fender_world::{simulate_3d_checked, Crash3d, Options3d, OrientationRule, Suspension};
 use std::path::PathBuf;
 

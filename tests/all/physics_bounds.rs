@@ -25,16 +25,25 @@ fn run(dir: &Path, args: &[&str]) -> Output {
     fender().current_dir(dir).args(args).output().unwrap()
 }
 
-/// Asserts a refusal: non-zero exit, one line on stderr holding every needle, no panic.
-fn assert_refused(out: &Output, needles: &[&str]) -> String {
-    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+/// Asserts a refusal: non-zero exit, one error line (the last on stderr, after any notes and
+/// warnings) holding every needle, no panic.
+fn assert_refused(out: &Output, needles: &[&str]) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "accepted; stderr: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
-    for needle in needles {
-        assert!(stderr.contains(needle), "stderr lacks `{needle}`: {stderr}");
-    }
     assert!(!stderr.contains("panicked"), "{stderr}");
-    stderr
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.contains("error")).collect();
+    assert_eq!(errors.len(), 1, "{stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().last(),
+        Some(errors[0]),
+        "{stderr}"
+    );
+    for needle in needles {
+        assert!(
+            errors[0].contains(needle),
+            "the error lacks `{needle}`: {stderr}"
+        );
+    }
 }
 
 fn json(path: &Path) -> serde_json::Value {
@@ -55,13 +64,20 @@ fn two_one_kg_vehicles_are_answered_in_1d_and_refused_in_3d_with_the_figures_and
     );
     let case = case.to_str().unwrap();
     let out = run(dir.path(), &["simulate", case, "--json", "one.json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v = json(&dir.path().join("one.json"));
     let (dv_b, dv_t) = (
         v["delta_v_bullet_mps"].as_f64().unwrap(),
         v["delta_v_target_mps"].as_f64().unwrap(),
     );
-    assert!((dv_b + dv_t).abs() < 1e-9 && dv_t > 0.85 && dv_t <= 1.7, "{dv_b} {dv_t}");
+    assert!(
+        (dv_b + dv_t).abs() < 1e-9 && dv_t > 0.85 && dv_t <= 1.7,
+        "{dv_b} {dv_t}"
+    );
     let out = run(
         dir.path(),
         &["simulate", case, "--model", "3d", "--json", "three.json"],
@@ -97,7 +113,14 @@ fn a_one_kg_bullet_into_a_truck_is_refused_in_3d_and_its_sweep_points_fail() {
     assert_refused(&out, &["breaks physics", "ΔV of the bullet"]);
     let out = run(
         dir.path(),
-        &["sweep", case_text, "--vertical-offset", "0..0.02:0.01", "--out", "s"],
+        &[
+            "sweep",
+            case_text,
+            "--vertical-offset",
+            "0..0.02:0.01",
+            "--out",
+            "s",
+        ],
     );
     assert_refused(&out, &["none of the 3 sweep points", "breaks physics"]);
     assert!(!dir.path().join("s.csv").exists());
@@ -128,8 +151,18 @@ fn coefficients_beyond_physics_are_refused_in_the_case_and_in_the_urdf() {
     let dir = tempfile::tempdir().unwrap();
     for (bullet, system, key, range) in [
         ("brake_mu = 1e6", "", "bullet.brake_mu", "[0, 2]"),
-        ("rolling_resistance = 0.9", "", "bullet.rolling_resistance", "[0, 0.5]"),
-        ("", "face_friction = 1e308", "bumper_system.face_friction", "[0, 2]"),
+        (
+            "rolling_resistance = 0.9",
+            "",
+            "bullet.rolling_resistance",
+            "[0, 0.5]",
+        ),
+        (
+            "",
+            "face_friction = 1e308",
+            "bumper_system.face_friction",
+            "[0, 2]",
+        ),
     ] {
         let case = case_in(
             dir.path(),
@@ -143,8 +176,16 @@ fn coefficients_beyond_physics_are_refused_in_the_case_and_in_the_urdf() {
     let urdf = std::fs::read_to_string(repo().join("models/vehicles/tercel_1994.urdf")).unwrap();
     let inputs = fender_core::Inputs::new();
     for (from, to, needle) in [
-        ("stiffness_npm=\"14962\"", "stiffness_npm=\"1e300\"", "suspension stiffness"),
-        ("damping_nspm=\"1099\"", "damping_nspm=\"1e9\"", "suspension damping"),
+        (
+            "stiffness_npm=\"14962\"",
+            "stiffness_npm=\"1e300\"",
+            "suspension stiffness",
+        ),
+        (
+            "damping_nspm=\"1099\"",
+            "damping_nspm=\"1e9\"",
+            "suspension damping",
+        ),
     ] {
         assert!(urdf.contains(from));
         let bad = urdf.replacen(from, to, 1);
@@ -174,7 +215,10 @@ fn curves_the_solver_cannot_resolve_are_refused_with_the_reason() {
                 dir.path(),
                 &["simulate", case.to_str().unwrap(), "--model", model],
             );
-            assert_refused(&out, &["A_qs.csv", "compression rows", "1 nm the solver resolves"]);
+            assert_refused(
+                &out,
+                &["A_qs.csv", "compression rows", "1 nm the solver resolves"],
+            );
         }
     }
 }
@@ -190,20 +234,45 @@ fn answers_resting_on_the_curve_extension_are_refused_and_a_small_extension_warn
     let a2 = a2.to_str().unwrap();
     let out = run(
         dir.path(),
-        &["reconstruct", a2, "--max-deformation", "2", "--json", "r.json"],
+        &[
+            "reconstruct",
+            a2,
+            "--max-deformation",
+            "2",
+            "--json",
+            "r.json",
+        ],
     );
     assert_refused(
         &out,
-        &["2000.0 mm lies beyond the measured curve", "105.0 mm", "99 %"],
+        &[
+            "2000.0 mm lies beyond the measured curve",
+            "105.0 mm",
+            "100 % of the absorbed energy",
+        ],
     );
     assert!(!dir.path().join("r.json").exists());
     let out = run(
         dir.path(),
-        &["reconstruct", a2, "--max-deformation", "0.106", "--json", "r.json"],
+        &[
+            "reconstruct",
+            a2,
+            "--max-deformation",
+            "0.106",
+            "--json",
+            "r.json",
+        ],
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let warnings = json(&dir.path().join("r.json"))["warnings"].to_string();
-    assert!(warnings.contains("exceeds the measured curve"), "{warnings}");
+    assert!(
+        warnings.contains("exceeds the measured curve"),
+        "{warnings}"
+    );
     let unc = repo().join("models/cases/A2_uncertainty.toml");
     let out = run(
         dir.path(),
@@ -220,7 +289,10 @@ fn answers_resting_on_the_curve_extension_are_refused_and_a_small_extension_warn
             "u.json",
         ],
     );
-    assert_refused(&out, &["of the 64 samples", "failed", "beyond the measured curve"]);
+    assert_refused(
+        &out,
+        &["of the 64 samples", "failed", "beyond the measured curve"],
+    );
     assert!(!dir.path().join("u.json").exists());
 }
 
@@ -231,17 +303,30 @@ fn an_answer_outside_the_validated_envelope_carries_warnings() {
     let dir = tempfile::tempdir().unwrap();
     let case = case_in(
         dir.path(),
-        "mass_kg = 5000.0\nimpact_speed_mps = 6.0",
+        "mass_kg = 5000.0\nimpact_speed_mps = 8.0",
         "mass_kg = 1200.0",
         "",
     );
+    // A structure's curve to 30 cm: the crash crushes about 25 cm, within the measurement.
+    let curve = "deformation_m,force_n\n0,0\n0.1,100000\n0.3,300000\n";
+    std::fs::write(dir.path().join("A_qs.csv"), curve).unwrap();
     let out = run(
         dir.path(),
         &["simulate", case.to_str().unwrap(), "--json", "o.json"],
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let warnings = json(&dir.path().join("o.json"))["warnings"].to_string();
-    for needle in ["6.00 m/s", "validated low-speed envelope", "5000 kg", "heavy vehicle"] {
+    for needle in [
+        "8.00 m/s",
+        "validated low-speed envelope",
+        "5000 kg",
+        "heavy vehicle",
+        "crush beyond bumper depths",
+    ] {
         assert!(warnings.contains(needle), "{needle}: {warnings}");
     }
 }

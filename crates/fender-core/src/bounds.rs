@@ -304,9 +304,9 @@ fn likely_cause(b: &AnswerBounds, law: &BumperLaw) -> String {
     let lighter = b
         .target_mass_kg
         .map_or(b.bullet_mass_kg, |m| m.min(b.bullet_mass_kg));
-    let reduced = b
-        .target_mass_kg
-        .map_or(b.bullet_mass_kg, |m| m * b.bullet_mass_kg / (m + b.bullet_mass_kg));
+    let reduced = b.target_mass_kg.map_or(b.bullet_mass_kg, |m| {
+        m * b.bullet_mass_kg / (m + b.bullet_mass_kg)
+    });
     let contact_s = std::f64::consts::PI * (reduced / b.stiffest_contact_npm).sqrt();
     let against = format!(
         "{} kg against a {:.0} kN curve",
@@ -374,8 +374,14 @@ mod tests {
         let e = check_1d(case, &c, &Resistance::default(), &law, &mut s)
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("c.toml: the 1-D answer breaks physics"), "{e}");
-        assert!(e.contains("ΔV of the target") && e.contains("momentum"), "{e}");
+        assert!(
+            e.starts_with("c.toml: the 1-D answer breaks physics"),
+            "{e}"
+        );
+        assert!(
+            e.contains("ΔV of the target") && e.contains("momentum"),
+            "{e}"
+        );
         assert!(!e.contains("ΔV of the bullet"), "{e}");
     }
 
@@ -399,11 +405,16 @@ mod tests {
         let law = law();
         assert_eq!(extrapolated_share(&law, 0.08), 0.0);
         assert!(check_extent(Path::new("c"), &law, 0.104).is_ok());
-        let e = check_extent(Path::new("c"), &law, 2.0).unwrap_err().to_string();
+        let e = check_extent(Path::new("c"), &law, 2.0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("2000.0 mm") && e.contains("100.0 mm"), "{e}");
         let c = collision().at_speed(31.5);
         let mut s = simulate(&c, &law, &SimOptions::default()).unwrap().summary;
         let e = check_1d(Path::new("c"), &c, &Resistance::default(), &law, &mut s);
-        assert!(e.unwrap_err().to_string().contains("beyond the measured curve"));
+        assert!(e
+            .unwrap_err()
+            .to_string()
+            .contains("beyond the measured curve"));
     }
 }

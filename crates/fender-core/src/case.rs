@@ -306,7 +306,9 @@ impl Case {
             ),
         ];
         for (key, value, range, fix) in coefficients {
-            range.check(value).map_err(|problem| bad(key, problem, fix))?;
+            range
+                .check(value)
+                .map_err(|problem| bad(key, problem, fix))?;
         }
         if !self.bullet.brake_onset_s.is_finite() {
             return Err(bad(

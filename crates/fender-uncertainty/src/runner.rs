@@ -2,6 +2,7 @@
 //! model (or reconstructed from a maximum deformation), reduced to the reported outputs.
 
 use super::spec::{self, Correlation, Input, Spec, Target};
+use fender_core::bounds::check_1d;
 use fender_core::law::{fit_segments, BumperLaw, PiecewiseLinear, QsMeasurement, ReboundRule};
 use fender_core::model::reconstruct_with_resistance;
 use fender_core::model::replay_1d;
@@ -13,7 +14,6 @@ use fender_core::Inputs;
 use fender_core::Replay;
 use fender_core::Trace;
 use fender_core::{Error, InputError, Result};
-use fender_core::bounds::check_1d;
 use fender_world::{simulate_3d_checked, Crash3d, Options3d, OrientationRule, OrientationSet};
 
 /// The outputs every sample reports, by their interchange names.

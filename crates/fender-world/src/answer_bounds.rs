@@ -62,7 +62,11 @@ pub fn bounds_3d(
         let mass = vehicle.total_mass_kg();
         let weight_both = (m_b + m_t.unwrap_or(m_b)) * STANDARD_GRAVITY_MPS2;
         let resistance = (d.brake_mu + d.rolling_resistance) * mass * STANDARD_GRAVITY_MPS2;
-        let spin = if sprung { wheel_spin_mass(vehicle) * delta_v.abs() } else { 0.0 };
+        let spin = if sprung {
+            wheel_spin_mass(vehicle) * delta_v.abs()
+        } else {
+            0.0
+        };
         let sliding = if sprung && locked_wheels {
             options.world.tyre_friction * weight_both
         } else {
@@ -82,7 +86,11 @@ pub fn bounds_3d(
         }),
     ];
     let depth = |v: &Vehicle, front: bool| {
-        let bumper = if front { &v.front_bumper } else { &v.rear_bumper };
+        let bumper = if front {
+            &v.front_bumper
+        } else {
+            &v.rear_bumper
+        };
         2.0 * bumper.shape.half_extents_m[0]
     };
     let closing_energy = 0.5 * m_b * crash.impact_speed_mps.powi(2);
@@ -107,10 +115,13 @@ pub fn bounds_3d(
         stiffest_contact_npm: stiffest,
         time_step_s: Some(options.world.step_s),
         law_max_deformation_m: sim.law_max_deformation_m,
-        known_causes: [("bullet", Some(&crash.bullet)), ("target", crash.target.as_ref())]
-            .into_iter()
-            .filter_map(|(name, v)| chassis_note(name, v?))
-            .collect(),
+        known_causes: [
+            ("bullet", Some(&crash.bullet)),
+            ("target", crash.target.as_ref()),
+        ]
+        .into_iter()
+        .filter_map(|(name, v)| chassis_note(name, v?))
+        .collect(),
     }
 }
 

@@ -13,9 +13,7 @@
 //! The pass also records which links have an `<inertial>` element, because urdf-rs silently
 //! gives a link without one zero mass.
 
-use super::urdf_geometry::{
-    check, Range, FACE_FRICTION, SUSPENSION_DAMPING, SUSPENSION_STIFFNESS,
-};
+use super::urdf_geometry::{check, Range, FACE_FRICTION, SUSPENSION_DAMPING, SUSPENSION_STIFFNESS};
 use super::vehicle::BumperFace;
 use fender_core::{InputError, Result};
 use quick_xml::events::{BytesStart, Event};

@@ -58,7 +58,8 @@ pub const POSITION: Range = Range::new("position", -30.0, 30.0, "m");
 /// A part's roll, pitch or yaw, rad.
 pub const ANGLE: Range = Range::new("angle", -std::f64::consts::PI, std::f64::consts::PI, "rad");
 /// Face friction coefficient of a bumper: the case's range ([`limits::FACE_FRICTION`]).
-pub const FACE_FRICTION: Range = Range::from_limits("face friction coefficient", limits::FACE_FRICTION);
+pub const FACE_FRICTION: Range =
+    Range::from_limits("face friction coefficient", limits::FACE_FRICTION);
 /// A wheel's suspension spring rate ([`limits::SUSPENSION_STIFFNESS_NPM`]).
 pub const SUSPENSION_STIFFNESS: Range =
     Range::from_limits("suspension stiffness", limits::SUSPENSION_STIFFNESS_NPM);

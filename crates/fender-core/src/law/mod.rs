@@ -10,6 +10,6 @@ pub(crate) mod segment_fit;
 pub use bumper_law::{BumperLaw, LawState};
 pub use curve::PiecewiseLinear;
 pub use qs_measurement::QsMeasurement;
-pub(crate) use rebound::DEFORMATION_RESOLUTION;
 pub use rebound::ReboundRule;
+pub(crate) use rebound::DEFORMATION_RESOLUTION;
 pub use segment_fit::fit_segments;
