@@ -100,61 +100,144 @@ struct Forces {
 }
 
 /// Runs the step phase from first contact until the trace is complete.
+///
+/// Each step passes the same stages: measure the contacts and the law at the current poses,
+/// watch for a loss of engagement, form the forces, keep the peaks, detect separation (closing
+/// the ledger there), apply the forces and step while integrating the works, then choose the
+/// next step.
 pub fn run_steps(
     world: &mut CrashWorld,
     law: &BumperLaw,
     settings: &StepSettings,
 ) -> Result<StepRecord> {
-    let fine_step = world.step_s();
-    let fine_iterations = world.solver_iterations();
-    // Every step is sampled when the trace is finer than the step; the recorder interpolates.
-    let sample_every = ((settings.sample_dt_s / fine_step + 1e-9).floor() as usize).max(1);
-    let start = world
-        .bumper_contact()
-        .ok_or_else(|| Error::Solver("the bumpers have no parts to meet".into()))?;
-    let plane_x = start.point.x;
-    let initial_velocity = [
-        world.vehicle_velocity(&world.bullet).x,
-        world.vehicle_velocity(&world.target).x,
-    ];
-    let attitude0 = [
-        attitude(&world.chassis_pose(&world.bullet)),
-        attitude(&world.chassis_pose(&world.target)),
-    ];
-    let energy0 = world.energy();
-    let mut potential = world.potential_j();
-    let mut recorder = Recorder::default();
-    let mut state = LawState::new();
-    let mut friction = FaceFriction::new(settings.face_friction);
-    let (mut law_work, mut friction_work, mut body_work) = (
-        WorkMeter::default(),
-        WorkMeter::default(),
-        WorkMeter::default(),
-    );
-    let (mut tyre_j, mut damper_j, mut correction_j) = (0.0, 0.0, 0.0);
-    let mut max_deformation = (0.0f64, 0.0, 0.0);
-    let mut peak_force_n = 0.0f64;
-    let mut peak_accel = [0.0f64; 2];
-    let mut separation: Option<(f64, f64, f64)> = None;
-    let mut override_event = None;
-    let mut overlap_lost_s = None;
-    let mut max_body_penetration_m = 0.0f64;
-    let mut joining = JoiningPairs::default();
-    let mut loaded = false;
-    let mut previous = (0.0, start.deformation_m);
-    let mut ledger_at_separation = None;
-    let mut peak_force_time_s = 0.0;
-    if settings.missed {
-        override_event = Some(override_at(world, 0.0));
-    }
-    let mut step = 0usize;
-    let mut coarse_steps = 0usize;
+    let mut run = StepRun::start(world, settings)?;
     loop {
-        let t = world.time_s();
-        let dt = world.step_s();
-        let contact = world.bumper_contact().unwrap_or(start);
-        let (body, geometric_penetration) =
-            joining.deepest(world.body_contacts(override_event.is_some(), APART_GAP_M));
+        let probe = run.probe(world, law, settings);
+        run.watch_engagement(world, &probe);
+        let slip = world.relative_velocity_at(probe.contact.point);
+        let friction_force =
+            run.friction
+                .update(probe.contact.normal, probe.normal_n, slip, probe.dt);
+        let forces = body_and_total(
+            probe.body.as_ref(),
+            &probe.contact,
+            probe.normal_n,
+            friction_force,
+            world,
+        );
+        run.track_peaks(&probe, &forces);
+        run.detect_separation(world, law, &probe, &forces);
+        run.advance(world, settings, &probe, &forces);
+        if run.schedule(world, settings, &probe)? {
+            break;
+        }
+    }
+    world.set_step_s(run.fine_step, run.fine_iterations);
+    Ok(run.into_record())
+}
+
+/// One step's measurement at the current poses: the contacts and the law's force.
+struct Probe {
+    t: f64,
+    dt: f64,
+    contact: BumperContact,
+    /// The deepest body contact pair, and the deepest geometric interpenetration, m.
+    body: Option<BumperContact>,
+    geometric_penetration: f64,
+    chi: f64,
+    overlap_m2: f64,
+    engaged: bool,
+    normal_n: f64,
+    /// The law's largest force within the step (the compression peak crossed, if any), N.
+    crossed_peak: f64,
+}
+
+/// What the step phase carries from one step to the next.
+struct StepRun {
+    fine_step: f64,
+    fine_iterations: usize,
+    /// Steps between trace samples at the crash step.
+    sample_every: usize,
+    start: BumperContact,
+    plane_x: f64,
+    initial_velocity: [f64; 2],
+    attitude0: [[f64; 2]; 2],
+    energy0: [WorldEnergy; 2],
+    potential: f64,
+    recorder: Recorder,
+    state: LawState,
+    friction: FaceFriction,
+    works: Works,
+    max_deformation: (f64, f64, f64),
+    peak_force_n: f64,
+    peak_force_time_s: f64,
+    peak_accel: [f64; 2],
+    separation: Option<(f64, f64, f64)>,
+    override_event: Option<Override>,
+    overlap_lost_s: Option<f64>,
+    max_body_penetration_m: f64,
+    joining: JoiningPairs,
+    /// A force has acted since first contact.
+    loaded: bool,
+    /// Time and deformation of the previous step.
+    previous: (f64, f64),
+    ledger_at_separation: Option<EnergyLedger>,
+    step: usize,
+    coarse_steps: usize,
+}
+
+impl StepRun {
+    /// The state at first contact.
+    fn start(world: &CrashWorld, settings: &StepSettings) -> Result<StepRun> {
+        let fine_step = world.step_s();
+        // Every step is sampled when the trace is finer than the step; the recorder interpolates.
+        let sample_every = ((settings.sample_dt_s / fine_step + 1e-9).floor() as usize).max(1);
+        let start = world
+            .bumper_contact()
+            .ok_or_else(|| Error::Solver("the bumpers have no parts to meet".into()))?;
+        Ok(StepRun {
+            fine_step,
+            fine_iterations: world.solver_iterations(),
+            sample_every,
+            start,
+            plane_x: start.point.x,
+            initial_velocity: [
+                world.vehicle_velocity(&world.bullet).x,
+                world.vehicle_velocity(&world.target).x,
+            ],
+            attitude0: [
+                attitude(&world.chassis_pose(&world.bullet)),
+                attitude(&world.chassis_pose(&world.target)),
+            ],
+            energy0: world.energy(),
+            potential: world.potential_j(),
+            recorder: Recorder::default(),
+            state: LawState::new(),
+            friction: FaceFriction::new(settings.face_friction),
+            works: Works::default(),
+            max_deformation: (0.0, 0.0, 0.0),
+            peak_force_n: 0.0,
+            peak_force_time_s: 0.0,
+            peak_accel: [0.0; 2],
+            separation: None,
+            override_event: settings.missed.then(|| override_at(world, 0.0)),
+            overlap_lost_s: None,
+            max_body_penetration_m: 0.0,
+            joining: JoiningPairs::default(),
+            loaded: false,
+            previous: (0.0, start.deformation_m),
+            ledger_at_separation: None,
+            step: 0,
+            coarse_steps: 0,
+        })
+    }
+
+    /// Measures the contacts at the current poses and evaluates the law.
+    fn probe(&mut self, world: &CrashWorld, law: &BumperLaw, settings: &StepSettings) -> Probe {
+        let contact = world.bumper_contact().unwrap_or(self.start);
+        let (body, geometric_penetration) = self
+            .joining
+            .deepest(world.body_contacts(self.override_event.is_some(), APART_GAP_M));
         let chi = contact.deformation_m;
         let (width, height) = world.bumper_overlap_m();
         let overlap_m2 = width.max(0.0) * height.max(0.0);
@@ -162,163 +245,206 @@ pub fn run_steps(
             && overlap_m2 > 0.0
             && contact.overlap_area_m2() > 0.0
             && contact.normal.z.abs() < RIDE_OVER_NORMAL_Z;
-        let reached = state.max_deformation();
+        let reached = self.state.max_deformation();
         let normal_n = if engaged {
-            settings.scale * law.update(chi, &mut state)
+            settings.scale * law.update(chi, &mut self.state)
         } else {
             0.0
         };
         // The peak of the compression curve crossed within this step (a corner between two
         // evaluations would otherwise be missed by up to one step of deformation).
         let crossed_peak = if engaged && chi > reached {
-            settings.scale * compression_peak(law, reached.max(previous.1), chi)
+            settings.scale * compression_peak(law, reached.max(self.previous.1), chi)
         } else {
             normal_n
         };
-        if loaded && override_event.is_none() && chi > 0.0 && !engaged && separation.is_none() {
-            override_event = Some(override_at(world, t));
+        Probe {
+            t: world.time_s(),
+            dt: world.step_s(),
+            contact,
+            body,
+            geometric_penetration,
+            chi,
+            overlap_m2,
+            engaged,
+            normal_n,
+            crossed_peak,
         }
-        if loaded
-            && overlap_lost_s.is_none()
-            && chi > 0.0
-            && overlap_m2 <= 0.0
-            && separation.is_none()
-        {
-            overlap_lost_s = Some(t);
+    }
+
+    /// Notes the first loss of engagement and of face overlap during contact.
+    fn watch_engagement(&mut self, world: &CrashWorld, probe: &Probe) {
+        let in_contact = self.loaded && probe.chi > 0.0 && self.separation.is_none();
+        if in_contact && self.override_event.is_none() && !probe.engaged {
+            self.override_event = Some(override_at(world, probe.t));
         }
-        let slip = world.relative_velocity_at(contact.point);
-        let friction_force = friction.update(contact.normal, normal_n, slip, dt);
-        let forces = body_and_total(body.as_ref(), &contact, normal_n, friction_force, world);
-        max_body_penetration_m = max_body_penetration_m.max(geometric_penetration);
-        let total = forces.step.total_on_target.length();
-        if total > 0.0 {
-            loaded = true;
+        if in_contact && self.overlap_lost_s.is_none() && probe.overlap_m2 <= 0.0 {
+            self.overlap_lost_s = Some(probe.t);
         }
-        if chi > max_deformation.0 && separation.is_none() {
-            max_deformation = (chi, t, normal_n);
+    }
+
+    /// Keeps the deepest interpenetration, the largest deformation and the peak law force.
+    fn track_peaks(&mut self, probe: &Probe, forces: &Forces) {
+        self.max_body_penetration_m = self.max_body_penetration_m.max(probe.geometric_penetration);
+        if forces.step.total_on_target.length() > 0.0 {
+            self.loaded = true;
         }
-        let step_peak = normal_n.max(crossed_peak);
-        if step_peak > peak_force_n {
-            (peak_force_n, peak_force_time_s) = (step_peak, t);
+        if probe.chi > self.max_deformation.0 && self.separation.is_none() {
+            self.max_deformation = (probe.chi, probe.t, probe.normal_n);
         }
+        let step_peak = probe.normal_n.max(probe.crossed_peak);
+        if step_peak > self.peak_force_n {
+            (self.peak_force_n, self.peak_force_time_s) = (step_peak, probe.t);
+        }
+    }
+
+    /// Separation: the force vanished after loading (and the vehicles no longer close after an
+    /// override). Its time is where the deformation crossed the permanent set within the last
+    /// step; the ledger is closed there.
+    fn detect_separation(
+        &mut self,
+        world: &CrashWorld,
+        law: &BumperLaw,
+        probe: &Probe,
+        forces: &Forces,
+    ) {
         let closing =
             world.vehicle_velocity(&world.bullet).x - world.vehicle_velocity(&world.target).x;
-        if loaded
-            && total == 0.0
-            && separation.is_none()
-            && (override_event.is_none() || closing <= 0.0)
-        {
-            // Separation: the deformation crossed the permanent set within the last step.
-            let permanent = law
-                .rebound_branch(state.max_deformation())
-                .first_deformation();
-            let (t_prev, chi_prev) = previous;
-            let w = if chi_prev > chi {
-                ((chi_prev - permanent) / (chi_prev - chi)).clamp(0.0, 1.0)
-            } else {
-                1.0
-            };
-            separation = Some((
-                t_prev + w * (t - t_prev),
-                world.vehicle_velocity(&world.bullet).x,
-                world.vehicle_velocity(&world.target).x,
-            ));
-            let works = Works {
-                law: law_work,
-                friction: friction_work,
-                body: body_work,
-                tyre_j,
-                damper_j,
-                correction_j,
-            };
-            ledger_at_separation = Some(close_ledger(world, &energy0, &works));
+        let unloaded = self.loaded && forces.step.total_on_target.length() == 0.0;
+        let may_separate = self.override_event.is_none() || closing <= 0.0;
+        if !(unloaded && self.separation.is_none() && may_separate) {
+            return;
         }
-        let power_before = powers(world, &forces);
+        let permanent = law
+            .rebound_branch(self.state.max_deformation())
+            .first_deformation();
+        let (t_prev, chi_prev) = self.previous;
+        let (t, chi) = (probe.t, probe.chi);
+        let w = if chi_prev > chi {
+            ((chi_prev - permanent) / (chi_prev - chi)).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        self.separation = Some((
+            t_prev + w * (t - t_prev),
+            world.vehicle_velocity(&world.bullet).x,
+            world.vehicle_velocity(&world.target).x,
+        ));
+        self.ledger_at_separation = Some(close_ledger(world, &self.energy0, &self.works));
+    }
+
+    /// Applies the forces, samples the trace, steps the world and integrates the works.
+    fn advance(
+        &mut self,
+        world: &mut CrashWorld,
+        settings: &StepSettings,
+        probe: &Probe,
+        forces: &Forces,
+    ) {
+        let (fine_step, dt) = (self.fine_step, probe.dt);
+        let power_before = powers(world, forces);
         let wheel_power = world.apply_contact_forces(&forces.applied);
-        let sampled = dt > fine_step * 1.5 || step.is_multiple_of(sample_every);
+        let sampled = dt > fine_step * 1.5 || self.step.is_multiple_of(self.sample_every);
         let chassis_v = [
             world.chassis_velocity(&world.bullet).x,
             world.chassis_velocity(&world.target).x,
         ];
         if sampled {
-            let overlap = overlap_m2 / settings.reference_overlap_m2;
-            recorder.sample(
+            let overlap = probe.overlap_m2 / settings.reference_overlap_m2;
+            self.recorder.sample(
                 world,
-                &contact,
+                &probe.contact,
                 &forces.step,
-                (plane_x, overlap),
-                &attitude0,
+                (self.plane_x, overlap),
+                &self.attitude0,
             );
         }
         let damper_before = world.damper_power_w();
-        let potential_before = potential;
+        let potential_before = self.potential;
         world.step();
-        potential = world.potential_j();
-        let power_after = powers(world, &forces);
-        law_work.add(power_before[0], power_after[0], dt);
-        friction_work.add(power_before[1], power_after[1], dt);
-        body_work.add(power_before[2], power_after[2], dt);
-        tyre_j -= wheel_power * dt;
-        damper_j += 0.5 * (damper_before + world.damper_power_w()) * dt;
+        self.potential = world.potential_j();
+        let power_after = powers(world, forces);
+        let works = &mut self.works;
+        works.law.add(power_before[0], power_after[0], dt);
+        works.friction.add(power_before[1], power_after[1], dt);
+        works.body.add(power_before[2], power_after[2], dt);
+        works.tyre_j -= wheel_power * dt;
+        works.damper_j += 0.5 * (damper_before + world.damper_power_w()) * dt;
         // The potential energy the step's motion converted is minus the conservative forces'
         // work along the integrated velocities; what else changed it is rapier's position
         // correction, which moves bodies without velocity.
-        correction_j += potential - potential_before + world.conservative_power_w() * dt;
+        works.correction_j += self.potential - potential_before + world.conservative_power_w() * dt;
         let accel = [
             (world.chassis_velocity(&world.bullet).x - chassis_v[0]) / dt,
             (world.chassis_velocity(&world.target).x - chassis_v[1]) / dt,
         ];
         if dt <= fine_step * 1.5 {
-            peak_accel[0] = peak_accel[0].max(accel[0].abs());
-            peak_accel[1] = peak_accel[1].max(accel[1].abs());
+            self.peak_accel[0] = self.peak_accel[0].max(accel[0].abs());
+            self.peak_accel[1] = self.peak_accel[1].max(accel[1].abs());
         }
         if sampled {
-            recorder.set_accel(accel);
+            self.recorder.set_accel(accel);
         }
-        previous = (t, chi);
-        step += 1;
+        self.previous = (probe.t, probe.chi);
+        self.step += 1;
         if dt > fine_step * 1.5 {
-            coarse_steps += 1;
+            self.coarse_steps += 1;
         }
+    }
+
+    /// Sets the next step (coarse once the bodies are apart after separation); true when the
+    /// trace is complete.
+    ///
+    /// # Errors
+    ///
+    /// When the vehicles have not separated within [`MAX_TIME_S`].
+    fn schedule(
+        &mut self,
+        world: &mut CrashWorld,
+        settings: &StepSettings,
+        probe: &Probe,
+    ) -> Result<bool> {
         let t_next = world.time_s();
-        match separation {
+        match self.separation {
             Some((t_sep, _, _)) => {
                 let end = settings.duration_s.unwrap_or((1.5 * t_sep).max(0.3));
                 if t_next > end + 0.5 * settings.sample_dt_s {
-                    break;
+                    return Ok(true);
                 }
-                let apart =
-                    -chi > APART_GAP_M && body.is_none_or(|b| -b.deformation_m > APART_GAP_M);
+                let apart = -probe.chi > APART_GAP_M
+                    && probe.body.is_none_or(|b| -b.deformation_m > APART_GAP_M);
                 let (next, iterations) = match settings.coarse {
-                    Some((step_s, iterations)) if apart => (step_s.max(fine_step), iterations),
-                    _ => (fine_step, fine_iterations),
+                    Some((step_s, iterations)) if apart => (step_s.max(self.fine_step), iterations),
+                    _ => (self.fine_step, self.fine_iterations),
                 };
-                world.set_step_s(next.min((end - t_next).max(fine_step)), iterations);
+                world.set_step_s(next.min((end - t_next).max(self.fine_step)), iterations);
+                Ok(false)
             }
-            None if t_next > MAX_TIME_S => {
-                return Err(Error::Solver(format!(
-                    "the vehicles did not separate within {MAX_TIME_S} s of 3-D simulation"
-                )))
-            }
-            None => {}
+            None if t_next > MAX_TIME_S => Err(Error::Solver(format!(
+                "the vehicles did not separate within {MAX_TIME_S} s of 3-D simulation"
+            ))),
+            None => Ok(false),
         }
     }
-    world.set_step_s(fine_step, fine_iterations);
-    let ledger = ledger_at_separation.expect("the ledger is closed at separation");
-    Ok(StepRecord {
-        recorder,
-        max_deformation,
-        peak_force_n,
-        peak_force_time_s,
-        peak_accel,
-        separation: separation.expect("the loop ends after separation"),
-        initial_velocity,
-        ledger,
-        override_event,
-        overlap_lost_s,
-        max_body_penetration_m,
-        steps: [step - coarse_steps, coarse_steps],
-    })
+
+    fn into_record(self) -> StepRecord {
+        StepRecord {
+            recorder: self.recorder,
+            max_deformation: self.max_deformation,
+            peak_force_n: self.peak_force_n,
+            peak_force_time_s: self.peak_force_time_s,
+            peak_accel: self.peak_accel,
+            separation: self.separation.expect("the loop ends after separation"),
+            initial_velocity: self.initial_velocity,
+            ledger: self
+                .ledger_at_separation
+                .expect("the ledger is closed at separation"),
+            override_event: self.override_event,
+            overlap_lost_s: self.overlap_lost_s,
+            max_body_penetration_m: self.max_body_penetration_m,
+            steps: [self.step - self.coarse_steps, self.coarse_steps],
+        }
+    }
 }
 
 /// The largest force of the law's compression curve between deformations `from` and `to`, N.
@@ -333,6 +459,7 @@ fn compression_peak(law: &BumperLaw, from: f64, to: f64) -> f64 {
 }
 
 /// The works integrated so far.
+#[derive(Debug, Default)]
 struct Works {
     law: WorkMeter,
     friction: WorkMeter,

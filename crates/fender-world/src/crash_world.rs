@@ -790,7 +790,6 @@ fn add_vehicle(
     );
     let mut wheels = Vec::new();
     let mut wheel_bodies = Vec::new();
-    let wheel_groups = InteractionGroups::new(BODY, GROUND, InteractionTestMode::And);
     let loads = static_wheel_loads(vehicle);
     // The tyres are rapier's soft contacts with the fixed ground: each acts as a spring of
     // stiffness m_eff·ω² (ω: the static contact softness' angular frequency, m_eff: the
@@ -800,22 +799,11 @@ fn add_vehicle(
         .static_contact_softness
         .angular_frequency();
     // The chassis body's mass properties (with locked wheels, the wheels' too).
-    let mut rigid_mass = chassis_mass;
-    if options.suspension == Suspension::Locked {
-        for wheel in &vehicle.wheels {
-            let center = Vector::from(wheel.center_m);
-            rigid_mass += wheel_mass(wheel).transform_by(&Pose::from_translation(center));
-            world.insert_collider(
-                ColliderBuilder::ball(wheel.radius_m)
-                    .translation(center)
-                    .mass_properties(wheel_mass(wheel))
-                    .friction(0.0)
-                    .friction_combine_rule(CoefficientCombineRule::Min)
-                    .collision_groups(wheel_groups),
-                Some(chassis),
-            );
-        }
-    }
+    let rigid_mass = if options.suspension == Suspension::Locked {
+        lock_wheels(world, vehicle, chassis, chassis_mass)
+    } else {
+        chassis_mass
+    };
     let rest = Pose::from_translation(origin)
         * rest_on_tyres(
             vehicle,
@@ -839,32 +827,8 @@ fn add_vehicle(
                 });
             }
             Suspension::Sprung => {
-                let (handle, _) = world.insert(
-                    RigidBodyBuilder::dynamic()
-                        .pose(rest * Pose::from_translation(center))
-                        .can_sleep(false),
-                    ColliderBuilder::ball(wheel.radius_m)
-                        .mass_properties(wheel_mass(wheel))
-                        .friction(options.tyre_friction)
-                        .friction_combine_rule(CoefficientCombineRule::Min)
-                        .collision_groups(wheel_groups),
-                );
-                let mut locked = JointAxesMask::LIN_X
-                    | JointAxesMask::LIN_Y
-                    | JointAxesMask::ANG_X
-                    | JointAxesMask::ANG_Z;
-                if braked {
-                    locked |= JointAxesMask::ANG_Y;
-                }
-                // Spring preloaded so that the design ride height is the static equilibrium.
-                // fender applies the spring-damper force itself (`apply_suspension`), so that
-                // its work is measured like every other force; the joint only guides the wheel.
-                let preload_m = -load_n / wheel.stiffness_npm;
-                let joint = GenericJointBuilder::new(locked)
-                    .local_anchor1(center)
-                    .local_anchor2(Vector::ZERO)
-                    .build();
-                world.impulse_joints.insert(chassis, handle, joint, true);
+                let (handle, preload_m) =
+                    add_sprung_wheel(world, wheel, chassis, rest, load_n, options, braked);
                 wheels.push((handle, wheel.radius_m));
                 wheel_bodies.push(WheelBody {
                     body: Some(handle),
@@ -885,6 +849,78 @@ fn add_vehicle(
         mass_kg: vehicle.total_mass_kg(),
         drivetrain: Drivetrain::default(),
     }
+}
+
+/// Fixes locked wheels to the chassis as ball colliders without tyre friction (the tyres are
+/// modelled by the wheel forces); returns the chassis body's mass properties with the wheels'.
+fn lock_wheels(
+    world: &mut PhysicsWorld,
+    vehicle: &Vehicle,
+    chassis: RigidBodyHandle,
+    chassis_mass: MassProperties,
+) -> MassProperties {
+    let wheel_groups = wheel_groups();
+    let mut rigid_mass = chassis_mass;
+    for wheel in &vehicle.wheels {
+        let center = Vector::from(wheel.center_m);
+        rigid_mass += wheel_mass(wheel).transform_by(&Pose::from_translation(center));
+        world.insert_collider(
+            ColliderBuilder::ball(wheel.radius_m)
+                .translation(center)
+                .mass_properties(wheel_mass(wheel))
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(wheel_groups),
+            Some(chassis),
+        );
+    }
+    rigid_mass
+}
+
+/// Adds a sprung wheel as its own body on a joint that guides it vertically (its spin locked
+/// when `braked`), at the chassis pose `rest`; returns its body and the spring's preload
+/// deflection under the static load `load_n`, m.
+fn add_sprung_wheel(
+    world: &mut PhysicsWorld,
+    wheel: &Wheel,
+    chassis: RigidBodyHandle,
+    rest: Pose,
+    load_n: f64,
+    options: &WorldOptions,
+    braked: bool,
+) -> (RigidBodyHandle, f64) {
+    let center = Vector::from(wheel.center_m);
+    let wheel_groups = wheel_groups();
+    let (handle, _) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .pose(rest * Pose::from_translation(center))
+            .can_sleep(false),
+        ColliderBuilder::ball(wheel.radius_m)
+            .mass_properties(wheel_mass(wheel))
+            .friction(options.tyre_friction)
+            .friction_combine_rule(CoefficientCombineRule::Min)
+            .collision_groups(wheel_groups),
+    );
+    let mut locked =
+        JointAxesMask::LIN_X | JointAxesMask::LIN_Y | JointAxesMask::ANG_X | JointAxesMask::ANG_Z;
+    if braked {
+        locked |= JointAxesMask::ANG_Y;
+    }
+    // Spring preloaded so that the design ride height is the static equilibrium.
+    // fender applies the spring-damper force itself (`apply_suspension`), so that
+    // its work is measured like every other force; the joint only guides the wheel.
+    let preload_m = -load_n / wheel.stiffness_npm;
+    let joint = GenericJointBuilder::new(locked)
+        .local_anchor1(center)
+        .local_anchor2(Vector::ZERO)
+        .build();
+    world.impulse_joints.insert(chassis, handle, joint, true);
+    (handle, preload_m)
+}
+
+/// The tyres' collision groups: a wheel meets the ground only.
+fn wheel_groups() -> InteractionGroups {
+    InteractionGroups::new(BODY, GROUND, InteractionTestMode::And)
 }
 
 /// A wheel's mass properties about its centre.

@@ -2,7 +2,7 @@
 //! `<fender:bumper>`/`<fender:suspension>` extension with a second pass
 //! ([`super::urdf_extension`]). See models/vehicles/README.md for the conventions.
 
-use super::urdf_extension::{read_extensions, Extensions};
+use super::urdf_extension::{read_extensions, BumperExtension, Extensions, SuspensionExtension};
 use super::urdf_geometry::{
     bounding_box, bumper_parts, check, Range, BOX_SIZE, CHASSIS_INERTIA, CHASSIS_MASS, POSITION,
     WHEEL_INERTIA, WHEEL_MASS, WHEEL_RADIUS,
@@ -26,93 +26,41 @@ pub fn load_vehicle(inputs: &Inputs, path: &Path) -> Result<Vehicle> {
 /// Parses vehicle URDF text; `path` is used in messages and to find its meshes, read through
 /// `inputs`.
 ///
+/// Stages: the robot (urdf-rs), its one root link (the chassis) and body box, each joint's
+/// child as a bumper or a wheel, the two faces and the wheels present, then the chassis mass,
+/// inertia and centre of mass.
+///
 /// # Errors
 ///
 /// An input error naming the link, joint or element that is missing, malformed or outside its
 /// range (see models/vehicles/README.md), or a mesh that cannot be read.
 pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle> {
     let ext = read_extensions(path, text)?;
-    let robot = urdf_rs::read_from_string(text).map_err(|e| {
-        InputError::new(
-            path,
-            format!(
-                "not a valid URDF robot: {}",
-                e.to_string().replace('\n', " ")
-            ),
-            "check the file against the URDF specification and models/vehicles/README.md",
-        )
-    })?;
-    let bad = |location: String, problem: String, fix: &str| -> fender_core::Error {
-        InputError::at(path, location, problem, fix).into()
-    };
-    let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let roots: Vec<&urdf_rs::Link> = robot
-        .links
-        .iter()
-        .filter(|l| !children.contains(&l.name.as_str()))
-        .collect();
-    let chassis = match roots.as_slice() {
-        [one] => *one,
-        _ => {
-            return Err(bad(
-                "element <robot>".into(),
-                format!("expected one root (chassis) link, found {}", roots.len()),
-                "join every bumper and wheel link to the chassis link",
-            ))
-        }
-    };
+    let robot = read_robot(path, text)?;
+    let chassis = chassis_link(path, &robot)?;
     require_inertial(path, &ext, &chassis.name)?;
     let body = first_box(path, chassis, [0.0; 3])?.ok_or_else(|| {
         bad(
+            path,
             format!("link `{}`, element <collision>", chassis.name),
             "the chassis has no <box> collision geometry".into(),
             "give the body's collision box",
         )
     })?;
-    let inertial = &chassis.inertial;
     let mut front = None;
     let mut rear = None;
     let mut wheels = Vec::new();
     for joint in &robot.joints {
-        let location = format!("joint `{}`", joint.name);
-        if joint.parent.link != chassis.name {
-            return Err(bad(
-                location,
-                format!("parent `{}` is not the chassis", joint.parent.link),
-                "attach bumpers and wheels directly to the chassis link",
-            ));
-        }
-        let child = robot
-            .links
-            .iter()
-            .find(|l| l.name == joint.child.link)
-            .ok_or_else(|| {
-                bad(
-                    location.clone(),
-                    format!("child link `{}` does not exist", joint.child.link),
-                    "add the link or correct the name",
-                )
-            })?;
-        require_no_rotation(path, &location, &joint.origin.rpy.0)?;
-        let offset = joint.origin.xyz.0;
+        let (child, offset) = joint_child(path, &robot, chassis, joint)?;
         if let Some(b) = ext.bumpers.get(&child.name) {
-            let parts = bumper_parts(inputs, path, child, offset)?;
-            let shape = bounding_box(&parts);
-            check_bumper_extension(path, &child.name, &shape, b)?;
-            let bumper = Bumper {
-                face: b.face,
-                shape,
-                parts,
-                face_friction: b.face_friction,
-                reference_height_m: b.reference_height_m,
-                width_m: b.width_m,
-            };
+            let bumper = read_bumper(inputs, path, child, offset, b)?;
             let slot = match b.face {
                 BumperFace::Front => &mut front,
                 BumperFace::Rear => &mut rear,
             };
             if slot.replace(bumper).is_some() {
                 return Err(bad(
+                    path,
                     format!("link `{}`, element <fender:bumper>", child.name),
                     "a second bumper on the same face".into(),
                     "mark one front and one rear bumper",
@@ -120,67 +68,12 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
             }
         } else if let Some(s) = ext.suspensions.get(&joint.name) {
             require_inertial(path, &ext, &child.name)?;
-            let radius = child
-                .collision
-                .iter()
-                .find_map(|c| match c.geometry {
-                    urdf_rs::Geometry::Cylinder { radius, .. } => Some(radius),
-                    urdf_rs::Geometry::Sphere { radius } => Some(radius),
-                    _ => None,
-                })
-                .ok_or_else(|| {
-                    bad(
-                        format!("link `{}`, element <collision>", child.name),
-                        "a wheel needs <cylinder> or <sphere> collision geometry".into(),
-                        "give the tyre radius as a cylinder",
-                    )
-                })?;
-            let wheel_at = |element: &str| format!("link `{}`, element {element}", child.name);
-            let radius = check(
-                path,
-                &wheel_at("<collision>"),
-                "radius",
-                radius,
-                WHEEL_RADIUS,
-            )?;
-            let mass = child.inertial.mass.value;
-            let mass = check(
-                path,
-                &wheel_at("<inertial>/<mass>"),
-                "value",
-                mass,
-                WHEEL_MASS,
-            )?;
-            let inertia = principal_inertia(
-                path,
-                &wheel_at("<inertial>/<inertia>"),
-                &child.inertial.inertia,
-                WHEEL_INERTIA,
-            )?;
-            if inertia[1] > mass * radius * radius {
-                return Err(bad(
-                    wheel_at("<inertial>/<inertia>"),
-                    format!(
-                        "`iyy` = {} exceeds mass × radius² = {:.3} kg·m², which no wheel can have",
-                        inertia[1],
-                        mass * radius * radius
-                    ),
-                    "give the spin inertia about the axle (about 0.5–0.8 × m·r² for a road wheel)",
-                ));
-            }
-            wheels.push(Wheel {
-                name: child.name.clone(),
-                center_m: offset,
-                radius_m: radius,
-                mass_kg: mass,
-                inertia_kgm2: inertia,
-                stiffness_npm: s.stiffness_npm,
-                damping_nspm: s.damping_nspm,
-            });
+            wheels.push(read_wheel(path, child, offset, s)?);
         }
     }
     let missing = |face: &str| {
         bad(
+            path,
             "element <fender:bumper>".into(),
             format!("missing bumper link: no link carries <fender:bumper face=\"{face}\">"),
             "add a bumper link with a box collision and the extension element",
@@ -190,11 +83,190 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     let rear_bumper = rear.ok_or_else(|| missing("rear"))?;
     if wheels.is_empty() {
         return Err(bad(
+            path,
             "element <fender:suspension>".into(),
             "the vehicle has no wheels".into(),
             "add wheel links on prismatic joints carrying <fender:suspension>",
         ));
     }
+    let (mass, com, inertia) = chassis_inertial(path, chassis)?;
+    Ok(Vehicle {
+        name: robot.name.clone(),
+        source: path.to_path_buf(),
+        chassis_mass_kg: mass,
+        chassis_com_m: com,
+        chassis_inertia_kgm2: inertia,
+        body,
+        front_bumper,
+        rear_bumper,
+        wheels,
+    })
+}
+
+/// An input error at `location` of the vehicle file.
+fn bad(path: &Path, location: String, problem: String, fix: &str) -> fender_core::Error {
+    InputError::at(path, location, problem, fix).into()
+}
+
+/// The standard URDF parts of the file.
+fn read_robot(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
+    urdf_rs::read_from_string(text).map_err(|e| {
+        InputError::new(
+            path,
+            format!(
+                "not a valid URDF robot: {}",
+                e.to_string().replace('\n', " ")
+            ),
+            "check the file against the URDF specification and models/vehicles/README.md",
+        )
+        .into()
+    })
+}
+
+/// The one link that is no joint's child: the chassis.
+fn chassis_link<'r>(path: &Path, robot: &'r urdf_rs::Robot) -> Result<&'r urdf_rs::Link> {
+    let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let roots: Vec<&urdf_rs::Link> = robot
+        .links
+        .iter()
+        .filter(|l| !children.contains(&l.name.as_str()))
+        .collect();
+    match roots.as_slice() {
+        [one] => Ok(*one),
+        _ => Err(bad(
+            path,
+            "element <robot>".into(),
+            format!("expected one root (chassis) link, found {}", roots.len()),
+            "join every bumper and wheel link to the chassis link",
+        )),
+    }
+}
+
+/// The child link of a joint on the chassis, and the joint's (unrotated) offset, m.
+fn joint_child<'r>(
+    path: &Path,
+    robot: &'r urdf_rs::Robot,
+    chassis: &urdf_rs::Link,
+    joint: &urdf_rs::Joint,
+) -> Result<(&'r urdf_rs::Link, [f64; 3])> {
+    let location = format!("joint `{}`", joint.name);
+    if joint.parent.link != chassis.name {
+        return Err(bad(
+            path,
+            location,
+            format!("parent `{}` is not the chassis", joint.parent.link),
+            "attach bumpers and wheels directly to the chassis link",
+        ));
+    }
+    let child = robot
+        .links
+        .iter()
+        .find(|l| l.name == joint.child.link)
+        .ok_or_else(|| {
+            bad(
+                path,
+                location.clone(),
+                format!("child link `{}` does not exist", joint.child.link),
+                "add the link or correct the name",
+            )
+        })?;
+    require_no_rotation(path, &location, &joint.origin.rpy.0)?;
+    Ok((child, joint.origin.xyz.0))
+}
+
+/// A bumper link: its parts, their bounding box and the extension's values, checked together.
+fn read_bumper(
+    inputs: &Inputs,
+    path: &Path,
+    child: &urdf_rs::Link,
+    offset: [f64; 3],
+    b: &BumperExtension,
+) -> Result<Bumper> {
+    let parts = bumper_parts(inputs, path, child, offset)?;
+    let shape = bounding_box(&parts);
+    check_bumper_extension(path, &child.name, &shape, b)?;
+    Ok(Bumper {
+        face: b.face,
+        shape,
+        parts,
+        face_friction: b.face_friction,
+        reference_height_m: b.reference_height_m,
+        width_m: b.width_m,
+    })
+}
+
+/// A wheel link on a suspension joint: tyre radius, mass and inertia, each in range, and a spin
+/// inertia a wheel can have.
+fn read_wheel(
+    path: &Path,
+    child: &urdf_rs::Link,
+    offset: [f64; 3],
+    s: &SuspensionExtension,
+) -> Result<Wheel> {
+    let radius = child
+        .collision
+        .iter()
+        .find_map(|c| match c.geometry {
+            urdf_rs::Geometry::Cylinder { radius, .. } => Some(radius),
+            urdf_rs::Geometry::Sphere { radius } => Some(radius),
+            _ => None,
+        })
+        .ok_or_else(|| {
+            bad(
+                path,
+                format!("link `{}`, element <collision>", child.name),
+                "a wheel needs <cylinder> or <sphere> collision geometry".into(),
+                "give the tyre radius as a cylinder",
+            )
+        })?;
+    let wheel_at = |element: &str| format!("link `{}`, element {element}", child.name);
+    let radius = check(
+        path,
+        &wheel_at("<collision>"),
+        "radius",
+        radius,
+        WHEEL_RADIUS,
+    )?;
+    let mass = child.inertial.mass.value;
+    let mass = check(
+        path,
+        &wheel_at("<inertial>/<mass>"),
+        "value",
+        mass,
+        WHEEL_MASS,
+    )?;
+    let inertia = principal_inertia(
+        path,
+        &wheel_at("<inertial>/<inertia>"),
+        &child.inertial.inertia,
+        WHEEL_INERTIA,
+    )?;
+    if inertia[1] > mass * radius * radius {
+        return Err(bad(
+            path,
+            wheel_at("<inertial>/<inertia>"),
+            format!(
+                "`iyy` = {} exceeds mass × radius² = {:.3} kg·m², which no wheel can have",
+                inertia[1],
+                mass * radius * radius
+            ),
+            "give the spin inertia about the axle (about 0.5–0.8 × m·r² for a road wheel)",
+        ));
+    }
+    Ok(Wheel {
+        name: child.name.clone(),
+        center_m: offset,
+        radius_m: radius,
+        mass_kg: mass,
+        inertia_kgm2: inertia,
+        stiffness_npm: s.stiffness_npm,
+        damping_nspm: s.damping_nspm,
+    })
+}
+
+/// The chassis mass, kg, centre of mass, m, and principal inertia, kg·m², each in range.
+fn chassis_inertial(path: &Path, chassis: &urdf_rs::Link) -> Result<(f64, [f64; 3], [f64; 3])> {
+    let inertial = &chassis.inertial;
     let chassis_at = |element: &str| format!("link `{}`, element {element}", chassis.name);
     let mass = check(
         path,
@@ -219,17 +291,7 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
             POSITION,
         )?;
     }
-    Ok(Vehicle {
-        name: robot.name.clone(),
-        source: path.to_path_buf(),
-        chassis_mass_kg: mass,
-        chassis_com_m: com,
-        chassis_inertia_kgm2: inertia,
-        body,
-        front_bumper,
-        rear_bumper,
-        wheels,
-    })
+    Ok((mass, com, inertia))
 }
 
 /// The principal moments `ixx`, `iyy`, `izz`, each checked against `range`.
@@ -251,7 +313,7 @@ fn check_bumper_extension(
     path: &Path,
     link: &str,
     shape: &VehicleBox,
-    ext: &super::urdf_extension::BumperExtension,
+    ext: &BumperExtension,
 ) -> Result<()> {
     let (z, hz) = (shape.center_m[2], shape.half_extents_m[2]);
     let box_width = 2.0 * shape.half_extents_m[1];

@@ -279,6 +279,7 @@ fn law_force(chi: f64, law: &BumperLaw, branch: Option<&PiecewiseLinear>) -> f64
         _ => law.compression().force(chi).max(0.0),
     }
 }
+
 /// Masses and the impact speed of the run to solve.
 #[derive(Debug, Clone, Copy)]
 pub struct Bodies {
@@ -292,6 +293,10 @@ pub struct Bodies {
 
 /// Solves the run from first contact. `horizon` gives, from the end of the first contact, the
 /// time up to which the motion after it is followed.
+///
+/// Every piece passes the same stages: the vehicles' modes and the relative frame they give,
+/// the law's event ahead (a kink, a breakaway or a turning point), the first of that event, the
+/// brake onset, the horizon and a sliding vehicle stopping, and the advance to the piece's end.
 pub fn solve(
     bodies: &Bodies,
     law: &BumperLaw,
@@ -299,30 +304,57 @@ pub fn solve(
     horizon: impl Fn(f64) -> f64,
 ) -> Result<Solution> {
     let (m_b, m_t) = (bodies.bullet_mass_kg, bodies.target_mass_kg);
-    let mut t = 0.0;
-    let mut chi = 0.0;
-    let mut kin = Kinematics {
-        v_bullet_mps: bodies.impact_speed_mps,
-        ..Kinematics::default()
-    };
-    let mut chi_max = 0.0;
-    let mut branch: Option<PiecewiseLinear> = None;
-    let mut broke_away = [false; 2];
-    let mut pieces: Vec<Piece> = Vec::new();
-    let mut contact_end: Option<(usize, f64, bool)> = None;
-    let mut second_contact_s = None;
-    let mut t_horizon = MAX_CONTACT_S;
+    let mut run = Run::new(bodies.impact_speed_mps);
     loop {
-        let rate = kin.v_bullet_mps - kin.v_target_mps;
-        let k_b = resistance.bullet_coefficient(t);
+        let k_b = resistance.bullet_coefficient(run.t);
         let k_t = resistance.target_coefficient();
-        let f0 = law_force(chi, law, branch.as_ref());
-        let bullet = vehicle_mode(kin.v_bullet_mps, -f0, m_b, k_b, broke_away[0]);
-        let target = match m_t {
-            Some(m) => vehicle_mode(kin.v_target_mps, f0, m, k_t, broke_away[1]),
-            None => Mode::Held,
-        };
-        // Effective mass and the resistance term c of μ_eff·χ̈ = −(F + c).
+        let (piece, line, d) = run.begin_piece(bodies, law, [k_b, k_t], &horizon);
+        if !piece.motion_is_free() {
+            // Both at rest and held: nothing moves again.
+            run.rest(piece);
+            break;
+        }
+        let limits = [k_b * m_b, m_t.map_or(f64::INFINITY, |m| k_t * m)];
+        let law_end = law_event(&piece, &line, d, limits)?;
+        let (t1, event) = first_event(&piece, law_end, resistance, run.t_horizon);
+        if run.finish_piece(piece, &line, law, t1, event, law_end.reached)? {
+            break;
+        }
+    }
+    Ok(run.into_solution())
+}
+
+/// What the solver carries from one piece to the next.
+struct Run {
+    t: f64,
+    chi: f64,
+    kin: Kinematics,
+    /// The largest deformation so far and the rebound branch below it.
+    chi_max: f64,
+    branch: Option<PiecewiseLinear>,
+    /// Which vehicle's static limit the last piece reached (0 bullet, 1 target).
+    broke_away: [bool; 2],
+    pieces: Vec<Piece>,
+    /// (pieces, time, at rest) when the first contact ended.
+    contact_end: Option<(usize, f64, bool)>,
+    second_contact_s: Option<f64>,
+    t_horizon: f64,
+}
+
+/// The relative motion's frame on a piece, μ_eff·χ̈ = −(F + c).
+struct Frame {
+    /// μ_eff, kg (infinite when both vehicles are held).
+    mu: f64,
+    /// Share of the relative motion taken by the bullet.
+    share: f64,
+    /// Acceleration of the mass-weighted reference position, m/s².
+    reference_accel: f64,
+    /// The resistance term c, N.
+    c: f64,
+}
+
+impl Frame {
+    fn of(bullet: Mode, target: Mode, m_b: f64, m_t: Option<f64>) -> Frame {
         let (mu, share, reference_accel) = match (bullet, target, m_t) {
             (Mode::Held, Mode::Held, _) => (f64::INFINITY, 1.0, 0.0),
             (Mode::Sliding { .. }, Mode::Held, _) | (Mode::Sliding { .. }, _, None) => {
@@ -341,32 +373,93 @@ pub fn solve(
         } else {
             0.0
         };
-        // Direction of the relative motion; from rest, the way the net force drives it.
-        let drive = if rate != 0.0 { rate } else { -(f0 + c) };
-        let d = if drive > 0.0 {
-            1.0
-        } else if drive < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let line = line_at(chi, d, chi_max, law, branch.as_ref());
-        if line.phase == Phase::Separated && contact_end.is_none() {
-            contact_end = Some((pieces.len(), t, false));
-            t_horizon = horizon(t);
+        Frame {
+            mu,
+            share,
+            reference_accel,
+            c,
         }
-        if line.phase != Phase::Separated && contact_end.is_some() && second_contact_s.is_none() {
-            second_contact_s = Some(t);
+    }
+}
+
+/// Direction of the relative motion (+1, −1 or 0); from rest, the way the net force drives it.
+fn direction(rate: f64, f0: f64, c: f64) -> f64 {
+    let drive = if rate != 0.0 { rate } else { -(f0 + c) };
+    if drive > 0.0 {
+        1.0
+    } else if drive < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl Piece {
+    /// False when both vehicles are held (the relative motion has no finite mass).
+    fn motion_is_free(&self) -> bool {
+        !(self.bullet == Mode::Held && self.target == Mode::Held)
+    }
+}
+
+impl Run {
+    fn new(impact_speed_mps: f64) -> Run {
+        Run {
+            t: 0.0,
+            chi: 0.0,
+            kin: Kinematics {
+                v_bullet_mps: impact_speed_mps,
+                ..Kinematics::default()
+            },
+            chi_max: 0.0,
+            branch: None,
+            broke_away: [false; 2],
+            pieces: Vec::new(),
+            contact_end: None,
+            second_contact_s: None,
+            t_horizon: MAX_CONTACT_S,
+        }
+    }
+
+    /// The piece starting now, with its end still open: the vehicles' modes, the relative frame,
+    /// the direction `d` and the law's line; notes the end of the first contact and a second one.
+    fn begin_piece(
+        &mut self,
+        bodies: &Bodies,
+        law: &BumperLaw,
+        [k_b, k_t]: [f64; 2],
+        horizon: &impl Fn(f64) -> f64,
+    ) -> (Piece, Line, f64) {
+        let (m_b, m_t) = (bodies.bullet_mass_kg, bodies.target_mass_kg);
+        let (t, chi, kin) = (self.t, self.chi, self.kin);
+        let rate = kin.v_bullet_mps - kin.v_target_mps;
+        let f0 = law_force(chi, law, self.branch.as_ref());
+        let bullet = vehicle_mode(kin.v_bullet_mps, -f0, m_b, k_b, self.broke_away[0]);
+        let target = match m_t {
+            Some(m) => vehicle_mode(kin.v_target_mps, f0, m, k_t, self.broke_away[1]),
+            None => Mode::Held,
+        };
+        let frame = Frame::of(bullet, target, m_b, m_t);
+        let d = direction(rate, f0, frame.c);
+        let line = line_at(chi, d, self.chi_max, law, self.branch.as_ref());
+        if line.phase == Phase::Separated && self.contact_end.is_none() {
+            self.contact_end = Some((self.pieces.len(), t, false));
+            self.t_horizon = horizon(t);
+        }
+        if line.phase != Phase::Separated
+            && self.contact_end.is_some()
+            && self.second_contact_s.is_none()
+        {
+            self.second_contact_s = Some(t);
         }
         let motion = SegmentMotion {
             t0_s: t,
             chi0_m: chi,
             v0_mps: rate,
-            a_n: line.a + c,
+            a_n: line.a + frame.c,
             b_npm: line.b,
-            mass_kg: if mu.is_finite() { mu } else { 1.0 },
+            mass_kg: if frame.mu.is_finite() { frame.mu } else { 1.0 },
         };
-        let mut piece = Piece {
+        let piece = Piece {
             motion,
             t1_s: f64::INFINITY,
             phase: line.phase,
@@ -376,98 +469,35 @@ pub fn solve(
             start: kin,
             end: kin,
             chi1_m: chi,
-            bullet_share: share,
-            reference_accel_mps2: reference_accel,
+            bullet_share: frame.share,
+            reference_accel_mps2: frame.reference_accel,
         };
-        if !mu.is_finite() {
-            // Both at rest and held: nothing moves again.
-            if contact_end.is_none() {
-                contact_end = Some((pieces.len(), t, true));
-            }
-            pieces.push(piece);
-            break;
+        (piece, line, d)
+    }
+
+    /// Ends the run on a final rest.
+    fn rest(&mut self, piece: Piece) {
+        if self.contact_end.is_none() {
+            self.contact_end = Some((self.pieces.len(), self.t, true));
         }
-        // The law's event: the nearest kink or breakaway ahead, or the turning point before it.
-        let limits = [k_b * m_b, m_t.map_or(f64::INFINITY, |m| k_t * m)];
-        let (mut law_end, mut event) = (None, Event::Time);
-        if d != 0.0 {
-            let mut ahead = if d > 0.0 { line.hi } else { line.lo };
-            let mut breakaway = None;
-            for (vehicle, mode) in [bullet, target].into_iter().enumerate() {
-                let limit = decel_limit(1.0) * limits[vehicle];
-                if mode == Mode::Held && line.b * d > 0.0 && limit.is_finite() {
-                    let chi_k = (limit - line.a) / line.b;
-                    if d * (chi_k - chi) > 0.0 && d * (ahead - chi_k) > 0.0 {
-                        ahead = chi_k;
-                        breakaway = Some(vehicle);
-                    }
-                }
-            }
-            let rate_sq = if ahead.is_finite() {
-                motion.rate_squared_at(ahead)
-            } else {
-                -1.0
-            };
-            if rate_sq > 0.0 {
-                let rate1 = d * rate_sq.sqrt();
-                law_end = Some((t + motion.time_to(ahead, rate1), ahead, rate1));
-                event = Event::Reached { breakaway };
-            } else if let Some(turn) = motion.turning_point(d) {
-                let turn = if ahead.is_finite() {
-                    if d > 0.0 {
-                        turn.min(ahead)
-                    } else {
-                        turn.max(ahead)
-                    }
-                } else {
-                    turn
-                };
-                law_end = Some((t + motion.time_to(turn, 0.0), turn, 0.0));
-                event = Event::Turn;
-            } else if line.phase == Phase::Compression {
-                return Err(Error::Solver(
-                    "the bumper force is zero beyond the measured curve, so compression never stops; \
-                     extend the QS curve or lower the impact speed"
-                        .into(),
-                ));
-            } else if ahead.is_finite() {
-                return Err(Error::Solver(format!(
-                    "the 1-D solver lost the turning point at t = {t} s (rate² {rate_sq} at χ = {ahead} m)"
-                )));
-            }
-        }
-        let mut t1 = law_end.map_or(f64::INFINITY, |(t1, _, _)| t1);
-        if let Some(onset) = resistance.next_change_after(t) {
-            if onset < t1 {
-                (t1, event) = (onset, Event::Time);
-            }
-        }
-        if t_horizon < t1 {
-            (t1, event) = (t_horizon, Event::Time);
-        }
-        // A sliding, resisted vehicle that stops first. When the other is held its velocity is
-        // ±χ̇, whose zero is the turning point above.
-        let both_sliding = share > 0.0 && share < 1.0;
-        for (vehicle, mode) in [bullet, target].into_iter().enumerate() {
-            if !both_sliding || mode.resistance() == 0.0 {
-                continue;
-            }
-            let sign = -mode.resistance().signum();
-            let velocity = |time: f64| {
-                let (c1, r1) = motion.state_at(time);
-                let k = piece.kinematics(time, c1, r1);
-                sign * [k.v_bullet_mps, k.v_target_mps][vehicle]
-            };
-            if let Some(stop) = first_root(velocity, t, t1) {
-                if stop < t1 {
-                    (t1, event) = (stop, Event::Stopped(vehicle));
-                }
-            }
-        }
-        let (chi1, rate1) = match (event, law_end) {
-            (Event::Reached { .. } | Event::Turn, Some((_, chi1, rate1))) => (chi1, rate1),
+        self.pieces.push(piece);
+    }
+
+    /// Closes the piece at `t1` and moves the run to its end; true when the run is over.
+    fn finish_piece(
+        &mut self,
+        mut piece: Piece,
+        line: &Line,
+        law: &BumperLaw,
+        t1: f64,
+        event: Event,
+        reached: Option<(f64, f64)>,
+    ) -> Result<bool> {
+        let chi = self.chi;
+        let (chi1, rate1) = match (event, reached) {
+            (Event::Reached { .. } | Event::Turn, Some((chi1, rate1))) => (chi1, rate1),
             _ => {
-                let (c1, r1) = motion.state_at(t1);
+                let (c1, r1) = piece.motion.state_at(t1);
                 (c1.clamp(line.lo.min(chi), line.hi.max(chi)), r1)
             }
         };
@@ -482,42 +512,167 @@ pub fn solve(
         piece.t1_s = t1;
         piece.end = end;
         piece.chi1_m = chi1;
-        pieces.push(piece);
-        if line.phase == Phase::Compression && chi1 > chi_max {
-            chi_max = chi1;
-            branch = Some(law.rebound_branch(chi_max));
+        self.pieces.push(piece);
+        if line.phase == Phase::Compression && chi1 > self.chi_max {
+            self.chi_max = chi1;
+            self.branch = Some(law.rebound_branch(self.chi_max));
         }
-        broke_away = [false; 2];
+        self.broke_away = [false; 2];
         if let Event::Reached {
             breakaway: Some(vehicle),
         } = event
         {
-            broke_away[vehicle] = true;
+            self.broke_away[vehicle] = true;
         }
-        (t, chi, kin) = (t1, chi1, end);
-        if t >= t_horizon {
-            if contact_end.is_none() {
+        (self.t, self.chi, self.kin) = (t1, chi1, end);
+        if self.t >= self.t_horizon {
+            if self.contact_end.is_none() {
                 return Err(Error::Solver(format!(
                     "the bumpers neither separated nor came to rest within {MAX_CONTACT_S} s"
                 )));
             }
-            break;
+            return Ok(true);
         }
-        if pieces.len() > MAX_PIECES {
+        if self.pieces.len() > MAX_PIECES {
             return Err(Error::Solver(
                 "the motion did not end within a million pieces".into(),
             ));
         }
+        Ok(false)
     }
-    let (contact_pieces, contact_end_s, rest_in_contact) =
-        contact_end.expect("the loop ends after the first contact");
-    Ok(Solution {
-        pieces,
-        contact_pieces,
-        contact_end_s,
-        rest_in_contact,
-        second_contact_s,
-    })
+
+    fn into_solution(self) -> Solution {
+        let (contact_pieces, contact_end_s, rest_in_contact) = self
+            .contact_end
+            .expect("the run ends after the first contact");
+        Solution {
+            pieces: self.pieces,
+            contact_pieces,
+            contact_end_s,
+            rest_in_contact,
+            second_contact_s: self.second_contact_s,
+        }
+    }
+}
+
+/// The law's end of a piece: when and where its event falls.
+#[derive(Debug, Clone, Copy)]
+struct LawEnd {
+    /// End time, s, and the event (`Event::Time` with an infinite time when there is none).
+    t1_s: f64,
+    event: Event,
+    /// Deformation and relative rate at the event, when the law's event ends the piece.
+    reached: Option<(f64, f64)>,
+}
+
+/// The law's event on the piece: the nearest kink or breakaway ahead, or the turning point
+/// before it. `limits` are the vehicles' static friction forces, N.
+fn law_event(piece: &Piece, line: &Line, d: f64, limits: [f64; 2]) -> Result<LawEnd> {
+    let none = LawEnd {
+        t1_s: f64::INFINITY,
+        event: Event::Time,
+        reached: None,
+    };
+    if d == 0.0 {
+        return Ok(none);
+    }
+    let motion = &piece.motion;
+    let (t, chi) = (motion.t0_s, motion.chi0_m);
+    let mut ahead = if d > 0.0 { line.hi } else { line.lo };
+    let mut breakaway = None;
+    for (vehicle, mode) in [piece.bullet, piece.target].into_iter().enumerate() {
+        let limit = decel_limit(1.0) * limits[vehicle];
+        if mode == Mode::Held && line.b * d > 0.0 && limit.is_finite() {
+            let chi_k = (limit - line.a) / line.b;
+            if d * (chi_k - chi) > 0.0 && d * (ahead - chi_k) > 0.0 {
+                ahead = chi_k;
+                breakaway = Some(vehicle);
+            }
+        }
+    }
+    let rate_sq = if ahead.is_finite() {
+        motion.rate_squared_at(ahead)
+    } else {
+        -1.0
+    };
+    if rate_sq > 0.0 {
+        let rate1 = d * rate_sq.sqrt();
+        return Ok(LawEnd {
+            t1_s: t + motion.time_to(ahead, rate1),
+            event: Event::Reached { breakaway },
+            reached: Some((ahead, rate1)),
+        });
+    }
+    if let Some(turn) = motion.turning_point(d) {
+        let turn = if ahead.is_finite() {
+            if d > 0.0 {
+                turn.min(ahead)
+            } else {
+                turn.max(ahead)
+            }
+        } else {
+            turn
+        };
+        return Ok(LawEnd {
+            t1_s: t + motion.time_to(turn, 0.0),
+            event: Event::Turn,
+            reached: Some((turn, 0.0)),
+        });
+    }
+    if line.phase == Phase::Compression {
+        return Err(Error::Solver(
+            "the bumper force is zero beyond the measured curve, so compression never stops; \
+             extend the QS curve or lower the impact speed"
+                .into(),
+        ));
+    }
+    if ahead.is_finite() {
+        return Err(Error::Solver(format!(
+            "the 1-D solver lost the turning point at t = {t} s (rate² {rate_sq} at χ = {ahead} m)"
+        )));
+    }
+    Ok(none)
+}
+
+/// The first event that ends the piece: the law's, the brake onset, the horizon, or a sliding,
+/// resisted vehicle stopping.
+fn first_event(
+    piece: &Piece,
+    law_end: LawEnd,
+    resistance: &Resistance,
+    t_horizon: f64,
+) -> (f64, Event) {
+    let t = piece.motion.t0_s;
+    let (mut t1, mut event) = (law_end.t1_s, law_end.event);
+    if let Some(onset) = resistance.next_change_after(t) {
+        if onset < t1 {
+            (t1, event) = (onset, Event::Time);
+        }
+    }
+    if t_horizon < t1 {
+        (t1, event) = (t_horizon, Event::Time);
+    }
+    // When the other vehicle is held a sliding one's velocity is ±χ̇, whose zero is the law's
+    // turning point.
+    let share = piece.bullet_share;
+    let both_sliding = share > 0.0 && share < 1.0;
+    for (vehicle, mode) in [piece.bullet, piece.target].into_iter().enumerate() {
+        if !both_sliding || mode.resistance() == 0.0 {
+            continue;
+        }
+        let sign = -mode.resistance().signum();
+        let velocity = |time: f64| {
+            let (c1, r1) = piece.motion.state_at(time);
+            let k = piece.kinematics(time, c1, r1);
+            sign * [k.v_bullet_mps, k.v_target_mps][vehicle]
+        };
+        if let Some(stop) = first_root(velocity, t, t1) {
+            if stop < t1 {
+                (t1, event) = (stop, Event::Stopped(vehicle));
+            }
+        }
+    }
+    (t1, event)
 }
 
 /// The mode of a vehicle moving at `v` with `push` N of bumper force on it, `k` its resistance
