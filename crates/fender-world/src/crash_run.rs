@@ -22,6 +22,7 @@ use fender_core::Trace;
 use fender_core::STANDARD_GRAVITY_MPS2;
 use fender_core::{Error, Result};
 use serde::Serialize;
+use std::path::PathBuf;
 
 /// One crash for the 3-D model: the two vehicles, the impact speed and the orientation.
 #[derive(Debug, Clone)]
@@ -41,6 +42,8 @@ pub struct Crash3d {
     pub face_friction: Option<f64>,
     /// Brakes and rolling resistance of [bullet, target].
     pub drivetrains: [Drivetrain; 2],
+    /// The case file the crash comes from, for messages.
+    pub case: PathBuf,
 }
 
 impl Crash3d {
@@ -98,6 +101,7 @@ impl Crash3d {
                     rolling_resistance: case.target.rolling_resistance,
                 },
             ],
+            case: case.path.clone(),
         })
     }
 
@@ -227,6 +231,9 @@ pub struct Simulation3d {
     pub replay: Replay,
     /// Steps taken at the crash step and at the coarse step after separation.
     pub steps: [usize; 2],
+    /// The deepest deformation the bumper law was loaded to while the bumpers were engaged, m
+    /// (`max_deformation_m` is the geometric one, which grows on after an override).
+    pub law_max_deformation_m: f64,
 }
 
 impl Simulation3d {
@@ -491,6 +498,7 @@ fn summarise(
         trace,
         replay,
         steps: record.steps,
+        law_max_deformation_m: record.law_max_deformation_m,
     }
 }
 

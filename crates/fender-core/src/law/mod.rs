@@ -11,4 +11,5 @@ pub use bumper_law::{BumperLaw, LawState};
 pub use curve::PiecewiseLinear;
 pub use qs_measurement::QsMeasurement;
 pub use rebound::ReboundRule;
+pub(crate) use rebound::DEFORMATION_RESOLUTION;
 pub use segment_fit::fit_segments;
