@@ -138,8 +138,7 @@ fn the_layout_overlays_recordings_on_the_model_panels() {
         .filter(|c| c.entity_path().to_string().ends_with("ViewContents"))
         .flat_map(|c| {
             c.iter_component::<re_sdk_types::blueprint::components::QueryExpression>(
-                re_sdk_types::blueprint::archetypes::ViewContents::descriptor_query()
-                    .component,
+                re_sdk_types::blueprint::archetypes::ViewContents::descriptor_query().component,
             )
             .flat_map(|batch| batch.iter().map(|q| q.0.to_string()).collect::<Vec<_>>())
             .collect::<Vec<_>>()

@@ -20,8 +20,8 @@ use fender_core::{names, Trace};
 use fender_core::{BodyTrack, Replay};
 use re_log_types::EntityPath;
 use re_sdk_types::archetypes::{
-    Arrows3D, Boxes3D, LineStrips2D, Points2D, Points3D, Scalars, SeriesLines, TextDocument,
-    RecordingInfo, TextLog, Transform3D, ViewCoordinates,
+    Arrows3D, Boxes3D, LineStrips2D, Points2D, Points3D, RecordingInfo, Scalars, SeriesLines,
+    TextDocument, TextLog, Transform3D, ViewCoordinates,
 };
 use re_sdk_types::components::{Color, FillMode, MediaType};
 
