@@ -14,6 +14,7 @@
 
 mod builtin;
 mod cli;
+mod console;
 mod output;
 
 pub use cli::{run_args, Failure};

@@ -122,11 +122,38 @@ fn refuse(path: &Path, problem: impl Into<String>, fix: impl Into<String>) -> Er
     Error::Input(InputError::at(path, "output", problem, fix))
 }
 
+/// Refuses an output path that names a folder by its spelling: one that ends in a path
+/// separator (`new.json/`), or in `.` or `..`. (`Path` forgets a trailing separator, so
+/// `new.json/` would otherwise create the file `new.json`.)
+///
+/// # Errors
+///
+/// An input error naming `path` as `what` (`output`, `--out`).
+pub fn require_file_name(path: &Path, what: &str) -> Result<()> {
+    let text = path.as_os_str().to_string_lossy();
+    let names_folder = text.ends_with(std::path::is_separator)
+        || matches!(
+            path.components().next_back(),
+            Some(std::path::Component::CurDir | std::path::Component::ParentDir) | None
+        )
+        || text.ends_with("/.");
+    if names_folder {
+        return Err(Error::Input(InputError::at(
+            path,
+            what,
+            "names a folder, not a file",
+            "give a file name (without a trailing `/`)",
+        )));
+    }
+    Ok(())
+}
+
 /// Resolves `path` (after symbolic links) to where the bytes would go.
 fn resolve(path: &Path) -> Result<Target> {
     if path.as_os_str() == "-" {
         return Ok(Target::Stdout);
     }
+    require_file_name(path, "output")?;
     match std::fs::metadata(path) {
         Ok(meta) => {
             let id = FileIdentity::of(path, &meta);
@@ -290,10 +317,7 @@ fn existing_mode(path: &Path) -> Option<std::fs::Permissions> {
 fn write_direct(outputs: &[Staged], targets: &[Target]) -> Result<()> {
     for (out, target) in outputs.iter().zip(targets) {
         let written = match target {
-            Target::Stdout => {
-                let mut stdout = std::io::stdout().lock();
-                stdout.write_all(&out.bytes).and_then(|()| stdout.flush())
-            }
+            Target::Stdout => crate::console::write_bytes(&out.bytes),
             Target::Special(id) => std::fs::OpenOptions::new()
                 .write(true)
                 .open(id.resolved())

@@ -25,12 +25,12 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let recording = load_recording(inputs, spec)?;
     outputs.check(args.json.as_deref())?;
     let checks = run_checks(&case.test_inputs(), &recording);
-    println!(
-        "Checks of {} ({} channels, {:.0} Hz):",
+    crate::console::print(format_args!(
+        "Checks of {} ({} channels, {:.0} Hz):\n",
         case.name,
         recording.trace.channels.len(),
         recording.trace.sample_rate_hz()
-    );
+    ));
     for check in &checks {
         let status = match check.status {
             Status::Pass => "pass",
@@ -40,7 +40,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             // its own label: it draws the reader's attention either way.
             _ => "WARN",
         };
-        println!("  [{status}] {}: {}", check.name, check.message);
+        crate::console::print(format_args!("  [{status}] {}: {}\n", check.name, check.message));
     }
     if let Some(path) = &args.json {
         let json = serde_json::json!({ "case": case.name, "checks": checks });

@@ -40,12 +40,12 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     outputs.write(&args.output, curve.csv_text(&provenance).as_bytes())?;
     let peak = curve.rows.iter().map(|r| r.1).fold(0.0, f64::max);
     let d_max = curve.rows.iter().map(|r| r.0).fold(0.0, f64::max);
-    println!(
-        "{provenance}\n{} rows, maximum deformation {:.4} m, peak force {:.0} N -> {}",
+    crate::console::print(format_args!(
+        "{provenance}\n{} rows, maximum deformation {:.4} m, peak force {:.0} N -> {}\n",
         curve.rows.len(),
         d_max,
         peak,
         args.output.display()
-    );
+    ));
     Ok(())
 }

@@ -117,7 +117,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             .filter_map(Option::as_deref),
     )?;
     let d = diagnose(inputs, &case, &recording)?;
-    print!("{}", text(&case, &d));
+    crate::console::print(format_args!("{}", text(&case, &d)));
     if let Some(path) = &args.json {
         super::write_json(outputs, path, &d.to_json())?;
     }

@@ -1,5 +1,6 @@
 //! Command-line interface: one module per subcommand.
 
+mod budget;
 mod check;
 mod derive_curve;
 mod diagnose;
@@ -59,6 +60,50 @@ pub enum Failure {
     Command(fender_core::Error),
 }
 
+impl Failure {
+    /// Says what went wrong and gives the exit status: a command's error and a command line clap
+    /// refuses are one line on stderr and status 2; `--help` and `--version` print clap's text
+    /// on stdout and status 0.
+    pub fn report(self) -> i32 {
+        match self {
+            Failure::Usage(e) if !e.use_stderr() => {
+                // A closed stdout is no reason to fail `--help`; the text has nowhere to go.
+                let _ = e.print();
+                e.exit_code()
+            }
+            Failure::Usage(e) => {
+                eprintln!("fender: error: {}", usage_line(&e.render().to_string()));
+                2
+            }
+            Failure::Command(e) => {
+                eprintln!("fender: error: {e}");
+                2
+            }
+        }
+    }
+}
+
+/// clap's several lines about a refused command line as one line: the error (with its tip and
+/// any arguments it lists), then the usage.
+fn usage_line(rendered: &str) -> String {
+    let mut text = String::new();
+    let mut usage = None;
+    for line in rendered.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        if let Some(u) = line.strip_prefix("Usage: ") {
+            usage = Some(u);
+        } else if !line.starts_with("For more information") {
+            if !text.is_empty() {
+                text.push_str(if text.ends_with(':') { " " } else { "; " });
+            }
+            text.push_str(line.strip_prefix("error: ").unwrap_or(line));
+        }
+    }
+    if let Some(usage) = usage {
+        text.push_str(&format!(" (usage: {usage}; see --help)"));
+    }
+    text
+}
+
 /// Parses the command line `args` (the program name first, as [`std::env::args_os`] gives it)
 /// and runs the command, reading its files through one input registry that serves the shipped
 /// default case, and writing its outputs together at the end.
@@ -90,10 +135,10 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
         Some(Command::Diagnose(args)) => diagnose::run(args, inputs, outputs),
         Some(Command::Uncertainty(args)) => uncertainty::run(args, inputs, outputs),
         None => {
-            println!(
-                "No command given: simulating the built-in default, the paper's crash test A2."
-            );
-            println!("(Run `fender --help` for the commands.)\n");
+            crate::console::print(format_args!(
+                "No command given: simulating the built-in default, the paper's crash test A2.\n"
+            ));
+            crate::console::print(format_args!("(Run `fender --help` for the commands.)\n\n"));
             simulate::run(simulate::Args::for_case(default_case()), inputs, outputs)
         }
     }

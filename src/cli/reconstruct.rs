@@ -16,7 +16,7 @@ pub struct Args {
     /// The case file (TOML); its impact speed is ignored.
     pub case: PathBuf,
     /// Maximum deformation from damage matching, m.
-    #[arg(long, value_parser = fender_core::limits::parse_max_deformation)]
+    #[arg(long, allow_negative_numbers = true, value_parser = fender_core::limits::parse_max_deformation)]
     pub max_deformation: f64,
     /// Write the JSON result here.
     #[arg(long)]
@@ -39,14 +39,14 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         &SimOptions::default(),
     )?;
     super::vet_summary(&args.case, &mut r.simulation.summary)?;
-    println!(
-        "Impact speed that reaches D_max = {:.1} mm: {:.3} m/s ({:.1} km/h)\n",
+    crate::console::print(format_args!(
+        "Impact speed that reaches D_max = {:.1} mm: {:.3} m/s ({:.1} km/h)\n\n",
         args.max_deformation * 1e3,
         r.impact_speed_mps,
         r.impact_speed_mps * 3.6
-    );
-    print!("{}", summary_table(&case.name, &r.simulation.summary));
-    print!("{}", mer_table(&r.mer));
+    ));
+    crate::console::print(format_args!("{}", summary_table(&case.name, &r.simulation.summary)));
+    crate::console::print(format_args!("{}", mer_table(&r.mer)));
     if let Some(path) = &args.json {
         let mut value = serde_json::to_value(&r.simulation.summary).expect("serialises");
         let map = value.as_object_mut().expect("summary is an object");

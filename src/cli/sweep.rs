@@ -1,6 +1,7 @@
 //! `fender sweep CASE --vertical-offset A..B:STEP [--lateral-offset A..B:STEP]`: the 3-D model
 //! at a grid of bumper offsets, in parallel, written as CSV, JSON and a PNG plot.
 
+use super::budget::Estimate;
 use super::simulate::SuspensionArg;
 use super::visual_args::write_rrd;
 use crate::output::Outputs;
@@ -10,7 +11,7 @@ use fender_core::Result;
 use fender_viz::RunView;
 use fender_viz::{render_sweep_png, SweepAxis};
 use fender_world::{describe_rule, require_axis, run_sweep, sweep_csv, OffsetRange, SweepReport};
-use fender_world::{Crash3d, OrientationRule};
+use fender_world::{simulate_3d, Crash3d, Offsets, OrientationRule};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
@@ -28,9 +29,14 @@ pub struct Args {
     /// Wheel attachment of the 3-D model.
     #[arg(long, value_enum, default_value_t = SuspensionArg::Sprung)]
     pub suspension: SuspensionArg,
-    /// Output prefix: writes PREFIX.csv, PREFIX.json and PREFIX.png (default: CASE-NAME_sweep).
+    /// Output prefix: writes PREFIX.csv, PREFIX.json and PREFIX.png (default: the case's name,
+    /// with any character that could form a path replaced by `_`, then `_sweep`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Run even when the sweep is estimated at more than an hour (the estimate is the points
+    /// times the measured time of one run of the case).
+    #[arg(long)]
+    pub force: bool,
     /// Also write a rerun file with one recording per sweep point.
     #[arg(long, value_name = "OUT.rrd")]
     pub rrd: Option<PathBuf>,
@@ -68,9 +74,13 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     eprintln!("{description}");
     let total = (vertical.len() * lateral.len()) as u64;
     check_grid_size(&args.case, total, args.rrd.is_some())?;
-    let prefix = args
-        .out
-        .unwrap_or_else(|| PathBuf::from(format!("{}_sweep", case.name)));
+    let prefix = match args.out {
+        Some(prefix) => {
+            crate::output::require_file_name(&prefix, "--out")?;
+            prefix
+        }
+        None => PathBuf::from(format!("{}_sweep", file_name_part(&case.name))),
+    };
     let with_extension = |ext: &str| {
         let mut p = prefix.clone().into_os_string();
         p.push(ext);
@@ -87,6 +97,16 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             .chain(&args.rrd)
             .map(PathBuf::as_path),
     )?;
+    let options = args.suspension.options(2e-4);
+    let estimate = Estimate::measure(total, || {
+        let offsets = Offsets {
+            vertical_m: vertical[0],
+            lateral_m: lateral[0],
+        };
+        // Only the time of the run matters here; the sweep reports every point's result.
+        let _ = simulate_3d(&crash.with_offsets(offsets), &law, &rule, &options);
+    });
+    estimate.check(&args.case, "--vertical-offset × --lateral-offset", args.force)?;
     let bar = ProgressBar::new(total).with_style(
         ProgressStyle::with_template(
             "{prefix} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, eta {eta}",
@@ -94,8 +114,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         .expect("valid template")
         .progress_chars("=> "),
     );
-    bar.set_prefix(format!("sweep {}", case.name));
-    let options = args.suspension.options(2e-4);
+    bar.set_prefix(format!("sweep {} ({})", case.name, estimate.describe()));
     let keep_runs = args.rrd.is_some();
     let rows = run_sweep(
         &crash,
@@ -139,18 +158,41 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     outputs.write(&png_path, &png)?;
     if let Some(path) = &args.rrd {
         write_sweep_rrd(outputs, path, &case.name, &law, &rows)?;
-        println!("wrote {}", path.display());
+        crate::console::print(format_args!("wrote {}\n", path.display()));
     }
     let failed = rows.iter().filter(|r| r.error.is_some()).count();
-    println!(
-        "{} runs ({} could not be simulated); wrote {}, {}, {}",
+    crate::console::print(format_args!(
+        "{} runs ({} could not be simulated); wrote {}, {}, {}\n",
         rows.len(),
         failed,
         csv_path.display(),
         json_path.display(),
         png_path.display()
-    );
+    ));
     Ok(())
+}
+
+/// `name` made safe as part of a file name in the current folder: every character other than a
+/// letter, a digit or one of ` _-+.,=()` becomes `_`, and so does a leading `.`, so a case's
+/// name never forms a path elsewhere (`../../x` gives `_._.._x`), nor a hidden file.
+fn file_name_part(name: &str) -> String {
+    let safe: String = name
+        .chars()
+        .enumerate()
+        .map(|(i, c)| {
+            let allowed = c.is_alphanumeric() || " _-+.,=()".contains(c);
+            if allowed && !(i == 0 && c == '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if safe.is_empty() {
+        "case".to_string()
+    } else {
+        safe
+    }
 }
 
 /// The most points of one sweep (time: about 0.1 s of CPU each).

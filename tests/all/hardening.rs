@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 /// A temporary folder with the paper's case A2 and its curve side by side (`a2.toml`, `qs.csv`).
-fn a2_dir() -> tempfile::TempDir {
+pub(crate) fn a2_dir() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let case = std::fs::read_to_string(repo().join("models/cases/A2.toml"))
         .unwrap()
@@ -488,14 +488,14 @@ fn the_binary_runs_its_default_case_from_an_empty_folder_away_from_the_source_tr
 }
 
 /// Writes `a2.toml` with `edit` applied to the case text into `dir`, and returns its path.
-fn edited_a2(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+pub(crate) fn edited_a2(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let text = std::fs::read_to_string(dir.join("a2.toml")).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, edit(text)).unwrap();
     path
 }
 
-fn simulate_args(case: &Path, extra: &[&str]) -> Output {
+pub(crate) fn simulate_args(case: &Path, extra: &[&str]) -> Output {
     fender()
         .arg("simulate")
         .arg(case)

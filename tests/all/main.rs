@@ -6,6 +6,7 @@ mod common;
 mod confirmation;
 mod diagnosis;
 mod hardening;
+mod hostile_inputs;
 mod paper_model;
 mod paper_tables;
 mod recordings;

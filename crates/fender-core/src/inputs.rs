@@ -7,6 +7,11 @@ use crate::error::{Error, InputError, Result};
 use std::path::{Component, Path, PathBuf};
 use std::sync::{Mutex, PoisonError};
 
+/// The largest input file fender reads: 256 MiB. The largest recording the ranges allow in
+/// practice (ten channels of 10⁶ samples, 1 s at 1 MHz) is about 150 MB of text; a larger file is
+/// a mistake (a device, an image, a log), which would otherwise be read whole into memory.
+pub const MAX_INPUT_BYTES: u64 = 256 << 20;
+
 /// The virtual folder of the shipped files (shown in messages as the files' location).
 pub const SHIPPED_ROOT: &str = "<built-in>";
 
@@ -78,6 +83,86 @@ impl PartialEq for FileIdentity {
     }
 }
 
+/// Reads `path` (a regular file of at most [`MAX_INPUT_BYTES`]) as UTF-8 text.
+fn read_bounded(path: &Path) -> Result<String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|source| {
+        if source.kind() == std::io::ErrorKind::NotFound {
+            Error::Input(InputError::new(
+                path,
+                "file not found",
+                "check the path; paths in a case file are relative to the case file",
+            ))
+        } else {
+            Error::io(path, "reading", source)
+        }
+    })?;
+    let too_large = |size: &str| {
+        Error::Input(InputError::new(
+            path,
+            format!(
+                "the file is larger than fender reads ({size}, the limit is {} MiB)",
+                MAX_INPUT_BYTES >> 20
+            ),
+            "give the case, curve, recording or vehicle file itself; split or decimate a larger recording",
+        ))
+    };
+    if !meta.is_file() {
+        let kind = if meta.is_dir() {
+            "a directory"
+        } else {
+            special_kind(&meta)
+        };
+        return Err(Error::Input(InputError::new(
+            path,
+            format!("is {kind}, not a regular file"),
+            "give a file (copy a stream or device to a file first)",
+        )));
+    }
+    if meta.len() > MAX_INPUT_BYTES {
+        return Err(too_large(&format!("{} MiB", meta.len() >> 20)));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, "reading", e))?;
+    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, "reading", e))?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_large("it grew while being read"));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        Error::Input(InputError::new(
+            path,
+            format!(
+                "is not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
+            "give a text file (CSV, TOML, URDF, EV5)",
+        ))
+    })
+}
+
+/// What a non-regular, non-directory file is, in words.
+#[cfg(unix)]
+fn special_kind(meta: &std::fs::Metadata) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    let kind = meta.file_type();
+    if kind.is_fifo() {
+        "a FIFO (named pipe)"
+    } else if kind.is_char_device() || kind.is_block_device() {
+        "a device"
+    } else if kind.is_socket() {
+        "a socket"
+    } else {
+        "a special file"
+    }
+}
+
+#[cfg(not(unix))]
+fn special_kind(_meta: &std::fs::Metadata) -> &'static str {
+    "a special file"
+}
+
 #[cfg(unix)]
 fn inode(meta: &std::fs::Metadata) -> Option<(u64, u64)> {
     use std::os::unix::fs::MetadataExt;
@@ -119,27 +204,21 @@ impl Inputs {
     }
 
     /// Reads a whole text file, turning a missing file into a clear input error. A shipped file
-    /// is served from the table; any other is noted as read (see [`Inputs::note`]).
+    /// is served from the table; any other is noted as read (see [`Inputs::note`]). Only a
+    /// regular file of at most [`MAX_INPUT_BYTES`] is read: a device, FIFO or socket is refused
+    /// before it is opened (so `/dev/zero` is not read and a FIFO with no writer does not
+    /// block), and so is a larger file (also one that grows past the limit while it is read).
     ///
     /// # Errors
     ///
-    /// An input error when the file does not exist, an I/O error when it cannot be read.
+    /// An input error when the file does not exist, is not a regular file or is larger than
+    /// [`MAX_INPUT_BYTES`]; an I/O error when it cannot be read.
     pub fn read_text(&self, path: &Path) -> Result<String> {
         if let Some(text) = self.shipped.text(path) {
             return Ok(text.to_string());
         }
         self.note(path);
-        std::fs::read_to_string(path).map_err(|source| {
-            if source.kind() == std::io::ErrorKind::NotFound {
-                Error::Input(InputError::new(
-                    path,
-                    "file not found",
-                    "check the path; paths in a case file are relative to the case file",
-                ))
-            } else {
-                Error::io(path, "reading", source)
-            }
-        })
+        read_bounded(path)
     }
 
     /// Notes that `path` is read (by a reader that opens it itself), so that no output is

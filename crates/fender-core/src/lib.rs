@@ -19,7 +19,7 @@ mod units;
 
 pub use case::{Bullet, BumperSystem, Case, Instrumentation, Target};
 pub use error::{Error, InputError, Result};
-pub use inputs::{shipped_path, FileIdentity, Inputs, ShippedFiles, SHIPPED_ROOT};
+pub use inputs::{shipped_path, FileIdentity, Inputs, ShippedFiles, MAX_INPUT_BYTES, SHIPPED_ROOT};
 pub use replay::{BodyTrack, BoxShape, ContactSample, Pose, Replay};
 pub use trace::{names, Channel, Trace};
 pub use units::STANDARD_GRAVITY_MPS2;

@@ -266,6 +266,10 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
     })
 }
 
+/// The most samples, and the most sensitivity runs, of one analysis: each sample's inputs and
+/// outputs are kept (about 0.3 kB), so 10⁷ of them take about 3 GB.
+pub const MAX_RUNS: usize = 10_000_000;
+
 fn check_settings(case: &Case, settings: &Settings, k: usize) -> Result<()> {
     let bad =
         |problem: String, fix: &str| -> Error { InputError::new(&case.path, problem, fix).into() };
@@ -273,6 +277,18 @@ fn check_settings(case: &Case, settings: &Settings, k: usize) -> Result<()> {
         return Err(bad(
             format!("--samples must be ≥ 2, got {}", settings.samples),
             "ask for more samples",
+        ));
+    }
+    let sensitivity_runs = settings.sensitivity_base.saturating_mul(k + 2);
+    if settings.samples > MAX_RUNS || sensitivity_runs > MAX_RUNS {
+        return Err(bad(
+            format!(
+                "{} samples and {sensitivity_runs} sensitivity runs asked; at most {MAX_RUNS} of \
+                 each are run (every sample's inputs and outputs are kept in memory, about 0.3 kB \
+                 each)",
+                settings.samples
+            ),
+            "lower --samples / --sensitivity-samples, or ask for --precision",
         ));
     }
     if settings.batch == 0 {

@@ -14,7 +14,7 @@ mod spec;
 mod stats;
 mod unit;
 
-pub use analysis::{analyse, percentile_key, Analysis, OutputSummary, Settings};
+pub use analysis::{analyse, percentile_key, Analysis, OutputSummary, Settings, MAX_RUNS};
 pub use design::Sampler;
 pub use distribution::Distribution;
 pub use runner::{ModelRun, Runner, OUTPUTS};

@@ -83,7 +83,8 @@ impl OrientationSet {
     /// # Errors
     ///
     /// An input error naming the curve-set file, its `[[curve]]` entry or a listed curve when the
-    /// set is malformed, lists fewer than two curves or offsets that do not increase.
+    /// set is malformed, lists fewer than two curves, an offset that is not a number within
+    /// [`fender_core::limits::OFFSET_M`], or offsets that do not increase.
     pub fn load(inputs: &Inputs, path: &Path) -> Result<OrientationSet> {
         let text = inputs.read_text(path)?;
         let raw: SetFile = toml::from_str(&text).map_err(|e| {
@@ -108,6 +109,15 @@ impl OrientationSet {
         let base = path.parent().unwrap_or(Path::new("."));
         let mut curves = Vec::new();
         for (i, entry) in raw.curve.iter().enumerate() {
+            if let Err(problem) = fender_core::limits::OFFSET_M.check(entry.vertical_offset_m) {
+                return Err(InputError::at(
+                    path,
+                    format!("[[curve]] {}, vertical_offset_m", i + 1),
+                    format!("the offset {problem}"),
+                    "give the vertical offset of the curve's test in metres",
+                )
+                .into());
+            }
             if let Some((previous, _)) = curves.last() {
                 if entry.vertical_offset_m <= *previous {
                     return Err(InputError::at(

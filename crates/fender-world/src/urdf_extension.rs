@@ -18,7 +18,7 @@ use super::vehicle::BumperFace;
 use fender_core::{InputError, Result};
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 /// The data of one `<fender:bumper>` element.
@@ -51,26 +51,33 @@ pub struct Extensions {
     /// `<fender:suspension>` elements by joint name.
     pub suspensions: BTreeMap<String, SuspensionExtension>,
     /// Links that have an `<inertial>` child.
-    pub links_with_inertial: Vec<String>,
+    pub links_with_inertial: BTreeSet<String>,
 }
 
-/// Reads the extension elements of the URDF text `text` from file `path`.
+/// The deepest nesting of XML elements a vehicle description may have. A vehicle URDF needs
+/// five levels (`robot`/`link`/`collision`/`geometry`/`box`); deeper text is refused before the
+/// URDF parser, whose recursion a deep enough file would otherwise overflow.
+pub const MAX_ELEMENT_DEPTH: usize = 64;
+
+/// Reads the extension elements of the URDF text `text` from file `path`. Runs in time linear in
+/// the text, and refuses nesting deeper than [`MAX_ELEMENT_DEPTH`].
 pub fn read_extensions(path: &Path, text: &str) -> Result<Extensions> {
     let mut reader = Reader::from_str(text);
     let mut found = Extensions::default();
+    let mut lines = LineCounter::default();
     // Open elements: (element name, the link or joint name it belongs to).
     let mut open: Vec<(String, Option<(bool, String)>)> = Vec::new();
     loop {
         let position = reader.buffer_position() as usize;
+        let line = lines.line_at(text, position);
         let event = reader.read_event().map_err(|e| {
             InputError::at(
                 path,
-                format!("line {}", line_of(text, position)),
+                format!("line {line}"),
                 format!("malformed XML: {e}"),
                 "fix the XML syntax",
             )
         })?;
-        let line = line_of(text, position);
         let (element, is_start) = match &event {
             Event::Start(e) => (e, true),
             Event::Empty(e) => (e, false),
@@ -96,7 +103,7 @@ pub fn read_extensions(path: &Path, text: &str) -> Result<Extensions> {
             }
             "inertial" => {
                 if let (Some((true, link)), true) = (&owner, parent_is_owner) {
-                    found.links_with_inertial.push(link.clone());
+                    found.links_with_inertial.insert(link.clone());
                 }
             }
             "fender:bumper" => match (&owner, parent_is_owner) {
@@ -125,6 +132,15 @@ pub fn read_extensions(path: &Path, text: &str) -> Result<Extensions> {
             _ => {}
         }
         if is_start {
+            if open.len() >= MAX_ELEMENT_DEPTH {
+                return Err(InputError::at(
+                    path,
+                    format!("line {line}, element <{name}>"),
+                    format!("elements are nested more than {MAX_ELEMENT_DEPTH} deep"),
+                    "a vehicle URDF nests five levels (robot, link, collision, geometry, box); remove the extra nesting",
+                )
+                .into());
+            }
             open.push((name, this_owner));
         }
     }
@@ -142,13 +158,27 @@ fn misplaced(path: &Path, line: usize, element: &str) -> fender_core::Error {
 }
 
 /// 1-based line number of byte `position` in `text`.
-fn line_of(text: &str, position: usize) -> usize {
-    let end = position.min(text.len());
-    text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+/// The line number of byte positions that only move forward, counted incrementally (so a pass
+/// over the file stays linear in its length).
+#[derive(Debug, Default)]
+struct LineCounter {
+    /// The byte position counted up to.
+    counted_to: usize,
+    /// Newlines before `counted_to`.
+    newlines: usize,
+}
+
+impl LineCounter {
+    /// The 1-based line of byte `position` of `text` (not before the last position asked).
+    fn line_at(&mut self, text: &str, position: usize) -> usize {
+        let end = position.min(text.len()).max(self.counted_to);
+        self.newlines += text.as_bytes()[self.counted_to..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.counted_to = end;
+        self.newlines + 1
+    }
 }
 
 /// The value of attribute `key` of `element`, or an error naming the element.

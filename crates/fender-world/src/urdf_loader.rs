@@ -11,6 +11,7 @@ use super::vehicle::{Bumper, BumperFace, Vehicle, VehicleBox, Wheel};
 use super::vehicle_catalog::read_text;
 use fender_core::Inputs;
 use fender_core::{InputError, Result};
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 /// Reads and checks a vehicle description.
@@ -45,11 +46,13 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     let bad = |location: String, problem: String, fix: &str| -> fender_core::Error {
         InputError::at(path, location, problem, fix).into()
     };
-    let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let children: HashSet<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let links: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     let roots: Vec<&urdf_rs::Link> = robot
         .links
         .iter()
-        .filter(|l| !children.contains(&l.name.as_str()))
+        .filter(|l| !children.contains(l.name.as_str()))
         .collect();
     let chassis = match roots.as_slice() {
         [one] => *one,
@@ -82,10 +85,9 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
                 "attach bumpers and wheels directly to the chassis link",
             ));
         }
-        let child = robot
-            .links
-            .iter()
-            .find(|l| l.name == joint.child.link)
+        let child = links
+            .get(joint.child.link.as_str())
+            .copied()
             .ok_or_else(|| {
                 bad(
                     location.clone(),
@@ -289,7 +291,7 @@ fn check_bumper_extension(
 const WIDTH_TOLERANCE_M: f64 = 0.01;
 
 fn require_inertial(path: &Path, ext: &Extensions, link: &str) -> Result<()> {
-    if ext.links_with_inertial.iter().any(|l| l == link) {
+    if ext.links_with_inertial.contains(link) {
         Ok(())
     } else {
         Err(InputError::at(

@@ -257,30 +257,26 @@ pub fn read_channel(
     channel: &SourceChannel,
 ) -> Result<SampledChannel> {
     let file = channel_file(&header.path, channel.number);
-    inputs.note(&file);
-    let text = std::fs::read_to_string(&file).map_err(|source| -> Error {
-        if source.kind() == std::io::ErrorKind::NotFound {
-            let declared = channel
-                .unit_at
-                .1
-                .split(',')
-                .next()
-                .unwrap_or("")
-                .to_string();
-            InputError::at(
-                &header.path,
-                format!(
-                    "{declared}, field {F_CURVE} (curve number {})",
-                    channel.number
-                ),
-                format!("channel file {} not found", file.display()),
-                "keep every channel file beside the .EV5 header, or map a channel that exists",
-            )
-            .into()
-        } else {
-            Error::io(&file, "reading", source)
-        }
-    })?;
+    if std::fs::symlink_metadata(&file).is_err() {
+        let declared = channel
+            .unit_at
+            .1
+            .split(',')
+            .next()
+            .unwrap_or("")
+            .to_string();
+        return Err(InputError::at(
+            &header.path,
+            format!(
+                "{declared}, field {F_CURVE} (curve number {})",
+                channel.number
+            ),
+            format!("channel file {} not found", file.display()),
+            "keep every channel file beside the .EV5 header, or map a channel that exists",
+        )
+        .into());
+    }
+    let text = inputs.read_text(&file)?;
     parse_channel(&file, &text)
 }
 

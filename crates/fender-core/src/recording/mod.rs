@@ -92,6 +92,7 @@ pub fn load(inputs: &Inputs, spec: &RecordingSpec) -> Result<Trace> {
 /// constant, or the filter class is unknown or too high for the sampling rate.
 pub fn load_recording(inputs: &Inputs, spec: &RecordingSpec) -> Result<Recording> {
     let case_file = spec.case_file.as_path();
+    let mut warnings = Vec::new();
     let mut recording = match spec.format {
         RecordingFormat::Csv => {
             let trace = csv_reader::read_recording_csv(inputs, &spec.file)?;
@@ -119,7 +120,7 @@ pub fn load_recording(inputs: &Inputs, spec: &RecordingSpec) -> Result<Recording
             let header = ev5::read_header(inputs, &spec.file)?;
             let channels: Vec<SourceChannel> =
                 header.channels.iter().map(|c| c.source.clone()).collect();
-            let mut recording = assemble(spec, case_file, &channels, |i| {
+            let mut recording = assemble(spec, case_file, &channels, &mut warnings, |i| {
                 ev5::read_channel(inputs, &header, &channels[i])
             })?;
             let bullet = header.vehicles.iter().find(|v| v.number == 1);
@@ -133,15 +134,16 @@ pub fn load_recording(inputs: &Inputs, spec: &RecordingSpec) -> Result<Recording
         }
         RecordingFormat::Mme => {
             let test = mme::read_test(inputs, &spec.file)?;
-            assemble(spec, case_file, &test.channels, |i| {
+            assemble(spec, case_file, &test.channels, &mut warnings, |i| {
                 mme::read_channel(inputs, &test.files[i])
             })?
         }
     };
-    source::check_time_base(&recording.trace, &spec.file)?;
-    for warning in source::drop_constant_channels(&mut recording.trace, &spec.file)? {
-        eprintln!("warning: {warning}");
-    }
+    source::check_time_base(&spec.file, recording.trace.start_s, recording.trace.dt_s)?;
+    warnings.extend(source::drop_constant_channels(
+        &mut recording.trace,
+        &spec.file,
+    )?);
     recording.trace.start_s -= spec.contact_time_s;
     for v in &mut recording.validity {
         v.valid_s = v.valid_s.map(|t| t - spec.contact_time_s);
@@ -158,7 +160,26 @@ pub fn load_recording(inputs: &Inputs, spec: &RecordingSpec) -> Result<Recording
         filter_trace(&mut recording.trace, cfc, &spec.file)?;
         recording.filter = Some(cfc);
     }
+    print_warnings(&warnings);
     Ok(recording)
+}
+
+/// The most reader warnings printed one by one; the rest are counted in one line.
+const MAX_PRINTED_WARNINGS: usize = 10;
+
+/// Prints the warnings of a recording that loaded (a refused recording prints only its error):
+/// the first [`MAX_PRINTED_WARNINGS`], then how many more there were.
+fn print_warnings(warnings: &[String]) {
+    for warning in warnings.iter().take(MAX_PRINTED_WARNINGS) {
+        eprintln!("warning: {warning}");
+    }
+    if warnings.len() > MAX_PRINTED_WARNINGS {
+        eprintln!(
+            "warning: {} more warnings of the recording reader not shown ({} in all)",
+            warnings.len() - MAX_PRINTED_WARNINGS,
+            warnings.len()
+        );
+    }
 }
 
 /// Filters every channel of `trace` to `cfc`; `file` names the recording in the error when the
@@ -193,6 +214,7 @@ fn assemble(
     spec: &RecordingSpec,
     case_file: &Path,
     channels: &[SourceChannel],
+    warnings: &mut Vec<String>,
     read: impl Fn(usize) -> Result<SampledChannel> + Sync,
 ) -> Result<Recording> {
     let mut selections = Vec::new();
@@ -215,6 +237,9 @@ fn assemble(
         .par_iter()
         .map(|&i| read(i).map(|d| (i, d)))
         .collect::<Result<_>>()?;
+    for (_, d) in &data {
+        source::check_time_base(&d.file, d.start_s, d.dt_s)?;
+    }
     let source_stats = data
         .iter()
         .map(|(i, d)| SourceStats::of(label(&channels[*i]), &d.values))
@@ -223,18 +248,18 @@ fn assemble(
     for (i, d) in data.iter_mut() {
         let name = label(&channels[*i]);
         if let Some(span) = source::hold_outside_validity(&channels[*i], d, &name)? {
-            eprintln!(
-                "warning: {}: channel {name} is declared valid from {:.4} to {:.4} s only (EV5 fields 15-16); outside that span it is held at its nearest valid sample, and the diagnosis does not compare it there",
+            warnings.push(format!(
+                "{}: channel {name} is declared valid from {:.4} to {:.4} s only (EV5 fields 15-16); outside that span it is held at its nearest valid sample, and the diagnosis does not compare it there",
                 d.file.display(),
                 span[0],
                 span[1]
-            );
+            ));
             source_validity.push((*i, span));
         }
     }
-    for warning in source::common_time_base(&mut data, |i| label(&channels[i]))? {
-        eprintln!("warning: {warning}");
-    }
+    warnings.extend(source::common_time_base(&mut data, |i| {
+        label(&channels[i])
+    })?);
     let lookup = |i: usize| &data.iter().find(|(j, _)| *j == i).expect("read above").1;
     let mut trace: Option<Trace> = None;
     let mut sources = Vec::new();

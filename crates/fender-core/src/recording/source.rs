@@ -370,20 +370,14 @@ pub fn common_time_base(
     Ok(warnings)
 }
 
-/// Refuses a recording whose sampling interval or start time lies outside its physical range
+/// The one sampling rule of every recording reader: refuses a time base (a recording's, or one
+/// channel's of a multi-file test before the channels are put on a common base) whose sampling
+/// interval `dt_s` or first-sample time `start_s` lies outside its physical range
 /// ([`crate::limits::RECORDING_DT_S`], [`crate::limits::TIME_S`]), naming `file`.
-pub fn check_time_base(trace: &crate::trace::Trace, file: &Path) -> Result<()> {
+pub fn check_time_base(file: &Path, start_s: f64, dt_s: f64) -> Result<()> {
     for (what, value, range) in [
-        (
-            "sampling interval",
-            trace.dt_s,
-            crate::limits::RECORDING_DT_S,
-        ),
-        (
-            "time of the first sample",
-            trace.start_s,
-            crate::limits::TIME_S,
-        ),
+        ("sampling interval", dt_s, crate::limits::RECORDING_DT_S),
+        ("time of the first sample", start_s, crate::limits::TIME_S),
     ] {
         if let Err(problem) = range.check(value) {
             return Err(InputError::at(

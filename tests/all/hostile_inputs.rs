@@ -1,0 +1,331 @@
+//! Hostile input, the input side: crashes on odd inputs, per-channel sampling, bounded input
+//! files, paths formed from a case, one-line messages (argument errors too) and a closed stdout.
+//! Every refusal is one line on stderr and exit status 2.
+
+use crate::common::{fender, repo, v2v_case_as, Sideways, TestFormat};
+use crate::hardening::{a2_dir, edited_a2, simulate_args};
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// Asserts that the command was refused with exit status 2 and exactly one line on stderr that
+/// contains `needle`.
+fn assert_one_line(out: &Output, needle: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "not one line: {stderr}");
+    assert!(stderr.contains(needle), "stderr lacks `{needle}`: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+/// Runs `command`, killing it (and failing the test) if it has not ended within 60 s.
+fn output_within_a_minute(command: &mut Command) -> Output {
+    let mut child = command
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if started.elapsed() > Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("the command did not end within 60 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_nan_offset_in_a_curve_set_is_refused_by_the_3d_model_and_the_sweep() {
+    let dir = a2_dir();
+    std::fs::copy(
+        repo().join("models/systems/A_raised_qs.csv"),
+        dir.path().join("raised.csv"),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("set.toml"),
+        "[[curve]]\nvertical_offset_m = 0.0\nfile = \"qs.csv\"\n\n[[curve]]\nvertical_offset_m = nan\nfile = \"raised.csv\"\n",
+    )
+    .unwrap();
+    let case = edited_a2(dir.path(), "with-set.toml", |t| {
+        t.replace(
+            "restitution = 0.54",
+            "restitution = 0.54\norientations = \"set.toml\"",
+        )
+    });
+    let needle = "set.toml, [[curve]] 2, vertical_offset_m: the offset is not finite";
+    assert_one_line(&simulate_args(&case, &["--model", "3d"]), needle);
+    let sweep = fender()
+        .current_dir(dir.path())
+        .arg("sweep")
+        .arg(&case)
+        .arg("--vertical-offset=0..0.02:0.01")
+        .output()
+        .unwrap();
+    assert_one_line(&sweep, needle);
+}
+
+/// A vehicle URDF with its chassis link nested `depth` elements deep.
+fn nested_urdf(depth: usize) -> String {
+    let shipped = std::fs::read_to_string(repo().join("models/vehicles/tercel_1994.urdf")).unwrap();
+    let open = "<nest>".repeat(depth);
+    let close = "</nest>".repeat(depth);
+    shipped.replacen("</robot>", &format!("{open}{close}</robot>"), 1)
+}
+
+#[test]
+fn a_urdf_nested_deeper_than_the_limit_is_refused_at_any_depth() {
+    let dir = a2_dir();
+    for depth in [100, 20_000, 200_000] {
+        std::fs::write(dir.path().join("deep.urdf"), nested_urdf(depth)).unwrap();
+        let case = edited_a2(dir.path(), "deep.toml", |t| {
+            t.replace("[target]", "urdf = \"deep.urdf\"\n\n[target]")
+        });
+        assert_one_line(
+            &simulate_args(&case, &["--model", "3d"]),
+            "element <nest>: elements are nested more than 64 deep",
+        );
+    }
+}
+
+#[test]
+fn a_closed_stdout_still_writes_the_json_and_exits_quietly() {
+    let dir = a2_dir();
+    let case = dir.path().join("a2.toml");
+    let commands: [&[&str]; 3] = [
+        &["simulate"],
+        &["reconstruct", "--max-deformation", "0.05"],
+        &["simulate", "--model", "3d"],
+    ];
+    for (i, command) in commands.iter().enumerate() {
+        let json = dir.path().join(format!("closed-{i}.json"));
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = fender()
+            .arg(command[0])
+            .arg(&case)
+            .args(&command[1..])
+            .arg("--json")
+            .arg(&json)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{command:?}: {stderr}");
+        assert!(stderr.is_empty(), "{command:?}: {stderr}");
+        let open = dir.path().join(format!("open-{i}.json"));
+        crate::common::run_ok(
+            fender()
+                .arg(command[0])
+                .arg(&case)
+                .args(&command[1..])
+                .arg("--json")
+                .arg(&open),
+        );
+        assert_eq!(
+            std::fs::read(&json).unwrap(),
+            std::fs::read(&open).unwrap(),
+            "{command:?}"
+        );
+    }
+}
+
+#[test]
+fn uncertainty_work_beyond_its_limits_is_refused_before_it_starts() {
+    let case = repo().join("models/cases/A2_uncertainty.toml");
+    let run = |extra: &[&str]| {
+        output_within_a_minute(
+            fender()
+                .arg("uncertainty")
+                .arg(&case)
+                .args(["--max-deformation", "0.069", "--sampler", "mc"])
+                .args(["--sensitivity-samples", "0"])
+                .args(extra),
+        )
+    };
+    let days = run(&["--samples", "1000000000000"]);
+    assert_one_line(&days, "more than the 60 min fender starts without --force");
+    let huge = run(&["--samples", "10000000000", "--batch", "10000000000"]);
+    assert_one_line(&huge, "more than the 60 min fender starts without --force");
+    let forced = run(&[
+        "--samples",
+        "10000000000",
+        "--batch",
+        "10000000000",
+        "--force",
+    ]);
+    assert_one_line(&forced, "at most 10000000 of each are run");
+}
+
+/// Rewrites the sampling of channel file `file` (EV5 `time<TAB>value` lines) to 1 Hz.
+fn resample_ev5_channel_to_1_hz(file: &Path) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let slow: String = text
+        .lines()
+        .take(5)
+        .enumerate()
+        .map(|(k, line)| {
+            let value = line.split('\t').nth(1).unwrap();
+            format!("{}\t{value}\n", k as f64)
+        })
+        .collect();
+    std::fs::write(file, slow).unwrap();
+}
+
+#[test]
+fn a_channel_sampled_at_1_hz_is_refused_by_every_reader() {
+    let dir = tempfile::tempdir().unwrap();
+    let ev5 = v2v_case_as(dir.path(), "none", 4, Sideways::Nothing, TestFormat::Ev5);
+    resample_ev5_channel_to_1_hz(&dir.path().join("v2v.002"));
+    let check = |case: &Path| fender().arg("check").arg(case).output().unwrap();
+    assert_one_line(
+        &check(&ev5.path),
+        "v2v.002, time base: the sampling interval must be in [1e-7, 0.1] s, got 1",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let mme = v2v_case_as(dir.path(), "none", 4, Sideways::Nothing, TestFormat::Mme);
+    let channel = dir.path().join("Channel/v2v.002");
+    let text = std::fs::read_to_string(&channel).unwrap();
+    let slow: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("Sampling interval") {
+                "Sampling interval :1.0".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&channel, slow + "\n").unwrap();
+    assert_one_line(
+        &check(&mme.path),
+        "v2v.002, time base: the sampling interval must be in [1e-7, 0.1] s, got 1",
+    );
+}
+
+#[test]
+fn devices_and_fifos_are_refused_as_inputs_without_reading_or_blocking() {
+    let dir = a2_dir();
+    let fifo = dir.path().join("fifo.csv");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let refused = |case: &Path, needle: &str| {
+        let out = output_within_a_minute(fender().arg("simulate").arg(case));
+        assert_one_line(&out, needle);
+    };
+    refused(Path::new("/dev/zero"), "/dev/zero: is a device, not a regular file");
+    let curve = edited_a2(dir.path(), "zero-curve.toml", |t| {
+        t.replace("qs.csv", "/dev/zero")
+    });
+    refused(&curve, "/dev/zero: is a device, not a regular file");
+    let fifo_curve = edited_a2(dir.path(), "fifo-curve.toml", |t| {
+        t.replace("qs.csv", "fifo.csv")
+    });
+    refused(&fifo_curve, "fifo.csv: is a FIFO (named pipe), not a regular file");
+    let recording = edited_a2(dir.path(), "zero-recording.toml", |t| {
+        t + "\n[recording]\nfile = \"/dev/zero\"\n"
+    });
+    refused(&recording, "/dev/zero: is a device, not a regular file");
+    let vehicle = edited_a2(dir.path(), "zero-urdf.toml", |t| {
+        t.replace("[target]", "urdf = \"/dev/zero\"\n\n[target]")
+    });
+    let out = output_within_a_minute(
+        fender()
+            .arg("simulate")
+            .arg(&vehicle)
+            .args(["--model", "3d"]),
+    );
+    assert_one_line(&out, "/dev/zero: is a device, not a regular file");
+
+    let dir = tempfile::tempdir().unwrap();
+    let ev5 = v2v_case_as(dir.path(), "none", 4, Sideways::Nothing, TestFormat::Ev5);
+    let channel = dir.path().join("v2v.002");
+    std::fs::remove_file(&channel).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &channel).unwrap();
+    let out = output_within_a_minute(fender().arg("check").arg(&ev5.path));
+    assert_one_line(&out, "v2v.002: is a device, not a regular file");
+}
+
+#[test]
+fn a_case_name_never_steers_the_sweep_outside_its_folder() {
+    let dir = a2_dir();
+    let work = dir.path().join("work/deeper");
+    std::fs::create_dir_all(&work).unwrap();
+    let outside = dir.path().join("x");
+    for name in ["../../x", &outside.display().to_string()] {
+        let case = edited_a2(dir.path(), "named.toml", |t| {
+            t.replace("name = \"A2\"", &format!("name = \"{name}\""))
+        });
+        crate::common::run_ok(
+            fender()
+                .current_dir(&work)
+                .arg("sweep")
+                .arg(&case)
+                .arg("--vertical-offset=0..0.01:0.01"),
+        );
+        assert!(!dir.path().join("x_sweep.csv").exists(), "{name}");
+        let written: Vec<String> = std::fs::read_dir(&work)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(
+            written.iter().any(|f| f.ends_with("x_sweep.csv")) && written.len() % 3 == 0,
+            "{name}: {written:?}"
+        );
+        for file in written {
+            std::fs::remove_file(work.join(file)).unwrap();
+        }
+    }
+}
+
+#[test]
+fn output_paths_that_name_a_folder_are_refused() {
+    let dir = a2_dir();
+    let case = dir.path().join("a2.toml");
+    assert_one_line(
+        &simulate_args(&case, &["--json", &format!("{}/new.json/", dir.path().display())]),
+        "new.json/, output: names a folder, not a file",
+    );
+    assert!(!dir.path().join("new.json").exists());
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    let sweep = fender()
+        .current_dir(dir.path())
+        .arg("sweep")
+        .arg(&case)
+        .args(["--vertical-offset=0..0.01:0.01", "--out", "sub/"])
+        .output()
+        .unwrap();
+    assert_one_line(&sweep, "sub/, --out: names a folder, not a file");
+    assert_eq!(std::fs::read_dir(dir.path().join("sub")).unwrap().count(), 0);
+}
+
+#[test]
+fn argument_errors_are_one_line_and_negative_values_reach_their_range_check() {
+    let dir = a2_dir();
+    let case = dir.path().join("a2.toml");
+    let run = |args: &[&str]| fender().args(args).output().unwrap();
+    let case = case.to_str().unwrap();
+    assert_one_line(
+        &run(&["simulate", case, "--no-such-flag"]),
+        "unexpected argument '--no-such-flag' found",
+    );
+    assert_one_line(
+        &run(&["reconstruct", case]),
+        "the following required arguments were not provided: --max-deformation",
+    );
+    assert_one_line(&run(&["no-such-command"]), "unrecognized subcommand");
+    assert_one_line(
+        &run(&["reconstruct", case, "--max-deformation", "-0.05"]),
+        "must be > 0",
+    );
+    assert_one_line(&run(&["simulate", case, "--dt", "-1e-3"]), "must be > 0");
+    let help = run(&["simulate", "--help"]);
+    assert!(help.status.success());
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Usage:"));
+}
