@@ -142,7 +142,7 @@ pub fn require_file_name(path: &Path, what: &str) -> Result<()> {
             path,
             what,
             "names a folder, not a file",
-            "give a file name (without a trailing `/`)",
+            "give a file name, without a trailing `/`",
         )));
     }
     Ok(())

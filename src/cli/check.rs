@@ -40,7 +40,10 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             // its own label: it draws the reader's attention either way.
             _ => "WARN",
         };
-        crate::console::print(format_args!("  [{status}] {}: {}\n", check.name, check.message));
+        crate::console::print(format_args!(
+            "  [{status}] {}: {}\n",
+            check.name, check.message
+        ));
     }
     if let Some(path) = &args.json {
         let json = serde_json::json!({ "case": case.name, "checks": checks });

@@ -16,7 +16,7 @@ pub struct Args {
     /// The case file (TOML); its impact speed is ignored.
     pub case: PathBuf,
     /// Maximum deformation from damage matching, m.
-    #[arg(long, allow_negative_numbers = true, value_parser = fender_core::limits::parse_max_deformation)]
+    #[arg(long, allow_hyphen_values = true, value_parser = fender_core::limits::parse_max_deformation)]
     pub max_deformation: f64,
     /// Write the JSON result here.
     #[arg(long)]
@@ -45,7 +45,10 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         r.impact_speed_mps,
         r.impact_speed_mps * 3.6
     ));
-    crate::console::print(format_args!("{}", summary_table(&case.name, &r.simulation.summary)));
+    crate::console::print(format_args!(
+        "{}",
+        summary_table(&case.name, &r.simulation.summary)
+    ));
     crate::console::print(format_args!("{}", mer_table(&r.mer)));
     if let Some(path) = &args.json {
         let mut value = serde_json::to_value(&r.simulation.summary).expect("serialises");

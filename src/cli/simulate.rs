@@ -22,7 +22,7 @@ pub struct Args {
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Trace sampling interval, s (10 µs to 10 ms).
-    #[arg(long, allow_negative_numbers = true, default_value_t = 2e-4, value_parser = fender_core::limits::parse_sample_dt)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 2e-4, value_parser = fender_core::limits::parse_sample_dt)]
     pub dt: f64,
     /// `1d`: the paper's two-mass model; `3d`: vehicles from URDF in a rapier world.
     #[arg(long, value_enum, default_value_t = Model::OneD)]

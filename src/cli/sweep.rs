@@ -45,6 +45,13 @@ pub struct Args {
 /// Runs `sweep`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
+    let prefix = match args.out {
+        Some(prefix) => {
+            crate::output::require_file_name(&prefix, "--out")?;
+            prefix
+        }
+        None => PathBuf::from(format!("{}_sweep", file_name_part(&case.name))),
+    };
     require_axis(
         &args.case,
         args.vertical_offset.is_some(),
@@ -67,20 +74,8 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     } else {
         SweepAxis::Lateral
     };
-    for note in &crash.notes {
-        eprintln!("note: {note}");
-    }
-    let description = describe_rule(&rule);
-    eprintln!("{description}");
     let total = (vertical.len() * lateral.len()) as u64;
     check_grid_size(&args.case, total, args.rrd.is_some())?;
-    let prefix = match args.out {
-        Some(prefix) => {
-            crate::output::require_file_name(&prefix, "--out")?;
-            prefix
-        }
-        None => PathBuf::from(format!("{}_sweep", file_name_part(&case.name))),
-    };
     let with_extension = |ext: &str| {
         let mut p = prefix.clone().into_os_string();
         p.push(ext);
@@ -106,7 +101,16 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         // Only the time of the run matters here; the sweep reports every point's result.
         let _ = simulate_3d(&crash.with_offsets(offsets), &law, &rule, &options);
     });
-    estimate.check(&args.case, "--vertical-offset × --lateral-offset", args.force)?;
+    estimate.check(
+        &args.case,
+        "--vertical-offset × --lateral-offset",
+        args.force,
+    )?;
+    for note in &crash.notes {
+        eprintln!("note: {note}");
+    }
+    let description = describe_rule(&rule);
+    eprintln!("{description}");
     let bar = ProgressBar::new(total).with_style(
         ProgressStyle::with_template(
             "{prefix} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, eta {eta}",

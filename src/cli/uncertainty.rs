@@ -1,8 +1,8 @@
 //! `fender uncertainty CASE`: sample the case's `[uncertainty]` inputs, run each sample, and
 //! report percentiles, their precision and the sensitivity of each output to each input.
 
-use super::simulate::{Model, SuspensionArg};
 use super::budget::Estimate;
+use super::simulate::{Model, SuspensionArg};
 use super::visual_args::write_rrd;
 use crate::output::Outputs;
 use fender_core::Case;
@@ -22,34 +22,34 @@ pub struct Args {
     pub case: PathBuf,
     /// Largest number of samples (default 10000 for 1d, 200 for 3d); fewer when --precision is
     /// reached first.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub samples: Option<usize>,
     /// Seed of the sampling design; the same seed gives the same output.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
     pub seed: u64,
     /// `1d`: the paper's model; `3d`: vehicles from URDF in a rapier world.
     #[arg(long, value_enum, default_value_t = Model::OneD)]
     pub model: Model,
     /// Reconstruct mode: each sample finds the impact speed that reaches this maximum
     /// deformation (m); `max_deformation_m` in `[uncertainty]` distributes it.
-    #[arg(long, allow_negative_numbers = true, value_parser = fender_core::limits::parse_max_deformation)]
+    #[arg(long, allow_hyphen_values = true, value_parser = fender_core::limits::parse_max_deformation)]
     pub max_deformation: Option<f64>,
     /// Sampling design: Owen-scrambled Sobol, Latin hypercube (per batch) or plain Monte Carlo.
     #[arg(long, value_enum, default_value_t = Sampler::Sobol)]
     pub sampler: Sampler,
     /// Stop early once every reported percentile of the target's ΔV has a 95 % interval of at
     /// most ± this many m/s (the bullet's ΔV for a rigid barrier).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub precision: Option<f64>,
     /// Another percentile to report (repeatable), e.g. --percentile 2.5 --percentile 97.5.
-    #[arg(long = "percentile", allow_negative_numbers = true)]
+    #[arg(long = "percentile", allow_hyphen_values = true)]
     pub percentiles: Vec<f64>,
     /// Rows of each Sobol' sensitivity matrix; costs rows × (inputs + 2) extra runs; 0 turns the
     /// sensitivity analysis off (default 1024 for 1d, 32 for 3d).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub sensitivity_samples: Option<usize>,
     /// Samples per batch: the precision is checked after each batch.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 1024)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1024)]
     pub batch: usize,
     /// 3-D only: wheel attachment.
     #[arg(long, value_enum, default_value_t = SuspensionArg::Sprung)]
@@ -109,18 +109,17 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         // Only the time of the run matters here; its result is the analysis's to report.
         let _ = runner.run(&runner.values(&vec![0.5; k]));
     });
-    estimate.check(
-        &args.case,
-        "--samples, --sensitivity-samples",
-        args.force,
-    )?;
+    estimate.check(&args.case, "--samples, --sensitivity-samples", args.force)?;
     if settings.progress {
         eprintln!("uncertainty {}: {}", case.name, estimate.describe());
     }
     let started = std::time::Instant::now();
     let analysis = analyse(&case, &runner, &settings)?;
     crate::console::print(format_args!("{}", text_table(&analysis)));
-    crate::console::print(format_args!("({:.2} s wall)\n", started.elapsed().as_secs_f64()));
+    crate::console::print(format_args!(
+        "({:.2} s wall)\n",
+        started.elapsed().as_secs_f64()
+    ));
     if let Some(path) = &args.json {
         let text = serde_json::to_string_pretty(&analysis.to_json()).expect("serialises");
         super::write_json(outputs, path, &text)?;

@@ -13,7 +13,11 @@ use std::time::{Duration, Instant};
 fn assert_one_line(out: &Output, needle: &str) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
-    assert_eq!(stderr.trim_end().lines().count(), 1, "not one line: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
     assert!(stderr.contains(needle), "stderr lacks `{needle}`: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
@@ -219,7 +223,10 @@ fn devices_and_fifos_are_refused_as_inputs_without_reading_or_blocking() {
         let out = output_within_a_minute(fender().arg("simulate").arg(case));
         assert_one_line(&out, needle);
     };
-    refused(Path::new("/dev/zero"), "/dev/zero: is a device, not a regular file");
+    refused(
+        Path::new("/dev/zero"),
+        "/dev/zero: is a device, not a regular file",
+    );
     let curve = edited_a2(dir.path(), "zero-curve.toml", |t| {
         t.replace("qs.csv", "/dev/zero")
     });
@@ -227,7 +234,10 @@ fn devices_and_fifos_are_refused_as_inputs_without_reading_or_blocking() {
     let fifo_curve = edited_a2(dir.path(), "fifo-curve.toml", |t| {
         t.replace("qs.csv", "fifo.csv")
     });
-    refused(&fifo_curve, "fifo.csv: is a FIFO (named pipe), not a regular file");
+    refused(
+        &fifo_curve,
+        "fifo.csv: is a FIFO (named pipe), not a regular file",
+    );
     let recording = edited_a2(dir.path(), "zero-recording.toml", |t| {
         t + "\n[recording]\nfile = \"/dev/zero\"\n"
     });
@@ -275,7 +285,7 @@ fn a_case_name_never_steers_the_sweep_outside_its_folder() {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         assert!(
-            written.iter().any(|f| f.ends_with("x_sweep.csv")) && written.len() % 3 == 0,
+            written.iter().any(|f| f.ends_with("x_sweep.csv")) && written.len() == 3,
             "{name}: {written:?}"
         );
         for file in written {
@@ -289,7 +299,10 @@ fn output_paths_that_name_a_folder_are_refused() {
     let dir = a2_dir();
     let case = dir.path().join("a2.toml");
     assert_one_line(
-        &simulate_args(&case, &["--json", &format!("{}/new.json/", dir.path().display())]),
+        &simulate_args(
+            &case,
+            &["--json", &format!("{}/new.json/", dir.path().display())],
+        ),
         "new.json/, output: names a folder, not a file",
     );
     assert!(!dir.path().join("new.json").exists());
@@ -302,7 +315,10 @@ fn output_paths_that_name_a_folder_are_refused() {
         .output()
         .unwrap();
     assert_one_line(&sweep, "sub/, --out: names a folder, not a file");
-    assert_eq!(std::fs::read_dir(dir.path().join("sub")).unwrap().count(), 0);
+    assert_eq!(
+        std::fs::read_dir(dir.path().join("sub")).unwrap().count(),
+        0
+    );
 }
 
 #[test]

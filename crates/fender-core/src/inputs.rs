@@ -116,7 +116,7 @@ fn read_bounded(path: &Path) -> Result<String> {
         return Err(Error::Input(InputError::new(
             path,
             format!("is {kind}, not a regular file"),
-            "give a file (copy a stream or device to a file first)",
+            "give a regular file; copy a stream or device to a file first",
         )));
     }
     if meta.len() > MAX_INPUT_BYTES {
