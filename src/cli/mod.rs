@@ -144,6 +144,14 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
     }
 }
 
+/// Says on stderr the case's inputs that the run did not use ([`fender_core::Case::unused_inputs`]),
+/// once the command's result stands.
+fn say_unused(unused: &[String]) {
+    for warning in unused {
+        eprintln!("warning: {warning}");
+    }
+}
+
 /// Stages JSON text for `path`.
 fn write_json(outputs: &mut Outputs, path: &Path, json: &str) -> Result<()> {
     outputs.write(path, format!("{json}\n").as_bytes())

@@ -38,6 +38,8 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         args.max_deformation,
         &SimOptions::default(),
     )?;
+    let unused = case.unused_inputs(false);
+    r.simulation.summary.warnings.extend(unused.iter().cloned());
     super::vet_summary(&args.case, &mut r.simulation.summary)?;
     crate::console::print(format_args!(
         "Impact speed that reaches D_max = {:.1} mm: {:.3} m/s ({:.1} km/h)\n\n",
@@ -50,6 +52,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         summary_table(&case.name, &r.simulation.summary)
     ));
     crate::console::print(format_args!("{}", mer_table(&r.mer)));
+    super::say_unused(&unused);
     if let Some(path) = &args.json {
         let mut value = serde_json::to_value(&r.simulation.summary).expect("serialises");
         let map = value.as_object_mut().expect("summary is an object");

@@ -148,8 +148,10 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     outputs.check(args.json.as_deref().into_iter().chain(args.visuals.paths()))?;
     // Warnings and the finiteness vetting go into the summary before any JSON is made of it.
     let rule_note = rebound_rule_note(&case, recording.as_ref());
+    let unused = case.unused_inputs(args.model == Model::ThreeD);
     let finish = |summary: &mut fender_core::model::Summary| {
         summary.warnings.extend(rule_note.clone());
+        summary.warnings.extend(unused.iter().cloned());
         super::vet_summary(&args.case, summary)
     };
     let (trace, replay, json, table) = match args.model {
@@ -178,6 +180,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         }
     };
     crate::console::print(format_args!("{table}"));
+    super::say_unused(&unused);
     if let Some(path) = &args.json {
         super::write_json(outputs, path, &json)?;
     }

@@ -115,6 +115,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     }
     let started = std::time::Instant::now();
     let analysis = analyse(&case, &runner, &settings)?;
+    super::say_unused(&case.unused_inputs(args.model == Model::ThreeD));
     crate::console::print(format_args!("{}", text_table(&analysis)));
     crate::console::print(format_args!(
         "({:.2} s wall)\n",

@@ -4,7 +4,7 @@
 
 use crate::common::{fender, repo, v2v_case_as, Sideways, TestFormat};
 use crate::hardening::{a2_dir, edited_a2, simulate_args};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
@@ -344,4 +344,97 @@ fn argument_errors_are_one_line_and_negative_values_reach_their_range_check() {
     let help = run(&["simulate", "--help"]);
     assert!(help.status.success());
     assert!(String::from_utf8_lossy(&help.stdout).contains("Usage:"));
+}
+
+/// Writes the Tercel description with `edit` applied as `NAME.urdf` in `dir`, and a copy of
+/// A2 there (`NAME.toml`) whose bullet is that vehicle; returns the case.
+fn a2_with_edited_tercel(dir: &Path, name: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let urdf = std::fs::read_to_string(repo().join("models/vehicles/tercel_1994.urdf")).unwrap();
+    std::fs::write(dir.join(format!("{name}.urdf")), edit(urdf)).unwrap();
+    edited_a2(dir, &format!("{name}.toml"), |t| {
+        t.replace("[target]", &format!("urdf = \"{name}.urdf\"\n\n[target]"))
+    })
+}
+
+#[test]
+fn an_impossible_inertia_and_a_bumper_far_from_its_body_are_refused() {
+    let dir = a2_dir();
+    let chassis = "ixx=\"232.7\" ixy=\"0\" ixz=\"0\" iyy=\"983.5\" iyz=\"0\" izz=\"1025.5\"";
+    let triangle = a2_with_edited_tercel(dir.path(), "triangle", |t| {
+        t.replace(
+            chassis,
+            "ixx=\"232.7\" ixy=\"0\" ixz=\"0\" iyy=\"983.5\" iyz=\"0\" izz=\"3000\"",
+        )
+    });
+    assert_one_line(
+        &simulate_args(&triangle, &["--model", "3d"]),
+        "`izz` = 3000 exceeds `ixx` + `iyy` = 1216.2: no body has such an inertia",
+    );
+    let indefinite = a2_with_edited_tercel(dir.path(), "indefinite", |t| {
+        t.replace(
+            chassis,
+            "ixx=\"232.7\" ixy=\"600\" ixz=\"0\" iyy=\"983.5\" iyz=\"0\" izz=\"1025.5\"",
+        )
+    });
+    assert_one_line(
+        &simulate_args(&indefinite, &["--model", "3d"]),
+        "is not positive definite",
+    );
+    let far = a2_with_edited_tercel(dir.path(), "far", |t| {
+        t.replace(
+            "<origin xyz=\"1.96 0 0.47\"/>",
+            "<origin xyz=\"24.96 0 0.47\"/>",
+        )
+    });
+    assert_one_line(
+        &simulate_args(&far, &["--model", "3d"]),
+        "link `front_bumper`, element <collision>: the bumper lies",
+    );
+}
+
+#[test]
+fn inputs_a_run_does_not_use_are_said_on_stderr_and_in_the_json() {
+    let dir = a2_dir();
+    let case = edited_a2(dir.path(), "unused.toml", |t| {
+        t.replace(
+            "[target]",
+            "vertical_offset_m = 0.05\nurdf = \"car.urdf\"\n\n[target]",
+        )
+        .replace(
+            "restitution = 0.54",
+            "restitution = 0.54\nrebound = \"qs\"\nface_friction = 0.3",
+        )
+    });
+    std::fs::copy(
+        repo().join("models/vehicles/tercel_1994.urdf"),
+        dir.path().join("car.urdf"),
+    )
+    .unwrap();
+    let json = dir.path().join("unused.json");
+    let out = crate::common::run_ok(fender().arg("simulate").arg(&case).arg("--json").arg(&json));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let said = [
+        "bullet.vertical_offset_m = 0.05 m is not used by the 1-D model",
+        "bumper_system.face_friction = 0.3 is not used by the 1-D model",
+        "bullet.urdf = ",
+        "bumper_system.restitution = 0.54 is not used: rebound = \"qs\"",
+    ];
+    let value: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let warnings = value["warnings"].to_string();
+    for needle in said {
+        assert!(stderr.contains(needle), "stderr lacks `{needle}`: {stderr}");
+        assert!(
+            warnings.contains(&needle.replace('"', "\\\"")),
+            "JSON lacks `{needle}`: {warnings}"
+        );
+    }
+    let three_d =
+        crate::common::run_ok(fender().arg("simulate").arg(&case).args(["--model", "3d"]));
+    let stderr = String::from_utf8_lossy(&three_d.stderr);
+    assert!(!stderr.contains("is not used by the 1-D model"), "{stderr}");
+    assert!(
+        stderr.contains("bumper_system.restitution = 0.54 is not used"),
+        "{stderr}"
+    );
 }

@@ -907,8 +907,16 @@ fn impossible_urdf_numbers_are_refused_naming_the_key() {
     assert!(e.contains("`radius`") && e.contains("tyre radius"), "{e}");
     let inertia = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"NaN\"", 1);
     assert!(urdf_error(&inertia).contains("`iyy`"));
-    let spin = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"9.0\"", 1);
+    // A spin inertia beyond m·r² with transverse moments large enough that the tensor itself
+    // is possible (iyy ≤ ixx + izz).
+    let spin = tercel_text().replacen(
+        "ixx=\"0.564\" ixy=\"0\" ixz=\"0\" iyy=\"0.941\" iyz=\"0\" izz=\"0.564\"",
+        "ixx=\"5.0\" ixy=\"0\" ixz=\"0\" iyy=\"9.0\" iyz=\"0\" izz=\"5.0\"",
+        1,
+    );
     assert!(urdf_error(&spin).contains("mass × radius²"));
+    let flat = tercel_text().replacen("iyy=\"0.941\"", "iyy=\"9.0\"", 1);
+    assert!(urdf_error(&flat).contains("exceeds `izz` + `ixx`"));
     let negative_box = tercel_text().replace("size=\"0.162 1.3 0.12\"", "size=\"0.162 1.3 -0.12\"");
     let e = urdf_error(&negative_box);
     assert!(

@@ -383,6 +383,51 @@ impl Case {
         Ok(m)
     }
 
+    /// What the case gives that the run does not use, one sentence each (said as warnings): the
+    /// 1-D model (`three_d` false) has no geometry, so it uses neither the bumper offsets, the
+    /// curve set, the face friction nor the vehicles' URDFs; and `rebound = "qs"` follows the
+    /// QS curve's rebound branch, so a given restitution is not used by either model.
+    pub fn unused_inputs(&self, three_d: bool) -> Vec<String> {
+        let mut unused = Vec::new();
+        let by_1d =
+            "is not used by the 1-D model, which has no geometry (run --model 3d to use it)";
+        if !three_d {
+            for (key, value) in [
+                ("bullet.vertical_offset_m", self.bullet.vertical_offset_m),
+                ("bullet.lateral_offset_m", self.bullet.lateral_offset_m),
+            ] {
+                if value != 0.0 {
+                    unused.push(format!("{key} = {value} m {by_1d}"));
+                }
+            }
+            if let Some(friction) = self.bumper_system.face_friction {
+                unused.push(format!("bumper_system.face_friction = {friction} {by_1d}"));
+            }
+            for (key, path) in [
+                (
+                    "bumper_system.orientations",
+                    &self.bumper_system.orientations,
+                ),
+                ("bullet.urdf", &self.bullet.urdf),
+                ("target.urdf", &self.target.urdf),
+            ] {
+                if let Some(path) = path {
+                    unused.push(format!("{key} = {} {by_1d}", path.display()));
+                }
+            }
+        }
+        if let (Some("qs"), Some(restitution)) = (
+            self.bumper_system.rebound.as_deref(),
+            self.bumper_system.restitution,
+        ) {
+            unused.push(format!(
+                "bumper_system.restitution = {restitution} is not used: rebound = \"qs\" follows \
+                 the QS curve's rebound branch (remove rebound = \"qs\" to use the restitution line)"
+            ));
+        }
+        unused
+    }
+
     /// The bumper law with the rebound rule the case asks for, given the restitution to use when
     /// the case gives none (for example one measured from the recording).
     ///

@@ -56,7 +56,7 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     for joint in &robot.joints {
         let (child, offset) = joint_child(path, &links, chassis, joint)?;
         if let Some(b) = ext.bumpers.get(&child.name) {
-            let bumper = read_bumper(inputs, path, child, offset, b)?;
+            let bumper = read_bumper(inputs, path, child, offset, b, &body)?;
             let slot = match b.face {
                 BumperFace::Front => &mut front,
                 BumperFace::Rear => &mut rear,
@@ -184,10 +184,12 @@ fn read_bumper(
     child: &urdf_rs::Link,
     offset: [f64; 3],
     b: &BumperExtension,
+    body: &VehicleBox,
 ) -> Result<Bumper> {
     let parts = bumper_parts(inputs, path, child, offset)?;
     let shape = bounding_box(&parts);
     check_bumper_extension(path, &child.name, &shape, b)?;
+    check_bumper_on_body(path, &child.name, &shape, body)?;
     Ok(Bumper {
         face: b.face,
         shape,
@@ -308,7 +310,86 @@ fn principal_inertia(
     for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
         *value = check(path, location, key, *value, range)?;
     }
+    let off_diagonal = [i.ixy, i.ixz, i.iyz];
+    if let Some(problem) = impossible_inertia(inertia, off_diagonal) {
+        return Err(InputError::at(
+            path,
+            location,
+            problem,
+            "give the body's inertia about its centre of mass (each principal moment is at most \
+             the sum of the other two, and the tensor is positive definite)",
+        )
+        .into());
+    }
     Ok(inertia)
+}
+
+/// Why the inertia tensor with `diagonal` (`ixx`, `iyy`, `izz`) and `off_diagonal` (`ixy`,
+/// `ixz`, `iyz`) belongs to no body, if it does not: a moment about one axis exceeds the sum of
+/// the other two (I_xx + I_yy − I_zz = 2∫z² dm ≥ 0, for any axes), or the tensor is not positive
+/// definite (a leading minor is not positive, Sylvester's criterion).
+fn impossible_inertia(diagonal: [f64; 3], off_diagonal: [f64; 3]) -> Option<String> {
+    let [xx, yy, zz] = diagonal;
+    let names = ["ixx", "iyy", "izz"];
+    for k in 0..3 {
+        let others = diagonal[(k + 1) % 3] + diagonal[(k + 2) % 3];
+        if diagonal[k] > others * (1.0 + 1e-9) {
+            return Some(format!(
+                "`{}` = {} exceeds `{}` + `{}` = {}: no body has such an inertia",
+                names[k],
+                diagonal[k],
+                names[(k + 1) % 3],
+                names[(k + 2) % 3],
+                others
+            ));
+        }
+    }
+    let [xy, xz, yz] = off_diagonal;
+    if !off_diagonal.iter().all(|v| v.is_finite()) {
+        return Some("an off-diagonal product of inertia is not a finite number".into());
+    }
+    let minor_2 = xx * yy - xy * xy;
+    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    if !(minor_2 > 0.0 && det > 0.0) {
+        return Some(format!(
+            "the inertia tensor (ixx {xx}, iyy {yy}, izz {zz}, ixy {xy}, ixz {xz}, iyz {yz}) is \
+             not positive definite: no body has such an inertia"
+        ));
+    }
+    None
+}
+
+/// The largest gap between a bumper's box and the body's box, m: a bumper is mounted on the
+/// body (its beam and brackets reach a few centimetres to a few decimetres out).
+const MAX_BUMPER_GAP_M: f64 = 0.5;
+
+/// A bumper must sit on its body: its box within [`MAX_BUMPER_GAP_M`] of the body's box along
+/// every axis. One placed metres away would carry the crash with no body behind it.
+fn check_bumper_on_body(
+    path: &Path,
+    link: &str,
+    shape: &VehicleBox,
+    body: &VehicleBox,
+) -> Result<()> {
+    let gap = (0..3)
+        .map(|k| {
+            (shape.center_m[k] - body.center_m[k]).abs()
+                - (shape.half_extents_m[k] + body.half_extents_m[k])
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    if gap > MAX_BUMPER_GAP_M {
+        return Err(InputError::at(
+            path,
+            format!("link `{link}`, element <collision>"),
+            format!(
+                "the bumper lies {gap:.2} m from the chassis body box, more than \
+                 {MAX_BUMPER_GAP_M} m: a bumper is mounted on its body"
+            ),
+            "place the bumper link's joint origin at the end of the body",
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// The extension's reference height must lie on the box's face and its width match the box.
