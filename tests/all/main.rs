@@ -9,6 +9,7 @@ mod hardening;
 mod hostile_inputs;
 mod paper_model;
 mod paper_tables;
+mod physics_bounds;
 mod recordings;
 mod replay;
 mod uncertainty;
