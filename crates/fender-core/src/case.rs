@@ -1,4 +1,4 @@
-//! `Case`: one collision as described by a case file (TOML, ../shared/interchange.md).
+//! `Case`: one collision as described by a case file (TOML, docs/formats.md).
 
 use crate::error::{Error, InputError, Result};
 use crate::inputs::Inputs;
@@ -466,7 +466,7 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> Error {
     });
     let message = e.message().replace('\n', " ");
     let fix = if message.contains("unknown field") {
-        "remove or correct the key; see ../shared/interchange.md for the keys a case may hold"
+        "remove or correct the key; docs/formats.md lists the keys a case may hold"
     } else if message.contains("missing field") {
         "add the key"
     } else {

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Interchange channel names (../shared/interchange.md) and the extra ones model traces carry.
+/// Interchange channel names (docs/formats.md) and the extra ones model traces carry.
 pub mod names {
     /// x-acceleration of the bullet vehicle, m/s² (negative in a rear impact).
     pub const BULLET_ACCEL: &str = "bullet_accel_mps2";

@@ -381,7 +381,7 @@ impl Analysis {
             .expect("an analysis has samples")
     }
 
-    /// The interchange JSON (../shared/interchange.md, `fender uncertainty`), with extensions.
+    /// The interchange JSON of `fender uncertainty` (docs/formats.md), with extensions.
     pub fn to_json(&self) -> Value {
         let mut outputs = Map::new();
         for o in &self.outputs {

@@ -1,4 +1,4 @@
-//! The `[uncertainty]` table of a case (../shared/interchange.md, version 2): which inputs are
+//! The `[uncertainty]` table of a case (docs/formats.md): which inputs are
 //! uncertain, how each is distributed, and how they are correlated. Every problem is reported as
 //! one line naming the key and the fix.
 
@@ -322,7 +322,7 @@ fn check_support(case: &Case, raw: &toml::Table, input: &Input, range: Range) ->
                     case,
                     key,
                     "unknown case key",
-                    "use a numeric key of ../shared/interchange.md (e.g. bullet.mass_kg), or a pseudo-key of docs/uncertainty.md",
+                    "use a numeric case key (e.g. bullet.mass_kg; docs/formats.md lists them), or a pseudo-key of docs/uncertainty.md",
                 )
             } else {
                 key_error(

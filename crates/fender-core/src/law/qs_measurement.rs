@@ -28,7 +28,7 @@ pub struct QsMeasurement {
 }
 
 impl QsMeasurement {
-    /// Reads a QS curve CSV as ../shared/interchange.md specifies.
+    /// Reads a QS curve CSV as docs/formats.md specifies.
     ///
     /// # Errors
     ///

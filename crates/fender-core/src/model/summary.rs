@@ -4,8 +4,8 @@ use super::energy::EnergyLedger;
 use crate::units::STANDARD_GRAVITY_MPS2;
 use serde::{Deserialize, Serialize};
 
-/// Results of one simulated collision. Field names follow ../shared/interchange.md; the fields
-/// after `energy_absorbed_j` are extensions.
+/// Results of one simulated collision. Field names are those of the simulate JSON (docs/formats.md);
+/// the fields after `energy_absorbed_j` are extensions.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     /// `"1d"` or `"3d"`.

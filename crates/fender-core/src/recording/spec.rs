@@ -38,7 +38,7 @@ pub struct RecordingSpec {
 #[serde(rename_all = "lowercase")]
 #[non_exhaustive]
 pub enum RecordingFormat {
-    /// The interchange recording CSV (../shared/interchange.md).
+    /// The interchange recording CSV (docs/formats.md).
     #[default]
     Csv,
     /// NHTSA's ASCII EV5 test: a `.EV5` header and one `.NNN` file per channel.
