@@ -2,6 +2,7 @@
 """Score `fender diagnose` on a set written by gen.py.
 
 python score.py DIR --fender PATH [--jobs 2] [--timeout 60]
+(report.py scores several sets and prints one table.)
 """
 import argparse
 import json
@@ -36,18 +37,13 @@ def run_one(fender, d, cid, timeout):
     return cid, rc, err, js
 
 
-def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("dir")
-    ap.add_argument("--fender", required=True)
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--timeout", type=float, default=60.0)
-    a = ap.parse_args()
-    with open(os.path.join(a.dir, "truth.json")) as fh:
+def score(d, fender, jobs=2, timeout=60.0):
+    """Diagnose every case of set `d`; returns (classes, held-out ratios, rows, refusals)."""
+    with open(os.path.join(d, "truth.json")) as fh:
         truth = json.load(fh)
     ids = sorted(truth)
-    with ThreadPoolExecutor(max_workers=max(1, a.jobs)) as ex:
-        results = list(ex.map(lambda c: run_one(a.fender, a.dir, c, a.timeout), ids))
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
+        results = list(ex.map(lambda c: run_one(fender, d, c, timeout), ids))
 
     cls = {"strong": dict(n=0, right=0, unexpl=0, refused=0, extra=0),
            "subtle": dict(n=0, right=0, unexpl=0, refused=0, extra=0),
@@ -94,7 +90,17 @@ def main():
             c["right"] += 1
         rows.append((cid, f"{t['effect']}/{t['vehicle'] or '-'}/{st}", found, str(fveh) if fveh else "-",
                      "" if ratio is None else f"{ratio:.3f}", "ok" if ok else "WRONG", n_eff))
+    return cls, ratios, rows, refusals
 
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("dir")
+    ap.add_argument("--fender", required=True)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--timeout", type=float, default=60.0)
+    a = ap.parse_args()
+    cls, ratios, rows, refusals = score(a.dir, a.fender, a.jobs, a.timeout)
     print(f"set: {a.dir}   fender: {a.fender}")
     for st in ("strong", "subtle"):
         c = cls[st]
