@@ -1,5 +1,5 @@
 //! Reading and filtering the whole shared NHTSA 10146 test: the header and its 184 channel
-//! files (185 files), each channel CFC 60-filtered; the issue asks for 1 s or less. Also the
+//! files (185 files), each channel CFC 60-filtered; the target is 1 s or less. Also the
 //! shipped case's load (176 channels read, combined and filtered). Skips with a message when
 //! ../shared is absent.
 

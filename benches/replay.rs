@@ -1,4 +1,4 @@
-//! Overhead of rerun logging (issue 4): a run with `--rrd` must take no more than 2× the
+//! Overhead of rerun logging: a run with `--rrd` must take no more than 2× the
 //! unlogged run. Each model is benchmarked unlogged and logged (run + replay + .rrd written to a
 //! file). The 3-D model joins with one more entry in `MODELS`.
 

@@ -1,5 +1,5 @@
 //! Wall time of the whole `fender uncertainty` command (process start to exit), the way a user
-//! meets it. Targets (issue 11): 10,000 1-D samples of A2 in ≤ 1 s, 200 3-D samples in ≤ 20 s,
+//! meets it. Targets: 10,000 1-D samples of A2 in ≤ 1 s, 200 3-D samples in ≤ 20 s,
 //! on the 2-core machine. Prints the timings; run with `cargo bench --bench uncertainty`.
 
 use std::path::{Path, PathBuf};

@@ -1009,9 +1009,8 @@ fn independent_case(name: &str) -> Diagnosis {
 
 /// A recording of the independent generator (`tests/independent/gen.py --seed 8 --deformation
 /// without`, case c16: the bullet is 8 % lighter than stated, accelerometers only, 22 ms after
-/// separation). The mass error is named alone, with the true mass. (Until the fourth session it
-/// was `unexplained`; then the pair rule below named it; since the adequacy floor allows the
-/// quiet tail's scatter, the mass error alone is adequate.)
+/// separation). The mass error is named alone, with the true mass: the adequacy floor allows the
+/// quiet tail's scatter, so the mass error alone is adequate.
 #[test]
 fn a_bullet_mass_error_on_accelerometers_only_is_named_alone() {
     let d = independent_case("s8-without-c16");

@@ -1,5 +1,5 @@
 //! Hostile input: outputs never overwrite an input, never replace a special file, and are all or
-//! nothing (issue 12, "What was measured" 1-3); ranges, limits and messages.
+//! nothing; ranges, limits and messages.
 
 use crate::common::{fender, repo};
 use std::path::{Path, PathBuf};

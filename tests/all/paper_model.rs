@@ -1,4 +1,4 @@
-//! Acceptance tests of the paper's 1-D model (issue 2): energy, restitution, momentum,
+//! Acceptance tests of the paper's 1-D model: energy, restitution, momentum,
 //! convergence, inverse solve, Eq. 10 for A2, and bad input.
 
 use fender_core::law::ReboundRule;

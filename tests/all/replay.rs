@@ -1,4 +1,4 @@
-//! Acceptance tests of visual replay (issue 4): .rrd files are read back with rerun's own
+//! Acceptance tests of visual replay: .rrd files are read back with rerun's own
 //! decoder and checked against the run they came from; PNG reports are checked as files.
 
 use crate::common;

@@ -112,8 +112,8 @@ const DESCENTS: usize = 2;
 /// (MINPACK's `ftol`). The gates read that sum through BIC, N·ln(rms²): an error δ in it moves
 /// the BIC by N·δ, under one unit (a tenth of [`super::select::BIC_MARGIN`]) for up to 10 000
 /// independent samples, and every residual ratio the gates compare by under 10⁻⁴. A tighter
-/// stop (10⁻⁵ until the ninth session) bought nothing those figures can show, for about 1.5 times the
-/// predictions on NHTSA 10146.
+/// stop (10⁻⁵) buys nothing those figures can show, for about 1.5 times the predictions on
+/// NHTSA 10146.
 const SUM_OF_SQUARES_TOLERANCE: f64 = 1e-4;
 /// A descent also stops when a step moves the (unbounded) parameters by less than this
 /// fraction of their size (MINPACK's `xtol`).

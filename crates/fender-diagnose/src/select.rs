@@ -20,10 +20,11 @@
 //!   was not collinear) and no candidate, alone or in a pair, is adequate. In a crash that was
 //!   not collinear ([`super::collinearity`]) no candidate is adequate.
 //!
-//! Every threshold here was frozen on the blind seed 1 (and on development runs before it);
-//! figures are reported from other seeds. The direct confirmation (eighth session) was written
-//! knowing that it names NHTSA 10146, the one real recording here with an engine accelerometer;
-//! its only threshold is [`MIN_IMPROVEMENT`], and no generator writes channels no fit uses.
+//! Every threshold here was set on development seeds only; results are reported from other
+//! seeds (tests/independent/README.md states the protocol). The direct confirmation names NHTSA
+//! 10146, the one real recording here with an engine accelerometer, so that recording is no
+//! independent evidence for it; its only threshold is [`MIN_IMPROVEMENT`], and no generator
+//! writes channels no fit uses.
 
 use super::augmented_model::Prediction;
 use super::confirmation::DirectEvidence;
