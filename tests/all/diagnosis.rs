@@ -168,7 +168,7 @@ fn a_case_without_a_recording_is_an_error_naming_the_key() {
     assert!(e.contains("recording"), "{e}");
 }
 
-/// A smaller blind evaluation than `examples/blind.rs` (seed 2026 tuned nothing): 4 cases per
+/// A smaller blind evaluation than `examples/blind.rs` (seed 2026): 4 cases per
 /// effect of the standard generator.
 #[test]
 fn blind_evaluation_on_concealed_effects() {

@@ -8,6 +8,7 @@ mod diagnosis;
 mod hardening;
 mod paper_model;
 mod paper_tables;
+mod product_text;
 mod recordings;
 mod replay;
 mod uncertainty;

@@ -19,10 +19,10 @@
 //!   body (a sprung mass, an engine stack) is one when it is more than [`KINEMATIC_TOLERANCE`]
 //!   of the vehicle's mass ([`separately_moving_share`]).
 //!
-//! Both tolerances are judgements, frozen on 16 Dec 2026 before any set that reports them was
-//! generated: about what an uncertain mass (fuel, occupants, cargo; 2 % of a 1500 kg car is
-//! 30 kg) leaves on ΔV, and what two QS measurements of one bumper system can differ by at the
-//! peak (the paper's two QS runs of System B yield at different forces).
+//! Both tolerances are judgements, fixed before any set that reports them was generated: about
+//! what an uncertain mass (fuel, occupants, cargo; 2 % of a 1500 kg car is 30 kg) leaves on ΔV,
+//! and what two QS measurements of one bumper system can differ by at the peak (the paper's two
+//! QS runs of System B yield at different forces).
 
 use super::augmented_model::Prediction;
 use super::observation::Observation;

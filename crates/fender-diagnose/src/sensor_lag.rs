@@ -10,9 +10,8 @@
 //! parameter of the measurement model, fitted the same way for `none` and for every candidate,
 //! so it favours none of them.
 //!
-//! ±1 ms was chosen on 16 Dec 2026 on the tuning sets (seed 1 of the project's two generators
-//! and of an independent one), against 0 and 2 ms, and frozen before any set that reports it
-//! was generated: with 2 ms the fits used the lag to stand in for physics (a common 2 ms shift
+//! ±1 ms was chosen on development seeds, against 0 and 2 ms, and fixed before any set that
+//! reports it was generated: with 2 ms the fits used the lag to stand in for physics (a common 2 ms shift
 //! of force and accelerations against the deformation mimicked a gradual fracture); with none,
 //! recordings whose sensors lag by a fraction of a millisecond were `unexplained`.
 
