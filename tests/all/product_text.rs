@@ -33,16 +33,13 @@ const ACCOUNT_PHRASES: [(&str, &str); 16] = [
 
 /// Words that, before "round", number a period of work ("the first round").
 const ORDINALS: [&str; 14] = [
-    "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth",
-    "tenth", "previous", "next", "last", "earlier",
+    "first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth", "ninth", "tenth",
+    "previous", "next", "last", "earlier",
 ];
 
-/// Month names: before a year they make a date.
-const MONTHS: [&str; 24] = [
-    "jan", "january", "feb", "february", "mar", "march", "apr", "april", "may", "jun", "june",
-    "jul", "july", "aug", "august", "sep", "sept", "september", "oct", "october", "nov",
-    "november", "dec", "december",
-];
+/// Month names, separated by spaces: before a year they make a date.
+const MONTHS: &str = "jan january feb february mar march apr april may jun june jul july aug \
+                      august sep sept september oct october nov november dec december";
 
 /// The generator READMEs state the validation protocol, seeds included.
 const PROTOCOL_FILES: [&str; 1] = ["crates/fender-synthetic/README.md"];
@@ -135,7 +132,7 @@ fn account_in(line: &str, prose: bool, protocol: bool) -> Option<String> {
         if is_date(word) {
             return Some(format!("the date {word}"));
         }
-        if MONTHS.contains(&word.as_str()) && is_year(next) {
+        if MONTHS.split_whitespace().any(|m| m == word) && is_year(next) {
             return Some(format!("the date `{word} {next}`"));
         }
         if is_clock_time(word) && next == "utc" {
@@ -170,7 +167,11 @@ fn the_repository_text_carries_no_account_of_the_work() {
     for dir in ["docs", "src", "crates"] {
         text_files(&root.join(dir), &mut files);
     }
-    assert!(files.len() > 100, "found only {} files to check", files.len());
+    assert!(
+        files.len() > 100,
+        "found only {} files to check",
+        files.len()
+    );
     let mut found = Vec::new();
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
@@ -204,7 +205,10 @@ fn the_account_check_finds_what_it_looks_for_and_passes_product_text() {
         "with four other engineers' builds running",
     ];
     for line in account {
-        assert!(account_in(line, true, false).is_some(), "not flagged: {line}");
+        assert!(
+            account_in(line, true, false).is_some(),
+            "not flagged: {line}"
+        );
     }
     let product = [
         "Every effect tried, best first (by BIC), `none` included.",
