@@ -23,7 +23,7 @@ pub struct Args {
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Trace sampling interval, s (10 µs to 10 ms).
-    #[arg(long, default_value_t = 2e-4, value_parser = fender_core::limits::parse_sample_dt)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 2e-4, value_parser = fender_core::limits::parse_sample_dt)]
     pub dt: f64,
     /// `1d`: the paper's two-mass model; `3d`: vehicles from URDF in a rapier world.
     #[arg(long, value_enum, default_value_t = Model::OneD)]
@@ -149,8 +149,10 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     outputs.check(args.json.as_deref().into_iter().chain(args.visuals.paths()))?;
     // Warnings and the finiteness vetting go into the summary before any JSON is made of it.
     let rule_note = rebound_rule_note(&case, recording.as_ref());
+    let unused = case.unused_inputs(args.model == Model::ThreeD);
     let finish = |summary: &mut fender_core::model::Summary| {
         summary.warnings.extend(rule_note.clone());
+        summary.warnings.extend(unused.iter().cloned());
         super::vet_summary(&args.case, summary)
     };
     let (trace, replay, json, table) = match args.model {
@@ -180,7 +182,8 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             (sim.trace, sim.replay, json, table)
         }
     };
-    print!("{table}");
+    crate::console::print(format_args!("{table}"));
+    super::say_unused(&unused);
     if let Some(path) = &args.json {
         super::write_json(outputs, path, &json)?;
     }
