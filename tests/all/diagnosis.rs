@@ -491,7 +491,8 @@ fn an_accelerometer_only_recording_is_diagnosed_checked_and_derived() {
 /// that sees part of gravity, say) is a sensor bias, not a recording without an impact.
 #[test]
 fn an_accelerometer_only_recording_with_an_offset_larger_than_its_pulse_is_diagnosed() {
-    use fender_synthetic::{TrueEffect, Who};
+    use fender_core::Role;
+    use fender_synthetic::TrueEffect;
     let dir = tempfile::tempdir().unwrap();
     let mut s = random_scenario(3, "none");
     s.has_force = false;
@@ -515,7 +516,7 @@ fn an_accelerometer_only_recording_with_an_offset_larger_than_its_pulse_is_diagn
     };
     let (_, pulse) = target_peak(&s, "plain");
     s.effect = TrueEffect::SensorBias {
-        vehicle: Who::Target,
+        vehicle: Role::Target,
         offset_mps2: -1.3 * pulse,
     };
     let (case, peak) = target_peak(&s, "offset");
@@ -632,10 +633,7 @@ fn nhtsa_10146_accelerometers_only_infer_the_barrier_force() {
 #[test]
 fn a_spurious_second_effect_is_scored_wrong() {
     let s = random_scenario(4, "sensor_bias");
-    let vehicle = match s.effect.vehicle().expect("a per-vehicle effect") {
-        fender_synthetic::Who::Bullet => "bullet",
-        fender_synthetic::Who::Target => "target",
-    };
+    let vehicle = s.effect.vehicle().expect("a per-vehicle effect").name();
     let named = |effects: &[(&str, Option<&str>)]| fender_synthetic::CaseResult {
         scenario: s.clone(),
         found_effect: effects[0].0.into(),
@@ -694,11 +692,12 @@ fn quieted(s: &mut fender_synthetic::Scenario) {
 /// names it, and its materiality is reported as material.
 #[test]
 fn an_adequate_but_immaterial_effect_is_not_named() {
-    use fender_synthetic::{TrueEffect, Who};
+    use fender_core::Role;
+    use fender_synthetic::TrueEffect;
     let quiet = |change: f64| {
         let mut s = random_scenario(21, "none");
         s.effect = TrueEffect::MassError {
-            vehicle: Who::Target,
+            vehicle: Role::Target,
             true_mass_kg: s.target_mass_kg * (1.0 + change),
         };
         quieted(&mut s);
@@ -764,10 +763,11 @@ fn a_sensor_that_runs_late_is_aligned_not_explained() {
 /// is not flipped for the opposite sign convention, and the offset is found.
 #[test]
 fn a_large_offset_is_found_and_not_taken_for_the_opposite_sign() {
-    use fender_synthetic::{TrueEffect, Who};
+    use fender_core::Role;
+    use fender_synthetic::TrueEffect;
     let mut s = random_scenario(9, "none");
     s.effect = TrueEffect::SensorBias {
-        vehicle: Who::Bullet,
+        vehicle: Role::Bullet,
         offset_mps2: 15.0,
     };
     s.plate_mass_kg = Some(180.0);
@@ -824,7 +824,7 @@ fn a_brake_building_into_the_crash_decelerates_the_bullet_as_it_builds() {
 /// the channel keeps its sign and the brake is found.
 #[test]
 fn a_braking_bullet_that_stops_after_the_crash_keeps_its_sign() {
-    let mut s = braked(41, fender_synthetic::Who::Bullet, 0.75);
+    let mut s = braked(41, fender_core::Role::Bullet, 0.75);
     s.impact_speed_mps = 1.2;
     s.pre_impact_s = 0.03;
     s.duration_s = 0.35;
@@ -836,12 +836,13 @@ fn a_braking_bullet_that_stops_after_the_crash_keeps_its_sign() {
 
 /// A standard scenario whose `who` is braked with a kinetic friction coefficient `mu` (static
 /// 0.9), and nothing else.
-fn braked(seed: u64, who: fender_synthetic::Who, mu: f64) -> fender_synthetic::Scenario {
-    use fender_synthetic::{TrueEffect, Who};
+fn braked(seed: u64, who: fender_synthetic::Role, mu: f64) -> fender_synthetic::Scenario {
+    use fender_core::Role;
+    use fender_synthetic::TrueEffect;
     let mut s = random_scenario(seed, "none");
     let mass = match who {
-        Who::Bullet => s.bullet_mass_kg,
-        Who::Target => s.target_mass_kg,
+        Role::Bullet => s.bullet_mass_kg,
+        Role::Target => s.target_mass_kg,
     };
     s.effect = TrueEffect::TireForces {
         vehicle: who,
@@ -957,7 +958,7 @@ fn eq8_without_a_bullet_accelerometer_comes_from_the_force_impulse() {
 /// named.
 #[test]
 fn a_second_impact_is_not_taken_for_noise() {
-    let mut s = braked(52, fender_synthetic::Who::Target, 0.8);
+    let mut s = braked(52, fender_core::Role::Target, 0.8);
     s.pre_impact_s = 0.0;
     s.duration_s = 0.4;
     let d = diagnose_scenario(&s, 52);
@@ -1196,10 +1197,11 @@ fn a_coarsely_written_peak_is_compared_and_a_clipped_accelerometer_is_not() {
 /// moving share.
 #[test]
 fn a_separately_moving_tenth_of_the_mass_is_material() {
-    use fender_synthetic::{TrueEffect, Who};
+    use fender_core::Role;
+    use fender_synthetic::TrueEffect;
     let mut s = random_scenario(21, "none");
     s.effect = TrueEffect::SprungMass {
-        vehicle: Who::Target,
+        vehicle: Role::Target,
         body_fraction: 0.9,
         frequency_hz: 25.0,
         damping_ratio: 0.25,

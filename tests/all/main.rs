@@ -5,6 +5,7 @@ mod collinearity;
 mod common;
 mod confirmation;
 mod diagnosis;
+mod function_length;
 mod hardening;
 mod paper_model;
 mod paper_tables;

@@ -1,6 +1,6 @@
 //! Reading numeric CSV tables (QS curves, recordings) with errors that name the row and column.
 
-use crate::error::{InputError, Result};
+use crate::error::{parse_finite, InputError, Result};
 use crate::limits;
 use std::path::Path;
 
@@ -87,23 +87,12 @@ impl CsvTable<'_> {
 /// Parses one numeric CSV cell; empty, non-numeric, non-finite and out-of-range cells are
 /// errors.
 pub fn parse_cell(path: &Path, row: usize, column: &str, text: &str) -> Result<f64> {
-    let range = limits::of_channel(column);
-    let problem = if text.is_empty() {
-        "is empty".to_string()
-    } else {
-        match text.parse::<f64>() {
-            Ok(v) => match range.check(v) {
-                Ok(v) => return Ok(v),
-                Err(problem) => problem,
-            },
-            Err(_) => format!("is not a number (`{text}`)"),
-        }
-    };
-    Err(InputError::at(
-        path,
-        format!("row {row}, column {column}"),
-        format!("the cell {problem}"),
-        "every cell must hold a finite number in SI units",
-    )
-    .into())
+    let at = || format!("row {row}, column {column}");
+    let fix = "every cell must hold a finite number in SI units";
+    let refuse = |problem: String| InputError::at(path, at(), format!("the cell {problem}"), fix);
+    if text.is_empty() {
+        return Err(refuse("is empty".into()).into());
+    }
+    let value = parse_finite(path, text, at, fix)?;
+    Ok(limits::of_channel(column).check(value).map_err(refuse)?)
 }

@@ -65,6 +65,39 @@ impl InputError {
     }
 }
 
+/// Parses `text` as a finite number, or returns the located input error "`text` is not a finite
+/// number" in `file` at `location()` (computed only on failure), with `fix`: the one reader of a
+/// number from a text file.
+///
+/// ```
+/// use std::path::Path;
+/// let at = || "line 3, field `value`".to_string();
+/// assert_eq!(fender_core::parse_finite(Path::new("x.txt"), "2.5", at, "repair it").unwrap(), 2.5);
+/// let e = fender_core::parse_finite(Path::new("x.txt"), "NaN", at, "repair it").unwrap_err();
+/// assert_eq!(e.to_string(), "x.txt, line 3, field `value`: `NaN` is not a finite number (repair it)");
+/// ```
+///
+/// # Errors
+///
+/// When `text` is not a number, or is infinite or NaN.
+pub fn parse_finite(
+    file: &Path,
+    text: &str,
+    location: impl FnOnce() -> String,
+    fix: &str,
+) -> Result<f64> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(InputError::at(
+            file,
+            location(),
+            format!("`{text}` is not a finite number"),
+            fix,
+        )
+        .into()),
+    }
+}
+
 impl std::fmt::Display for InputError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "{}", self.file.display())?;

@@ -14,25 +14,6 @@ use fender_core::recording::integrate;
 use fender_core::recording::{cfc_filter_many, Cfc};
 use fender_core::{names, Trace};
 
-/// Which vehicle a block belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Vehicle {
-    /// The striking vehicle.
-    Bullet,
-    /// The struck vehicle.
-    Target,
-}
-
-impl Vehicle {
-    /// The interchange name, `"bullet"` or `"target"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Vehicle::Bullet => "bullet",
-            Vehicle::Target => "target",
-        }
-    }
-}
-
 /// A vehicle that is two masses joined by a spring and damper (body on suspension, engine on
 /// mounts) instead of one rigid mass.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -492,147 +473,55 @@ impl AugmentedModel {
 
     /// Runs the model on a time base of `n` samples from `start_s` every `dt_s` (first contact at
     /// zero) and returns what the instruments read, passed through `filters` in turn.
+    ///
+    /// Stages: the instruments' readings before impact, the integration of the contact from
+    /// sample to sample, then the filters and the integrated velocities.
     pub fn predict(&self, start_s: f64, dt_s: f64, n: usize, filters: &[Cfc]) -> Prediction {
         let substeps = (dt_s / MAX_STEP_S).ceil().max(1.0) as usize;
         let h = dt_s / substeps as f64;
-        let bullet = Body::new(&self.bullet, 1.0);
-        let target = self.target.as_ref().map(|t| Body::new(t, -1.0));
         let v0 = self.impact_speed_mps;
-        // State: bullet (x, v, y, w), target (x, v, y, w); x, v of the loaded part.
-        let mut s = [0.0, v0, 0.0, v0, 0.0, 0.0, 0.0, 0.0];
-        let mut state = LawState::new();
-        let mut failed = false;
-        // Largest coupling compression of (bullet, target) so far, then the largest stack
-        // penetration of (bullet, target).
-        let mut crushed = [0.0f64; 4];
-        let derivative = |s: &[f64; 8],
-                          state: &LawState,
-                          failed: bool,
-                          crushed: &[f64; 4],
-                          time: f64|
-         -> ([f64; 8], f64, [f64; 4]) {
-            let chi = s[0] - s[4];
-            let rate = s[1] - s[5];
-            let law = self.contact_force(chi, rate, state, failed);
-            // A second crush path carries part of the law's total force.
-            let stack_b = bullet.stack_force(bullet.stack_penetration(&s[0..4], s[4]), crushed[2]);
-            let stack_t = target.as_ref().map_or(0.0, |t| {
-                t.stack_force(t.stack_penetration(&s[4..8], s[0]), crushed[3])
-            });
-            let f = (law - stack_b - stack_t).max(0.0);
-            let (ab, ab2) =
-                bullet.accelerations(&s[0..4], -f - stack_t, -stack_b, crushed[0], time);
-            let (at, at2) = match &target {
-                Some(t) => t.accelerations(&s[4..8], f + stack_b, stack_t, crushed[1], time),
-                None => (0.0, 0.0),
-            };
-            let ds = [s[1], ab, s[3], ab2, s[5], at, s[7], at2];
-            let rb = bullet.reading(ab, ab2);
-            let rt = target.as_ref().map_or(0.0, |t| t.reading(at, at2));
-            let other_b = bullet.other_reading(ab, ab2);
-            let other_t = target.as_ref().map_or(0.0, |t| t.other_reading(at, at2));
-            (ds, f + stack_b + stack_t, [rb, rt, other_b, other_t])
-        };
+        let mut run = Integration::new(self);
         let mut force = Vec::with_capacity(n);
         let mut readings: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
         let mut chi = Vec::with_capacity(n);
-        let mut stepped_to = 0.0;
         let mut peak_force = 0.0f64;
         let mut contact_end_s = start_s + (n.saturating_sub(1)) as f64 * dt_s;
         let mut separated = false;
-        // The derivative at the current state, when the last sample evaluated it there.
-        let mut at_sample: Option<[f64; 8]> = None;
         for i in 0..n {
             let t = start_s + i as f64 * dt_s;
-            if t < -0.5 * dt_s {
-                let rest_b = bullet.pre_impact_reading(v0, t);
-                let rest_t = target
+            let (f, r, d) = if t < -0.5 * dt_s {
+                let rest_b = run.bullet.pre_impact_reading(v0, t);
+                let rest_t = run
+                    .target
                     .as_ref()
                     .map_or(0.0, |b| b.pre_impact_reading(0.0, t));
-                let rest = [rest_b, rest_t, rest_b, rest_t];
-                force.push(0.0);
-                for (r, v) in readings.iter_mut().zip(rest) {
-                    r.push(v);
+                (0.0, [rest_b, rest_t, rest_b, rest_t], 0.0)
+            } else {
+                run.advance_to(t, h);
+                let (f, r) = run.sample();
+                peak_force = peak_force.max(f);
+                // Separation is the force's return to zero while the bumpers part, not a zero
+                // of a curve's toe or dip during compression.
+                let parting = run.s[1] - run.s[5] < 0.0;
+                if !separated && peak_force > 0.0 && f <= 0.0 && parting {
+                    separated = true;
+                    contact_end_s = t;
                 }
-                chi.push(0.0);
-                continue;
-            }
-            while stepped_to < t - 0.5 * h {
-                let held = crushed;
-                let first = match at_sample.take() {
-                    Some(k1) => k1,
-                    None => derivative(&s, &state, failed, &held, stepped_to).0,
-                };
-                s = rk4_step_from(&s, &first, stepped_to, h, |x, time| {
-                    derivative(x, &state, failed, &held, time).0
-                });
-                if target.is_none() {
-                    s[4..8].fill(0.0);
-                }
-                crushed[0] = crushed[0].max(bullet.compression(&s[0..4]));
-                crushed[2] = crushed[2].max(bullet.stack_penetration(&s[0..4], s[4]));
-                if let Some(t) = &target {
-                    crushed[1] = crushed[1].max(t.compression(&s[4..8]));
-                    crushed[3] = crushed[3].max(t.stack_penetration(&s[4..8], s[0]));
-                }
-                let d = s[0] - s[4];
-                self.law.update(d, &mut state);
-                if let Some(f) = self.contact.failure {
-                    failed |= state.max_deformation() > f.deformation_m;
-                }
-                stepped_to += h;
-            }
-            let (ds, f, r) = derivative(&s, &state, failed, &crushed, stepped_to);
-            // The next step starts from this state at this time: its first stage is `ds`.
-            at_sample = Some(ds);
-            peak_force = peak_force.max(f);
-            // Separation is the force's return to zero while the bumpers part, not a zero of a
-            // curve's toe or dip during compression.
-            let parting = s[1] - s[5] < 0.0;
-            if !separated && peak_force > 0.0 && f <= 0.0 && parting {
-                separated = true;
-                contact_end_s = t;
-            }
+                (f, r, run.s[0] - run.s[4])
+            };
             force.push(f);
             for (out, v) in readings.iter_mut().zip(r) {
                 out.push(v);
             }
-            chi.push(s[0] - s[4]);
+            chi.push(d);
         }
-        // Every channel through the filters in one sweep each; a channel that cannot move (no
-        // target, a rigid vehicle's other part) is not filtered.
-        let [acc_b, acc_t, other_b, other_t] = readings;
         let has_other = |b: Option<&Body>| b.is_some_and(|b| b.other_kg > 0.0);
-        let mut channels = vec![force, acc_b, chi];
-        let with_target = target.is_some();
-        let (with_other_b, with_other_t) = (has_other(Some(&bullet)), has_other(target.as_ref()));
-        for (on, x) in [
-            (with_target, acc_t.clone()),
-            (with_other_b, other_b),
-            (with_other_t, other_t),
-        ] {
-            if on {
-                channels.push(x);
-            }
-        }
-        let mut filtered = filters
-            .iter()
-            .fold(channels, |xs, &class| cfc_filter_many(&xs, dt_s, class))
-            .into_iter();
-        let mut next = || filtered.next().expect("one filtered channel per input");
-        let (force_n, bullet_accel_mps2, deformation_m) = (next(), next(), next());
-        let target_accel_mps2 = if with_target { next() } else { acc_t };
-        // A rigid vehicle's other part is the vehicle itself.
-        let bullet_other_accel_mps2 = if with_other_b {
-            next()
-        } else {
-            bullet_accel_mps2.clone()
+        let moving = Moving {
+            target: run.target.is_some(),
+            bullet_other: has_other(Some(&run.bullet)),
+            target_other: has_other(run.target.as_ref()),
         };
-        let target_other_accel_mps2 = if with_other_t {
-            next()
-        } else {
-            target_accel_mps2.clone()
-        };
+        let channels = filtered(force, readings, chi, moving, dt_s, filters);
         let zero = contact_index(start_s, dt_s, n);
         let velocity = |a: &[f64], initial: f64| {
             let zero = zero.min(a.len());
@@ -640,26 +529,196 @@ impl AugmentedModel {
             v.extend(integrate(&a[zero..], dt_s, initial));
             v
         };
-        let bullet_velocity_mps = velocity(&bullet_accel_mps2, v0);
+        let bullet_velocity_mps = velocity(&channels.bullet_accel_mps2, v0);
         // Without a target (a rigid barrier) its acceleration is zero throughout, and so is its
         // velocity.
-        let target_velocity_mps = if with_target {
-            velocity(&target_accel_mps2, 0.0)
+        let target_velocity_mps = if moving.target {
+            velocity(&channels.target_accel_mps2, 0.0)
         } else {
             vec![0.0; n]
         };
         Prediction {
             contact_end_s,
-            force_n,
-            bullet_accel_mps2,
-            target_accel_mps2,
-            deformation_m,
+            force_n: channels.force_n,
+            bullet_accel_mps2: channels.bullet_accel_mps2,
+            target_accel_mps2: channels.target_accel_mps2,
+            deformation_m: channels.deformation_m,
             bullet_velocity_mps,
             target_velocity_mps,
-            bullet_other_accel_mps2,
-            target_other_accel_mps2,
+            bullet_other_accel_mps2: channels.bullet_other_accel_mps2,
+            target_other_accel_mps2: channels.target_other_accel_mps2,
             sensor_lags_s: Vec::new(),
         }
+    }
+}
+
+/// Which channels can move: a channel that cannot (no target, a rigid vehicle's other part) is
+/// not filtered.
+#[derive(Debug, Clone, Copy)]
+struct Moving {
+    target: bool,
+    bullet_other: bool,
+    target_other: bool,
+}
+
+/// The model's channels after the filters (units as in [`Prediction`]).
+struct Filtered {
+    force_n: Vec<f64>,
+    bullet_accel_mps2: Vec<f64>,
+    target_accel_mps2: Vec<f64>,
+    deformation_m: Vec<f64>,
+    bullet_other_accel_mps2: Vec<f64>,
+    target_other_accel_mps2: Vec<f64>,
+}
+
+/// The model's channels through the filters, in one sweep each.
+fn filtered(
+    force: Vec<f64>,
+    readings: [Vec<f64>; 4],
+    chi: Vec<f64>,
+    moving: Moving,
+    dt_s: f64,
+    filters: &[Cfc],
+) -> Filtered {
+    let [acc_b, acc_t, other_b, other_t] = readings;
+    let mut channels = vec![force, acc_b, chi];
+    for (on, x) in [
+        (moving.target, acc_t.clone()),
+        (moving.bullet_other, other_b),
+        (moving.target_other, other_t),
+    ] {
+        if on {
+            channels.push(x);
+        }
+    }
+    let mut filtered = filters
+        .iter()
+        .fold(channels, |xs, &class| cfc_filter_many(&xs, dt_s, class))
+        .into_iter();
+    let mut next = || filtered.next().expect("one filtered channel per input");
+    let (force_n, bullet_accel_mps2, deformation_m) = (next(), next(), next());
+    let target_accel_mps2 = if moving.target { next() } else { acc_t };
+    // A rigid vehicle's other part is the vehicle itself.
+    let bullet_other_accel_mps2 = if moving.bullet_other {
+        next()
+    } else {
+        bullet_accel_mps2.clone()
+    };
+    let target_other_accel_mps2 = if moving.target_other {
+        next()
+    } else {
+        target_accel_mps2.clone()
+    };
+    Filtered {
+        force_n,
+        bullet_accel_mps2,
+        target_accel_mps2,
+        deformation_m,
+        bullet_other_accel_mps2,
+        target_other_accel_mps2,
+    }
+}
+
+/// The contact as the model integrates it: both vehicles' state, the law's, and how far the
+/// parts have crushed.
+struct Integration<'m> {
+    model: &'m AugmentedModel,
+    bullet: Body,
+    target: Option<Body>,
+    /// State: bullet (x, v, y, w), target (x, v, y, w); x, v of the loaded part.
+    s: [f64; 8],
+    state: LawState,
+    failed: bool,
+    /// Largest coupling compression of (bullet, target) so far, then the largest stack
+    /// penetration of (bullet, target).
+    crushed: [f64; 4],
+    stepped_to: f64,
+    /// The derivative at the current state, when the last sample evaluated it there.
+    at_sample: Option<[f64; 8]>,
+}
+
+impl<'m> Integration<'m> {
+    fn new(model: &'m AugmentedModel) -> Integration<'m> {
+        let v0 = model.impact_speed_mps;
+        Integration {
+            model,
+            bullet: Body::new(&model.bullet, 1.0),
+            target: model.target.as_ref().map(|t| Body::new(t, -1.0)),
+            s: [0.0, v0, 0.0, v0, 0.0, 0.0, 0.0, 0.0],
+            state: LawState::new(),
+            failed: false,
+            crushed: [0.0; 4],
+            stepped_to: 0.0,
+            at_sample: None,
+        }
+    }
+
+    /// The state's derivative, the total contact force and the readings (bullet, target, each
+    /// vehicle's other part) at state `s` and `time`.
+    fn derivative(&self, s: &[f64; 8], crushed: &[f64; 4], time: f64) -> ([f64; 8], f64, [f64; 4]) {
+        let (bullet, target) = (&self.bullet, &self.target);
+        let chi = s[0] - s[4];
+        let rate = s[1] - s[5];
+        let law = self
+            .model
+            .contact_force(chi, rate, &self.state, self.failed);
+        // A second crush path carries part of the law's total force.
+        let stack_b = bullet.stack_force(bullet.stack_penetration(&s[0..4], s[4]), crushed[2]);
+        let stack_t = target.as_ref().map_or(0.0, |t| {
+            t.stack_force(t.stack_penetration(&s[4..8], s[0]), crushed[3])
+        });
+        let f = (law - stack_b - stack_t).max(0.0);
+        let (ab, ab2) = bullet.accelerations(&s[0..4], -f - stack_t, -stack_b, crushed[0], time);
+        let (at, at2) = match target {
+            Some(t) => t.accelerations(&s[4..8], f + stack_b, stack_t, crushed[1], time),
+            None => (0.0, 0.0),
+        };
+        let ds = [s[1], ab, s[3], ab2, s[5], at, s[7], at2];
+        let rb = bullet.reading(ab, ab2);
+        let rt = target.as_ref().map_or(0.0, |t| t.reading(at, at2));
+        let other_b = bullet.other_reading(ab, ab2);
+        let other_t = target.as_ref().map_or(0.0, |t| t.other_reading(at, at2));
+        (ds, f + stack_b + stack_t, [rb, rt, other_b, other_t])
+    }
+
+    /// Steps of `h` (RK4, the crush and the law's state held over a step) up to sample time `t`.
+    fn advance_to(&mut self, t: f64, h: f64) {
+        while self.stepped_to < t - 0.5 * h {
+            let held = self.crushed;
+            let first = match self.at_sample.take() {
+                Some(k1) => k1,
+                None => self.derivative(&self.s, &held, self.stepped_to).0,
+            };
+            let s = rk4_step_from(&self.s, &first, self.stepped_to, h, |x, time| {
+                self.derivative(x, &held, time).0
+            });
+            self.s = s;
+            let s = &mut self.s;
+            if self.target.is_none() {
+                s[4..8].fill(0.0);
+            }
+            let crushed = &mut self.crushed;
+            crushed[0] = crushed[0].max(self.bullet.compression(&s[0..4]));
+            crushed[2] = crushed[2].max(self.bullet.stack_penetration(&s[0..4], s[4]));
+            if let Some(t) = &self.target {
+                crushed[1] = crushed[1].max(t.compression(&s[4..8]));
+                crushed[3] = crushed[3].max(t.stack_penetration(&s[4..8], s[0]));
+            }
+            let d = s[0] - s[4];
+            self.model.law.update(d, &mut self.state);
+            if let Some(f) = self.model.contact.failure {
+                self.failed |= self.state.max_deformation() > f.deformation_m;
+            }
+            self.stepped_to += h;
+        }
+    }
+
+    /// The contact force and the readings at the current state; the next step starts from it.
+    fn sample(&mut self) -> (f64, [f64; 4]) {
+        let (ds, f, r) = self.derivative(&self.s, &self.crushed, self.stepped_to);
+        // The next step starts from this state at this time: its first stage is `ds`.
+        self.at_sample = Some(ds);
+        (f, r)
     }
 }
 

@@ -10,7 +10,7 @@
 //!
 //! A misfit is then physics outside the vocabulary, and no effect is named.
 
-use super::augmented_model::Vehicle;
+use fender_core::Role;
 use super::observation::{ChannelKind, Observation};
 use super::prediction_test::{Measures, UnfittedChannel};
 use fender_core::recording::SensorAxis;
@@ -436,10 +436,10 @@ fn lateral_motion(obs: &Observation, c: &UnfittedChannel) -> Option<LateralMotio
 
 /// The velocity change of `vehicle` along x over the contact: from its mapped accelerometer
 /// when every sample of the contact is valid there, else from the impact force's impulse over its stated mass.
-fn longitudinal_delta_v(obs: &Observation, vehicle: Vehicle) -> f64 {
+fn longitudinal_delta_v(obs: &Observation, vehicle: Role) -> f64 {
     let kind = match vehicle {
-        Vehicle::Bullet => ChannelKind::BulletAccel,
-        Vehicle::Target => ChannelKind::TargetAccel,
+        Role::Bullet => ChannelKind::BulletAccel,
+        Role::Target => ChannelKind::TargetAccel,
     };
     let span = obs.contact_index..=obs.separation_index().min(obs.len - 1);
     if let Some(a) = obs
@@ -449,12 +449,12 @@ fn longitudinal_delta_v(obs: &Observation, vehicle: Vehicle) -> f64 {
         return span.map(|i| a.values[i] * obs.dt_s).sum();
     }
     let mass = match vehicle {
-        Vehicle::Bullet => obs.bullet_mass_kg,
-        Vehicle::Target => obs.target_mass_kg.unwrap_or(f64::INFINITY),
+        Role::Bullet => obs.bullet_mass_kg,
+        Role::Target => obs.target_mass_kg.unwrap_or(f64::INFINITY),
     };
     let impulse: f64 = span.map(|i| obs.force_n[i] * obs.dt_s).sum();
     match vehicle {
-        Vehicle::Bullet => -impulse / mass,
-        Vehicle::Target => impulse / mass,
+        Role::Bullet => -impulse / mass,
+        Role::Target => impulse / mass,
     }
 }

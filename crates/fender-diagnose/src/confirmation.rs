@@ -8,7 +8,8 @@
 //! channel above its noise floor. The selection ([`super::select`]) judges the figures gathered
 //! here.
 
-use super::augmented_model::{AugmentedModel, Prediction, Vehicle};
+use fender_core::Role;
+use super::augmented_model::{AugmentedModel, Prediction};
 use super::effect::Context;
 use super::prediction_test::{self, Measures, PredictionTest};
 
@@ -27,9 +28,9 @@ impl DirectEvidence {
     /// paper's model; `None` when the model moves no part on its own or no channel no fit used
     /// is an accelerometer on such a part.
     pub fn gather(ctx: &Context, model: &AugmentedModel, prediction: &Prediction) -> Option<Self> {
-        let moves_on_its_own = |v: Vehicle| match v {
-            Vehicle::Bullet => model.bullet.second_mass.is_some(),
-            Vehicle::Target => model
+        let moves_on_its_own = |v: Role| match v {
+            Role::Bullet => model.bullet.second_mass.is_some(),
+            Role::Target => model
                 .target
                 .as_ref()
                 .is_some_and(|t| t.second_mass.is_some()),

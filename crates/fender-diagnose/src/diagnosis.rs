@@ -1,12 +1,14 @@
 //! The diagnosis result as the interchange JSON, and the explanation a reconstructionist reads.
 
-use super::augmented_model::{Prediction, Vehicle};
+use fender_core::Role;
+use super::augmented_model::Prediction;
 use super::collinearity::Collinearity;
-use super::effect::{Context, Effect};
+use super::effect::{Context, Effect, EffectId};
 use super::evidence::Evidence;
 use super::fit::{parameter_sd, Fit};
 use super::materiality::Materiality;
 use super::measurement_model::MeasurementModel;
+use super::observation::Observation;
 use super::misfit::{describe, Misfit};
 use super::prediction_test::PredictionTest;
 use super::residual::{channel_rms, locate, phases, rms, Phase};
@@ -182,7 +184,7 @@ impl Diagnosis {
 }
 
 /// Label of a candidate, e.g. `sprung_mass (target)`.
-fn label(effect: &str, vehicle: Option<Vehicle>) -> String {
+fn label(effect: &str, vehicle: Option<Role>) -> String {
     match vehicle {
         Some(v) => format!("{effect} ({})", v.name()),
         None => effect.to_string(),
@@ -222,196 +224,24 @@ fn candidate(ctx: &Context, library: &[Box<dyn Effect>], s: &Scored) -> Candidat
     }
 }
 
-/// Builds the diagnosis from the selection; `library[0]` is `none`.
+/// Builds the diagnosis from the selection of the candidates in `library`.
+///
+/// Stages: the candidates ranked, what the verdict names (the named effect, or
+/// `none` / `unexplained` with their explanation), the misfit left, the channels' figures and
+/// the adequacy test.
 pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diagnosis {
     let obs = ctx.observation;
     let baseline = ctx.baseline_prediction.clone();
     let rms_before = rms(obs, &baseline);
-    let none = sel.none.clone();
-    let none_bic = bic(ctx, none.rms, 0);
-    let mut candidates: Vec<Candidate> = sel
-        .singles
-        .iter()
-        .map(|s| candidate(ctx, library, s))
-        .collect();
-    candidates.push(Candidate {
-        effect: "none".into(),
-        vehicle: None,
-        rms_after: none.rms,
-        bic: none_bic,
-        parameters: none
-            .restitution
-            .map(|e| ("restitution".to_string(), e))
-            .into_iter()
-            .collect(),
-    });
-    candidates.sort_by(|a, b| a.bic.total_cmp(&b.bic));
-    if sel.verdict != Verdict::Effect {
-        // `none` heads the list when it is the verdict.
-        let k = candidates.iter().position(|c| c.effect == "none").unwrap();
-        let first = candidates.remove(k);
-        candidates.insert(0, first);
-    }
+    let none = &sel.none;
     let named = sel
         .chosen
         .as_ref()
         .filter(|_| sel.verdict == Verdict::Effect);
     let mismatch = locate(obs, &baseline, None);
-    let confounded: Vec<String> = if obs.force_measured {
-        Vec::new()
-    } else {
-        let mut seen = Vec::new();
-        for e in &library[1..] {
-            if let Some(t) = e.confounded_without_force() {
-                let line = format!("{}: {t}", e.name());
-                if !seen.contains(&line) {
-                    seen.push(line);
-                }
-            }
-        }
-        seen
-    };
-
-    let (
-        effect,
-        vehicle,
-        parameters,
-        parameter_sd,
-        effects,
-        chosen_prediction,
-        window,
-        explanation,
-        alike,
-    ) = match named {
-        Some(s) => {
-            let chosen = effect_of(ctx, library, s);
-            let pair = chosen.effect();
-            let window = locate(obs, &s.fit.prediction, Some(&none.prediction))
-                .or(mismatch)
-                .unwrap_or((0.0, obs.separation_s));
-            let alike: Vec<String> = sel
-                .singles
-                .iter()
-                .filter(|g| {
-                    g.first != s.first
-                        && library[g.first].name() != pair.name()
-                        && g.fit.rms <= s.fit.rms * (1.0 + INDISTINGUISHABLE)
-                })
-                .map(|g| scored_label(library, g))
-                .collect();
-            let sd = parameter_sd(ctx, pair, &s.fit);
-            // The members and their parameters' positions; a member that changes no reported
-            // figure is not named.
-            let split = library[s.first].parameters(ctx).len();
-            let members: Vec<(usize, std::ops::Range<usize>)> =
-                std::iter::once((s.first, 0..split))
-                    .chain(s.second.map(|j| (j, split..s.fit.values.len())))
-                    .collect();
-            let (named, dropped): (Vec<_>, Vec<_>) = members
-                .into_iter()
-                .partition(|(i, _)| sel.unnamed_member.is_none_or(|u| u.index != *i));
-            let parameter_sd: BTreeMap<String, f64> = named
-                .iter()
-                .flat_map(|(i, r)| {
-                    let names = library[*i].parameters(ctx);
-                    names
-                        .into_iter()
-                        .map(|p| p.name.to_string())
-                        .zip(sd[r.clone()].to_vec())
-                })
-                .collect();
-            // Both members of a pair report with the mass the other fitted; one named alone
-            // reports by itself.
-            let reported: Vec<Vec<(&'static str, f64)>> = match &chosen {
-                Chosen::Pair(p) if named.len() == 2 => {
-                    p.members_reported(ctx, &s.fit.values).into()
-                }
-                _ => named
-                    .iter()
-                    .map(|(i, r)| library[*i].reported(ctx, &s.fit.values[r.clone()]))
-                    .collect(),
-            };
-            let effects: Vec<NamedEffect> = named
-                .iter()
-                .zip(reported)
-                .map(|((i, _), parameters)| NamedEffect {
-                    effect: library[*i].name().into(),
-                    vehicle: library[*i].vehicle().map(|v| v.name().into()),
-                    parameters: map(parameters),
-                })
-                .collect();
-            let (text, e, values) = match (&dropped[..], &named[..]) {
-                ([(d, dr)], [(i, r)]) => {
-                    let e = library[*i].as_ref();
-                    let member = Fit {
-                        values: s.fit.values[r.clone()].to_vec(),
-                        ..s.fit.clone()
-                    };
-                    let mut text =
-                        explain_effect(ctx, e, &member, rms_before, window, &alike, &sel);
-                    let why = match sel.unnamed_member.map(|u| u.why) {
-                        Some(Unnamed::NotSignificant { bic_gain, margin }) => format!(
-                            "Only with it does the fit pass the adequacy test, but it lowers the BIC by {bic_gain:.1} against the {margin:.1} a second effect must clear, so it is not named."
-                        ),
-                        _ => "It changes no reported figure by more than its tolerance, so it is not named.".into(),
-                    };
-                    text.push_str(&format!(
-                        " The fit that is adequate also holds a small {}: {} {why}",
-                        label(library[*d].name(), library[*d].vehicle()),
-                        library[*d].meaning(ctx, &s.fit.values[dr.clone()])
-                    ));
-                    (text, e, member.values)
-                }
-                _ => (
-                    explain_effect(ctx, pair, &s.fit, rms_before, window, &alike, &sel),
-                    pair,
-                    s.fit.values.clone(),
-                ),
-            };
-            (
-                e.name().to_string(),
-                e.vehicle().map(|v| v.name().to_string()),
-                map(e.reported(ctx, &values)),
-                parameter_sd,
-                effects,
-                s.fit.prediction.clone(),
-                window,
-                text,
-                alike,
-            )
-        }
-        None => {
-            let window = mismatch.unwrap_or((0.0, obs.separation_s));
-            let best = sel
-                .singles
-                .first()
-                .map(|s| (scored_label(library, s), s.fit.rms));
-            let (name, text) = if sel.verdict == Verdict::Unexplained {
-                let partial = sel.chosen.as_ref().map(|s| {
-                    let meaning = effect_of(ctx, library, s)
-                        .effect()
-                        .meaning(ctx, &s.fit.values);
-                    (format!("{} ({meaning})", scored_label(library, s)), &s.fit)
-                });
-                (
-                    "unexplained",
-                    explain_unexplained(ctx, none.rms, partial, &sel),
-                )
-            } else {
-                ("none", explain_none(ctx, none.rms, &sel, best, mismatch))
-            };
-            (
-                name.to_string(),
-                None,
-                BTreeMap::new(),
-                BTreeMap::new(),
-                Vec::new(),
-                none.prediction.clone(),
-                window,
-                text,
-                Vec::new(),
-            )
-        }
+    let answer = match named {
+        Some(s) => named_answer(ctx, library, &sel, s, rms_before, mismatch),
+        None => unnamed_answer(ctx, library, &sel, mismatch),
     };
     let misfit_of = match (&sel.chosen, sel.verdict) {
         (Some(s), Verdict::Effect | Verdict::Unexplained) => &s.fit.prediction,
@@ -421,73 +251,41 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
     // An unexplained misfit is reported where it is left, not where the paper's model misfits.
     let window = match (&misfit, sel.verdict) {
         (Some(m), Verdict::Unexplained) => (m.window_s[0], m.window_s[1]),
-        _ => window,
+        _ => answer.window,
     };
-    let augmented = chosen_prediction;
+    let augmented = answer.prediction;
     let restitution = named
         .and_then(|s| s.fit.restitution)
         .or(none.restitution)
         .unwrap_or(f64::NAN);
-    let rms_after = rms(obs, &augmented);
-    let before = channel_rms(obs, &baseline);
-    let after = channel_rms(obs, &augmented);
-    let channels = obs
-        .channels
-        .iter()
-        .zip(before.iter().zip(&after))
-        .map(|(c, (b, a))| ChannelFigures {
-            channel: c.kind.name().into(),
-            scale: c.scale,
-            noise: c.noise,
-            adequacy_noise: c.adequacy_noise,
-            rms_before: b.1,
-            rms_after: a.1,
-        })
-        .collect();
-    let adequacy_of = sel
-        .chosen
-        .as_ref()
-        .map_or(&none.prediction, |s| &s.fit.prediction);
-    let adequacy = Adequacy {
-        test: format!(
-            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors (its pre-impact floor, or its quiet tail's scatter after the last contact when that is larger) or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, or, where a channel stays above that, the model moves part of a vehicle on its own and that part's accelerometer, which no fit used, is predicted below {MIN_IMPROVEMENT} of the paper's model's residual, with every other longitudinal channel no fit used predicted better; and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
-        ),
-        rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
-        channels_left: channels_left(obs, adequacy_of, &none.prediction),
-        held_out_passed: sel.held_out.passes(),
-        confirmed_by: sel
-            .confirmation
-            .as_ref()
-            .map_or_else(Vec::new, |c| c.direct.clone()),
-    };
     Diagnosis {
-        effect,
-        vehicle,
+        effect: answer.effect,
+        vehicle: answer.vehicle,
         window_s: [window.0, window.1],
-        explanation,
-        parameters,
-        parameter_sd,
-        effects,
+        explanation: answer.explanation,
+        parameters: answer.parameters,
+        parameter_sd: answer.parameter_sd,
+        effects: answer.effects,
         fit: FitFigures {
             rms_before,
-            rms_after,
+            rms_after: rms(obs, &augmented),
             held_out: sel.held_out.clone(),
         },
-        candidates,
+        candidates: ranked_candidates(ctx, library, &sel),
         phase: phases(obs, window.0, window.1),
         noise_floor: obs.noise_floor(),
         noise_source: obs.noise_source.into(),
         qs_curve_scatter_n: obs.qs_curve_scatter_n,
-        indistinguishable_from: alike,
+        indistinguishable_from: answer.alike,
         restitution_eq8: match ctx.baseline.law.rule() {
             fender_core::law::ReboundRule::RestitutionLine { restitution } => restitution,
             fender_core::law::ReboundRule::QsBranch => f64::NAN,
         },
         restitution,
-        channels,
+        channels: channel_figures(obs, &baseline, &augmented),
         evidence: ctx.evidence.clone(),
         verdict: sel.verdict,
-        adequacy,
+        adequacy: adequacy(obs, &sel),
         materiality: sel.materiality.clone(),
         misfit,
         best_partial: sel
@@ -501,7 +299,7 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
             .iter()
             .map(|(k, v)| (k.to_string(), *v))
             .collect(),
-        confounded_without_force: confounded,
+        confounded_without_force: confounded_without_force(obs, library),
         prediction_test: Vec::new(),
         prediction_skipped: Vec::new(),
         collinearity: ctx.collinearity.cloned(),
@@ -509,6 +307,276 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
         augmented,
         validated: misfit_of.clone(),
         time_base_s: (obs.start_s, obs.dt_s),
+    }
+}
+
+/// Every candidate by BIC, `none` included (first when it is the verdict).
+fn ranked_candidates(ctx: &Context, library: &[Box<dyn Effect>], sel: &Selection) -> Vec<Candidate> {
+    let none = &sel.none;
+    let mut candidates: Vec<Candidate> = sel
+        .singles
+        .iter()
+        .map(|s| candidate(ctx, library, s))
+        .collect();
+    candidates.push(Candidate {
+        effect: "none".into(),
+        vehicle: None,
+        rms_after: none.rms,
+        bic: bic(ctx, none.rms, 0),
+        parameters: none
+            .restitution
+            .map(|e| ("restitution".to_string(), e))
+            .into_iter()
+            .collect(),
+    });
+    candidates.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    if sel.verdict != Verdict::Effect {
+        // `none` heads the list when it is the verdict.
+        let k = candidates.iter().position(|c| c.effect == "none").unwrap();
+        let first = candidates.remove(k);
+        candidates.insert(0, first);
+    }
+    candidates
+}
+
+/// Without a force channel, what each effect can no longer be told apart from (once each).
+fn confounded_without_force(obs: &Observation, library: &[Box<dyn Effect>]) -> Vec<String> {
+    let mut seen = Vec::new();
+    if obs.force_measured {
+        return seen;
+    }
+    for e in library.iter().filter(|e| e.id() != EffectId::None) {
+        if let Some(t) = e.confounded_without_force() {
+            let line = format!("{}: {t}", e.name());
+            if !seen.contains(&line) {
+                seen.push(line);
+            }
+        }
+    }
+    seen
+}
+
+/// What the verdict names: the JSON's effect fields and the prediction behind them.
+struct Answer {
+    effect: String,
+    vehicle: Option<String>,
+    parameters: BTreeMap<String, f64>,
+    parameter_sd: BTreeMap<String, f64>,
+    effects: Vec<NamedEffect>,
+    prediction: Prediction,
+    window: (f64, f64),
+    explanation: String,
+    alike: Vec<String>,
+}
+
+/// A member of the chosen model: its library index and its parameters' positions in the fit.
+type Member = (usize, std::ops::Range<usize>);
+
+/// The answer of verdict `effect`: the chosen model `s`, its members named (a member that
+/// changes no reported figure is not), their parameters and uncertainties, and the
+/// explanation.
+fn named_answer(
+    ctx: &Context,
+    library: &[Box<dyn Effect>],
+    sel: &Selection,
+    s: &Scored,
+    rms_before: f64,
+    mismatch: Option<(f64, f64)>,
+) -> Answer {
+    let obs = ctx.observation;
+    let chosen = effect_of(ctx, library, s);
+    let pair = chosen.effect();
+    let window = locate(obs, &s.fit.prediction, Some(&sel.none.prediction))
+        .or(mismatch)
+        .unwrap_or((0.0, obs.separation_s));
+    let alike: Vec<String> = sel
+        .singles
+        .iter()
+        .filter(|g| {
+            g.first != s.first
+                && library[g.first].id() != pair.id()
+                && g.fit.rms <= s.fit.rms * (1.0 + INDISTINGUISHABLE)
+        })
+        .map(|g| scored_label(library, g))
+        .collect();
+    let split = library[s.first].parameters(ctx).len();
+    let members: Vec<Member> = std::iter::once((s.first, 0..split))
+        .chain(s.second.map(|j| (j, split..s.fit.values.len())))
+        .collect();
+    let (named, dropped): (Vec<Member>, Vec<Member>) = members
+        .into_iter()
+        .partition(|(i, _)| sel.unnamed_member.is_none_or(|u| u.index != *i));
+    let sd = parameter_sd(ctx, pair, &s.fit);
+    let parameter_sd: BTreeMap<String, f64> = named
+        .iter()
+        .flat_map(|(i, r)| {
+            let names = library[*i].parameters(ctx);
+            names
+                .into_iter()
+                .map(|p| p.name.to_string())
+                .zip(sd[r.clone()].to_vec())
+        })
+        .collect();
+    let effects = named_effects(ctx, library, &chosen, s, &named);
+    let (explanation, e, values) = match (&dropped[..], &named[..]) {
+        ([(d, dr)], [(i, r)]) => {
+            let e = library[*i].as_ref();
+            let member = Fit {
+                values: s.fit.values[r.clone()].to_vec(),
+                ..s.fit.clone()
+            };
+            let mut text = explain_effect(ctx, e, &member, rms_before, window, &alike, sel);
+            text.push_str(&unnamed_member_note(ctx, library, sel, s, (*d, dr.clone())));
+            (text, e, member.values)
+        }
+        _ => (
+            explain_effect(ctx, pair, &s.fit, rms_before, window, &alike, sel),
+            pair,
+            s.fit.values.clone(),
+        ),
+    };
+    Answer {
+        effect: e.name().to_string(),
+        vehicle: e.vehicle().map(|v| v.name().to_string()),
+        parameters: map(e.reported(ctx, &values)),
+        parameter_sd,
+        effects,
+        prediction: s.fit.prediction.clone(),
+        window,
+        explanation,
+        alike,
+    }
+}
+
+/// The named members with their reported parameters: both members of a pair report with the
+/// mass the other fitted; one named alone reports by itself.
+fn named_effects(
+    ctx: &Context,
+    library: &[Box<dyn Effect>],
+    chosen: &Chosen,
+    s: &Scored,
+    named: &[Member],
+) -> Vec<NamedEffect> {
+    let reported: Vec<Vec<(&'static str, f64)>> = match chosen {
+        Chosen::Pair(p) if named.len() == 2 => p.members_reported(ctx, &s.fit.values).into(),
+        _ => named
+            .iter()
+            .map(|(i, r)| library[*i].reported(ctx, &s.fit.values[r.clone()]))
+            .collect(),
+    };
+    named
+        .iter()
+        .zip(reported)
+        .map(|((i, _), parameters)| NamedEffect {
+            effect: library[*i].name().into(),
+            vehicle: library[*i].vehicle().map(|v| v.name().into()),
+            parameters: map(parameters),
+        })
+        .collect()
+}
+
+/// The explanation's note on a pair's member that is not named, and why.
+fn unnamed_member_note(
+    ctx: &Context,
+    library: &[Box<dyn Effect>],
+    sel: &Selection,
+    s: &Scored,
+    (d, dr): Member,
+) -> String {
+    let why = match sel.unnamed_member.map(|u| u.why) {
+        Some(Unnamed::NotSignificant { bic_gain, margin }) => format!(
+            "Only with it does the fit pass the adequacy test, but it lowers the BIC by {bic_gain:.1} against the {margin:.1} a second effect must clear, so it is not named."
+        ),
+        _ => "It changes no reported figure by more than its tolerance, so it is not named.".into(),
+    };
+    format!(
+        " The fit that is adequate also holds a small {}: {} {why}",
+        label(library[d].name(), library[d].vehicle()),
+        library[d].meaning(ctx, &s.fit.values[dr])
+    )
+}
+
+/// The answer of verdicts `none`, `immaterial` and `unexplained`: the refined paper's model
+/// and the explanation.
+fn unnamed_answer(
+    ctx: &Context,
+    library: &[Box<dyn Effect>],
+    sel: &Selection,
+    mismatch: Option<(f64, f64)>,
+) -> Answer {
+    let none = &sel.none;
+    let window = mismatch.unwrap_or((0.0, ctx.observation.separation_s));
+    let best = sel
+        .singles
+        .first()
+        .map(|s| (scored_label(library, s), s.fit.rms));
+    let (name, text) = if sel.verdict == Verdict::Unexplained {
+        let partial = sel.chosen.as_ref().map(|s| {
+            let meaning = effect_of(ctx, library, s)
+                .effect()
+                .meaning(ctx, &s.fit.values);
+            (format!("{} ({meaning})", scored_label(library, s)), &s.fit)
+        });
+        (
+            "unexplained",
+            explain_unexplained(ctx, none.rms, partial, sel),
+        )
+    } else {
+        ("none", explain_none(ctx, none.rms, sel, best, mismatch))
+    };
+    Answer {
+        effect: name.to_string(),
+        vehicle: None,
+        parameters: BTreeMap::new(),
+        parameter_sd: BTreeMap::new(),
+        effects: Vec::new(),
+        prediction: none.prediction.clone(),
+        window,
+        explanation: text,
+        alike: Vec::new(),
+    }
+}
+
+/// Each channel's scale, noise floors and residuals before and after.
+fn channel_figures(
+    obs: &Observation,
+    baseline: &Prediction,
+    augmented: &Prediction,
+) -> Vec<ChannelFigures> {
+    let before = channel_rms(obs, baseline);
+    let after = channel_rms(obs, augmented);
+    obs.channels
+        .iter()
+        .zip(before.iter().zip(&after))
+        .map(|(c, (b, a))| ChannelFigures {
+            channel: c.kind.name().into(),
+            scale: c.scale,
+            noise: c.noise,
+            adequacy_noise: c.adequacy_noise,
+            rms_before: b.1,
+            rms_after: a.1,
+        })
+        .collect()
+}
+
+/// The adequacy test the chosen model passed (or the best candidate failed).
+fn adequacy(obs: &Observation, sel: &Selection) -> Adequacy {
+    let none = &sel.none;
+    let adequacy_of = sel
+        .chosen
+        .as_ref()
+        .map_or(&none.prediction, |s| &s.fit.prediction);
+    Adequacy {
+        test: format!(
+            "named only if in every channel the residual is within {ADEQUATE_NOISE} of that channel's noise floors (its pre-impact floor, or its quiet tail's scatter after the last contact when that is larger) or below {ADEQUATE_FRACTION} of the paper's model's (refined ε) there, or, where a channel stays above that, the model moves part of a vehicle on its own and that part's accelerometer, which no fit used, is predicted below {MIN_IMPROVEMENT} of the paper's model's residual, with every other longitudinal channel no fit used predicted better; and held out it lowers the paper's model's residual below {MIN_IMPROVEMENT} of it with no channel clearly worse"
+        ),
+        rms_after: sel.chosen.as_ref().map_or(none.rms, |s| s.fit.rms),
+        channels_left: channels_left(obs, adequacy_of, &none.prediction),
+        held_out_passed: sel.held_out.passes(),
+        confirmed_by: sel
+            .confirmation
+            .as_ref()
+            .map_or_else(Vec::new, |c| c.direct.clone()),
     }
 }
 

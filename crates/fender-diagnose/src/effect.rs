@@ -2,7 +2,8 @@
 //! parameters and a way to add it to the model. The candidate library (the effects), the fitting
 //! ([`super::fit`]) and the selection ([`super::select`]) are separate parts.
 
-use super::augmented_model::{AugmentedModel, Prediction, Vehicle};
+use fender_core::Role;
+use super::augmented_model::{AugmentedModel, Prediction};
 use super::collinearity::Collinearity;
 use super::evidence::Evidence;
 use super::observation::Observation;
@@ -36,22 +37,22 @@ pub struct Context<'a> {
     pub unfitted: &'a [UnfittedChannel],
     /// A vehicle's mass as the other member of a pair fitted it (a mass error), kg, in place of
     /// the stated one: what a member of a pair reports of that vehicle's parts. `None` in fits.
-    pub fitted_mass: Option<(Vehicle, f64)>,
+    pub fitted_mass: Option<(Role, f64)>,
 }
 
 impl Context<'_> {
     /// Mass of `vehicle`, kg (the bullet's for a barrier): the stated one, or
     /// [`Context::fitted_mass`] where that gives one.
-    pub fn mass_of(&self, vehicle: Vehicle) -> f64 {
+    pub fn mass_of(&self, vehicle: Role) -> f64 {
         match (self.fitted_mass, vehicle) {
             (Some((v, m)), _) if v == vehicle => m,
-            (_, Vehicle::Bullet) => self.observation.bullet_mass_kg,
-            (_, Vehicle::Target) => self.observation.target_mass_kg.unwrap_or(0.0),
+            (_, Role::Bullet) => self.observation.bullet_mass_kg,
+            (_, Role::Target) => self.observation.target_mass_kg.unwrap_or(0.0),
         }
     }
 
     /// This context with `fitted_mass` in place of a stated mass.
-    fn with_fitted_mass(&self, fitted_mass: Option<(Vehicle, f64)>) -> Self {
+    fn with_fitted_mass(&self, fitted_mass: Option<(Role, f64)>) -> Self {
         Context {
             fitted_mass,
             ..*self
@@ -59,12 +60,53 @@ impl Context<'_> {
     }
 }
 
+/// Which physics of the interchange vocabulary an effect is. Its [`EffectId::name`] is the JSON
+/// `effect` value; the variants of one kind in the library (a sprung mass with or without free
+/// play, or as an engine stack; rate dependence linear or as a power) share it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[non_exhaustive]
+pub enum EffectId {
+    /// The paper's model as it stands.
+    None,
+    /// A part of a vehicle moving on its own against the instrumented body.
+    SprungMass,
+    /// A bumper force that grows with the deformation rate.
+    RateDependence,
+    /// A bumper component that breaks and sheds force.
+    Fracture,
+    /// Braking or rolling resistance at the tyres.
+    TireForces,
+    /// A vehicle mass other than stated.
+    MassError,
+    /// An accelerometer's zero offset.
+    SensorBias,
+}
+
+impl EffectId {
+    /// The interchange effect name (`none`, `sprung_mass`, `rate_dependence`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            EffectId::None => "none",
+            EffectId::SprungMass => "sprung_mass",
+            EffectId::RateDependence => "rate_dependence",
+            EffectId::Fracture => "fracture",
+            EffectId::TireForces => "tire_forces",
+            EffectId::MassError => "mass_error",
+            EffectId::SensorBias => "sensor_bias",
+        }
+    }
+}
+
 /// One candidate piece of missing physics.
 pub trait Effect: Send + Sync {
-    /// The interchange effect name (`sprung_mass`, `rate_dependence`, ...).
-    fn name(&self) -> &'static str;
+    /// Which physics it is.
+    fn id(&self) -> EffectId;
+    /// The interchange effect name, [`EffectId::name`] of its identity.
+    fn name(&self) -> &'static str {
+        self.id().name()
+    }
     /// The vehicle it acts on, if it belongs to one.
-    fn vehicle(&self) -> Option<Vehicle>;
+    fn vehicle(&self) -> Option<Role>;
     /// Whether it is a candidate for this recording at all (physics it cannot show is not tried).
     fn applies(&self, _obs: &Observation) -> bool {
         true
@@ -101,7 +143,7 @@ pub trait Effect: Send + Sync {
     }
     /// The mass it gives a vehicle in place of the stated one at `values`, kg (a mass error);
     /// `None` when it leaves the masses as stated.
-    fn fitted_mass(&self, _values: &[f64]) -> Option<(Vehicle, f64)> {
+    fn fitted_mass(&self, _values: &[f64]) -> Option<(Role, f64)> {
         None
     }
     /// What this effect cannot be told apart from when the recording has no force channel and
@@ -123,11 +165,11 @@ pub struct Pair<'a> {
 }
 
 impl Effect for Pair<'_> {
-    fn name(&self) -> &'static str {
-        self.first.name()
+    fn id(&self) -> EffectId {
+        self.first.id()
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         self.first.vehicle()
     }
 
@@ -170,7 +212,7 @@ impl Effect for Pair<'_> {
         )
     }
 
-    fn fitted_mass(&self, values: &[f64]) -> Option<(Vehicle, f64)> {
+    fn fitted_mass(&self, values: &[f64]) -> Option<(Role, f64)> {
         let (a, b) = values.split_at(values.len() - self.second_len());
         self.first.fitted_mass(a).or(self.second.fitted_mass(b))
     }
@@ -233,14 +275,14 @@ impl<'a> Pair<'a> {
 
 /// The vehicles a per-vehicle effect can be fitted to in this case: the bullet, and the target
 /// when there is one with an accelerometer.
-pub fn instrumented_vehicles(obs: &Observation) -> Vec<Vehicle> {
+pub fn instrumented_vehicles(obs: &Observation) -> Vec<Role> {
     use super::observation::ChannelKind;
     let mut v = Vec::new();
     if obs.channel(ChannelKind::BulletAccel).is_some() {
-        v.push(Vehicle::Bullet);
+        v.push(Role::Bullet);
     }
     if obs.target_mass_kg.is_some() && obs.channel(ChannelKind::TargetAccel).is_some() {
-        v.push(Vehicle::Target);
+        v.push(Role::Target);
     }
     v
 }
@@ -248,11 +290,11 @@ pub fn instrumented_vehicles(obs: &Observation) -> Vec<Vehicle> {
 /// Mutable blocks of `vehicle` in `model`.
 pub fn blocks_mut(
     model: &mut AugmentedModel,
-    vehicle: Vehicle,
+    vehicle: Role,
 ) -> &mut super::augmented_model::VehicleBlocks {
     match vehicle {
-        Vehicle::Bullet => &mut model.bullet,
-        Vehicle::Target => model.target.as_mut().expect("target present"),
+        Role::Bullet => &mut model.bullet,
+        Role::Target => model.target.as_mut().expect("target present"),
     }
 }
 

@@ -2,7 +2,7 @@
 //! momentum and impulse balance, accelerometer offsets before impact, accelerations after
 //! separation, IF against the QS curve, and the paper's energy check (E_afcm vs E_afc).
 
-use super::augmented_model::Vehicle;
+use fender_core::Role;
 use super::observation::{ChannelKind, Observation};
 use fender_core::law::BumperLaw;
 use fender_core::recording::integrate;
@@ -61,7 +61,7 @@ pub struct Evidence {
 
 impl Evidence {
     /// The figures for `vehicle`, if it is instrumented.
-    pub fn vehicle(&self, vehicle: Vehicle) -> Option<&VehicleEvidence> {
+    pub fn vehicle(&self, vehicle: Role) -> Option<&VehicleEvidence> {
         self.vehicles.iter().find(|v| v.vehicle == vehicle.name())
     }
 }
@@ -72,69 +72,38 @@ fn mean(x: &[f64], min: usize) -> Option<f64> {
 }
 
 /// Computes the evidence of `obs` against the QS law.
+///
+/// Stages: each instrumented vehicle's M·A against IF, the momentum balance, IF against the QS
+/// curve with the energy absorbed to maximum deformation, and the paper's checks.
 pub fn gather(obs: &Observation, law: &BumperLaw) -> Evidence {
-    let force = &obs.force_n;
     let zero = obs.contact_index;
     let sep = obs.separation_index();
     let peak_i = obs.index_at(obs.peak_force_s);
-    let peak = force[peak_i].max(f64::MIN_POSITIVE);
-    let impulse: f64 = integrate(&force[zero..=sep.max(zero)], obs.dt_s, 0.0)
-        .last()
-        .copied()
-        .unwrap_or(0.0);
-    let after = obs.index_at(obs.separation_s + 0.01);
-    let mut vehicles = Vec::new();
-    for (vehicle, accel, velocity, mass, sign) in [
+    let peak = obs.force_n[peak_i].max(f64::MIN_POSITIVE);
+    let vehicles = [
         (
-            Vehicle::Bullet,
+            Role::Bullet,
             ChannelKind::BulletAccel,
             ChannelKind::BulletVelocity,
             Some(obs.bullet_mass_kg),
             -1.0,
         ),
         (
-            Vehicle::Target,
+            Role::Target,
             ChannelKind::TargetAccel,
             ChannelKind::TargetVelocity,
             obs.target_mass_kg,
             1.0,
         ),
-    ] {
+    ]
+    .into_iter()
+    .filter_map(|(vehicle, accel, velocity, mass, sign)| {
         let (Some(a), Some(v), Some(m)) = (obs.channel(accel), obs.channel(velocity), mass) else {
-            continue;
+            return None;
         };
-        let a = &a.values;
-        let (mut early, mut early_f, mut late, mut late_f) = (0.0, 0.0, 0.0, 0.0);
-        let (mut largest, mut largest_t) = (0.0f64, 0.0);
-        for i in zero..=sep {
-            let ma = sign * m * a[i];
-            if force[i] > 0.3 * peak {
-                if i <= peak_i {
-                    early += ma;
-                    early_f += force[i];
-                } else {
-                    late += ma;
-                    late_f += force[i];
-                }
-            }
-            let d = (ma - force[i]) / peak;
-            if d.abs() > largest.abs() {
-                largest = d;
-                largest_t = obs.time(i);
-            }
-        }
-        let dv = v.values[sep] - v.values[zero];
-        vehicles.push(VehicleEvidence {
-            vehicle: vehicle.name(),
-            accel_force_ratio_early: early / early_f.max(f64::MIN_POSITIVE),
-            accel_force_ratio_late: late / late_f.max(f64::MIN_POSITIVE),
-            accel_force_largest_departure: largest,
-            accel_force_largest_departure_s: largest_t,
-            pre_impact_accel_mps2: mean(&a[..zero], 20),
-            post_separation_accel_mps2: mean(&a[after.min(a.len())..], 20),
-            impulse_ratio: m * dv.abs() / impulse.max(f64::MIN_POSITIVE),
-        });
-    }
+        Some(vehicle_evidence(obs, vehicle, &a.values, &v.values, (m, sign)))
+    })
+    .collect();
     let momentum_imbalance = match (
         obs.channel(ChannelKind::BulletVelocity),
         obs.channel(ChannelKind::TargetVelocity),
@@ -149,23 +118,7 @@ pub fn gather(obs: &Observation, law: &BumperLaw) -> Evidence {
     };
     let chi = obs.deformation();
     let max_def_i = obs.index_at(obs.max_deformation_s);
-    let d_max = chi[max_def_i].max(f64::MIN_POSITIVE);
-    let qs = law.compression();
-    let (mut e_f, mut e_q, mut l_f, mut l_q) = (0.0, 0.0, 0.0, 0.0);
-    let mut energy = 0.0;
-    for i in zero..=max_def_i {
-        let q = qs.force(chi[i]).max(0.0);
-        if chi[i] < 0.4 * d_max {
-            e_f += force[i];
-            e_q += q;
-        } else if chi[i] > 0.6 * d_max {
-            l_f += force[i];
-            l_q += q;
-        }
-        if i > zero {
-            energy += 0.5 * (force[i] + force[i - 1]) * (chi[i] - chi[i - 1]);
-        }
-    }
+    let qs = against_qs(obs, law, &chi, max_def_i);
     let reduced = match obs.target_mass_kg {
         Some(mt) => obs.bullet_mass_kg * mt / (obs.bullet_mass_kg + mt),
         None => obs.bullet_mass_kg,
@@ -186,11 +139,101 @@ pub fn gather(obs: &Observation, law: &BumperLaw) -> Evidence {
     Evidence {
         vehicles,
         momentum_imbalance,
-        early_force_over_qs: e_f / e_q.max(f64::MIN_POSITIVE),
-        late_force_over_qs: l_f / l_q.max(f64::MIN_POSITIVE),
-        force_drop: force_drop(obs, force, &chi, law, max_def_i, peak),
-        energy_ratio: energy / e_afc,
+        early_force_over_qs: qs.early,
+        late_force_over_qs: qs.late,
+        force_drop: force_drop(obs, &obs.force_n, &chi, law, max_def_i, peak),
+        energy_ratio: qs.energy_j / e_afc,
         max_deformation_minus_common_velocity_s: common_velocity.map(|t| obs.max_deformation_s - t),
+    }
+}
+
+/// One vehicle's M·A against IF over the pulse, its accelerometer's means before impact and
+/// after separation, and its impulse ratio; `a` and `v` are its acceleration and velocity, M
+/// its mass and `sign` the one that makes M·A push like IF (−1 for the bullet).
+fn vehicle_evidence(
+    obs: &Observation,
+    vehicle: Role,
+    a: &[f64],
+    v: &[f64],
+    (m, sign): (f64, f64),
+) -> VehicleEvidence {
+    let force = &obs.force_n;
+    let zero = obs.contact_index;
+    let sep = obs.separation_index();
+    let peak_i = obs.index_at(obs.peak_force_s);
+    let peak = force[peak_i].max(f64::MIN_POSITIVE);
+    let impulse: f64 = integrate(&force[zero..=sep.max(zero)], obs.dt_s, 0.0)
+        .last()
+        .copied()
+        .unwrap_or(0.0);
+    let after = obs.index_at(obs.separation_s + 0.01);
+    let (mut early, mut early_f, mut late, mut late_f) = (0.0, 0.0, 0.0, 0.0);
+    let (mut largest, mut largest_t) = (0.0f64, 0.0);
+    for i in zero..=sep {
+        let ma = sign * m * a[i];
+        if force[i] > 0.3 * peak {
+            if i <= peak_i {
+                early += ma;
+                early_f += force[i];
+            } else {
+                late += ma;
+                late_f += force[i];
+            }
+        }
+        let d = (ma - force[i]) / peak;
+        if d.abs() > largest.abs() {
+            largest = d;
+            largest_t = obs.time(i);
+        }
+    }
+    let dv = v[sep] - v[zero];
+    VehicleEvidence {
+        vehicle: vehicle.name(),
+        accel_force_ratio_early: early / early_f.max(f64::MIN_POSITIVE),
+        accel_force_ratio_late: late / late_f.max(f64::MIN_POSITIVE),
+        accel_force_largest_departure: largest,
+        accel_force_largest_departure_s: largest_t,
+        pre_impact_accel_mps2: mean(&a[..zero], 20),
+        post_separation_accel_mps2: mean(&a[after.min(a.len())..], 20),
+        impulse_ratio: m * dv.abs() / impulse.max(f64::MIN_POSITIVE),
+    }
+}
+
+/// IF against the QS curve, and the energy it absorbed.
+struct AgainstQs {
+    /// ΣIF / ΣF_QS(χ) while χ < 40 % of its maximum.
+    early: f64,
+    /// ΣIF / ΣF_QS(χ) while χ is above 60 % of its maximum.
+    late: f64,
+    /// ∫IF dχ to maximum deformation (E_afcm), J.
+    energy_j: f64,
+}
+
+/// IF against the QS curve from contact to the maximum deformation at `max_def_i`.
+fn against_qs(obs: &Observation, law: &BumperLaw, chi: &[f64], max_def_i: usize) -> AgainstQs {
+    let force = &obs.force_n;
+    let zero = obs.contact_index;
+    let d_max = chi[max_def_i].max(f64::MIN_POSITIVE);
+    let qs = law.compression();
+    let (mut e_f, mut e_q, mut l_f, mut l_q) = (0.0, 0.0, 0.0, 0.0);
+    let mut energy = 0.0;
+    for i in zero..=max_def_i {
+        let q = qs.force(chi[i]).max(0.0);
+        if chi[i] < 0.4 * d_max {
+            e_f += force[i];
+            e_q += q;
+        } else if chi[i] > 0.6 * d_max {
+            l_f += force[i];
+            l_q += q;
+        }
+        if i > zero {
+            energy += 0.5 * (force[i] + force[i - 1]) * (chi[i] - chi[i - 1]);
+        }
+    }
+    AgainstQs {
+        early: e_f / e_q.max(f64::MIN_POSITIVE),
+        late: l_f / l_q.max(f64::MIN_POSITIVE),
+        energy_j: energy,
     }
 }
 

@@ -40,6 +40,7 @@ pub use collinearity::{
     ASSUMED_SIDE_SPACING_M, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG,
 };
 pub use diagnosis::{Adequacy, Candidate, ChannelFigures, Diagnosis, FitFigures, NamedEffect};
+pub use effect::EffectId;
 pub use fit::predict;
 pub use materiality::Materiality;
 pub use measurement_model::{ClippedChannel, DeformationConvention, MeasurementModel};

@@ -3,7 +3,8 @@
 //! diagnosed model, each compared only inside the span its sensor is declared valid. A model that
 //! names the right physics predicts what it never saw better than the paper's model.
 
-use super::augmented_model::{Prediction, Vehicle};
+use fender_core::Role;
+use super::augmented_model::Prediction;
 use super::measurement_model::{COMPARISON_CFC, FILTER_GUARD_S};
 use fender_core::recording::{
     cfc_filter, unmapped_sensors, SensorAxis, SensorQuantity, UnmappedSensor,
@@ -35,7 +36,7 @@ pub struct UnfittedChannel {
     /// The channel as read (SI units, the recording's class, time zero at first contact).
     pub source: UnmappedSensor,
     /// The vehicle it is on.
-    pub vehicle: Vehicle,
+    pub vehicle: Role,
     /// What it measures.
     pub measures: Measures,
     /// Its valid samples in the comparison band, filtered once when the channel is read.
@@ -73,13 +74,13 @@ pub struct PredictionTest {
 }
 
 /// What `p` predicts for an accelerometer measuring `m` on `vehicle`.
-fn predicted(p: &Prediction, vehicle: Vehicle, m: Measures) -> Option<&[f64]> {
+fn predicted(p: &Prediction, vehicle: Role, m: Measures) -> Option<&[f64]> {
     match (vehicle, m) {
         (_, Measures::OffAxis | Measures::Rotation) => None,
-        (Vehicle::Bullet, Measures::BodyLongitudinal) => Some(&p.bullet_accel_mps2),
-        (Vehicle::Target, Measures::BodyLongitudinal) => Some(&p.target_accel_mps2),
-        (Vehicle::Bullet, Measures::EngineLongitudinal) => Some(&p.bullet_other_accel_mps2),
-        (Vehicle::Target, Measures::EngineLongitudinal) => Some(&p.target_other_accel_mps2),
+        (Role::Bullet, Measures::BodyLongitudinal) => Some(&p.bullet_accel_mps2),
+        (Role::Target, Measures::BodyLongitudinal) => Some(&p.target_accel_mps2),
+        (Role::Bullet, Measures::EngineLongitudinal) => Some(&p.bullet_other_accel_mps2),
+        (Role::Target, Measures::EngineLongitudinal) => Some(&p.target_other_accel_mps2),
     }
 }
 
@@ -195,8 +196,8 @@ pub fn unfitted_channels(
         .into_iter()
         .filter_map(|source| {
             let vehicle = match source.vehicle {
-                1 => Vehicle::Bullet,
-                2 if case.target_mass().is_some() => Vehicle::Target,
+                1 => Role::Bullet,
+                2 if case.target_mass().is_some() => Role::Target,
                 _ => return None,
             };
             let measures = match (source.quantity, source.axis, source.location.as_str()) {

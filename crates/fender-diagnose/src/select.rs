@@ -27,7 +27,7 @@
 
 use super::augmented_model::Prediction;
 use super::confirmation::DirectEvidence;
-use super::effect::{Context, Effect, Pair};
+use super::effect::{Context, Effect, EffectId, Pair};
 use super::fit::{self, Fit};
 use super::materiality::{self, Materiality};
 use super::observation::{Observation, ObservedChannel};
@@ -306,151 +306,30 @@ fn member_materiality(ctx: &Context, library: &[Box<dyn Effect>], p: &Scored) ->
     ]
 }
 
-/// Applies the gates to the candidates; `library[0]` and `fits[0]` are `none`.
+/// Applies the gates to the candidates: `fits` are the fits of the `library`'s effects, in its
+/// order, `none` ([`EffectId::None`]) among them.
+///
+/// The gates in order, one method of [`Selector`] each: the paper's model within the noise;
+/// the best single (improvement and BIC, adequacy, held-out, materiality); the pairs; a single
+/// confirmed only directly; and, when none is named, `unexplained` or the first gate failed.
 pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Selection {
-    let obs = ctx.observation;
-    let k = |i: usize| library[i].parameters(ctx).len();
-    let mut fits = fits.into_iter();
-    let none = fits.next().expect("none is fitted");
-    let none_bic = bic(ctx, none.rms, 0);
-    let mut singles: Vec<Scored> = Vec::new();
-    for (j, f) in fits.enumerate() {
-        let i = j + 1;
-        let b = bic(ctx, f.rms, k(i));
-        let key = (library[i].name(), library[i].vehicle());
-        match singles
-            .iter_mut()
-            .find(|s| (library[s.first].name(), library[s.first].vehicle()) == key)
-        {
-            Some(existing) if existing.bic <= b => {}
-            Some(existing) => *existing = single(i, f, b),
-            None => singles.push(single(i, f, b)),
-        }
+    let sel = Selector::new(ctx, library, fits);
+    if sel.within_noise() {
+        return sel.finish(None, Verdict::WithinNoise, None, None, None);
     }
-    singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
-    let best_rms = singles.first().map_or(none.rms, |s| s.fit.rms);
-    // The sensors' part of the floor is capped by the best candidate's residual (a model that
-    // fits below it shows the estimate held signal); the QS curve's part is not, since a
-    // flexible effect can follow the curve's own scatter.
-    let sensor_floor = (obs.noise_floor().powi(2) - obs.curve_floor.powi(2))
-        .max(0.0)
-        .sqrt();
-    let floor = sensor_floor
-        .min(best_rms)
-        .hypot(obs.curve_floor)
-        .max(f64::MIN_POSITIVE);
-    let mut structures = library.len();
-    let mut margin_now = margin(structures);
-    let none_effect = library[0].as_ref();
-    let baselines = fold_baselines(ctx);
-    // The selection, with the held-out figures of the chosen model (computed here unless the
-    // gates already did).
-    let finish = |chosen: Option<Scored>,
-                  verdict: Verdict,
-                  accepted: Option<Accepted>,
-                  material: Option<Materiality>,
-                  unnamed_member: Option<UnnamedMember>| {
-        let (held, confirmation) = match accepted {
-            Some(a) => (Some(a.held_out), a.confirmation),
-            None => (None, None),
-        };
-        let held_out = held.unwrap_or_else(|| match &chosen {
-            Some(c) => held_out(ctx, effect_of(ctx, library, c).effect(), &c.fit, &baselines),
-            None => held_out(ctx, none_effect, &none, &baselines),
-        });
-        Selection {
-            singles: singles.clone(),
-            chosen,
-            held_out,
-            verdict,
-            none: none.clone(),
-            materiality: material,
-            unnamed_member,
-            confirmation,
-        }
-    };
-    let against_none = |s: &Scored| {
-        let own = match s.second {
-            None => library[s.first].own_size(ctx, &s.fit.values),
-            Some(_) => None,
-        };
-        materiality::assess(obs, &s.fit.prediction, &none.prediction, own)
-    };
-    // Within the noise means in every channel too: the paper's model passes the per-channel
-    // test any candidate must pass, on the channels' own noise floors (a quiet tail's larger
-    // scatter lets a candidate's residual count as noise, not the paper's model's misfit).
-    if none.rms <= NOISE_GATE * floor
-        && channels_above(obs, &none.prediction, &none.prediction, |c| c.noise).is_empty()
-    {
-        return finish(None, Verdict::WithinNoise, None, None, None);
-    }
-    let gates = |s: &Scored, reference_rms: f64, reference_bic: f64, margin: f64| {
-        if s.fit.rms > MIN_IMPROVEMENT * reference_rms {
-            Some(Verdict::TooLittleImprovement)
-        } else if reference_bic - s.bic < margin {
-            Some(Verdict::NotSignificant)
-        } else {
-            None
-        }
-    };
-    // Adequate in every channel (or confirmed by the accelerometer of the part it moves on its
-    // own), and holding on the held-out blocks. An oblique or yawing crash lies outside the
-    // one-dimensional vocabulary: nothing is adequate.
-    let collinear = ctx.collinearity.is_none_or(|c| c.collinear);
-    // `None` when not adequate in sample.
-    let adequate = |s: &Scored| -> Option<InSample> {
-        if !collinear {
-            return None;
-        }
-        if channels_left(obs, &s.fit.prediction, &none.prediction).is_empty() {
-            return Some(InSample::WithinNoise);
-        }
-        let x: Vec<f64> = s
-            .fit
-            .values
-            .iter()
-            .copied()
-            .chain(s.fit.restitution)
-            .collect();
-        let model = fit::augmented(ctx, effect_of(ctx, library, s).effect(), &x);
-        let evidence = DirectEvidence::gather(ctx, &model, &s.fit.prediction)?;
-        evidence
-            .confirms(MIN_IMPROVEMENT)
-            .then_some(InSample::Confirmed(evidence))
-    };
-    let holds = |s: &Scored, in_sample: InSample| -> Option<Accepted> {
-        let h = held_out(ctx, effect_of(ctx, library, s).effect(), &s.fit, &baselines);
-        h.passes().then_some(Accepted {
-            held_out: h,
-            confirmation: match in_sample {
-                InSample::WithinNoise => None,
-                InSample::Confirmed(evidence) => Some(evidence),
-            },
-        })
-    };
-    let accepted = |s: &Scored| holds(s, adequate(s)?);
-    // An adequate single effect that changes nothing reported leaves the paper's model.
-    let name_single = |s: Scored, a: Accepted| {
-        let m = against_none(&s);
-        if m.material {
-            finish(Some(s), Verdict::Effect, Some(a), Some(m), None)
-        } else {
-            finish(None, Verdict::Immaterial, None, Some(m), None)
-        }
-    };
-    let best = singles.first().cloned();
+    let best = sel.singles.first().cloned();
     let mut first_failure = Verdict::TooLittleImprovement;
     // A single confirmed only directly is named when no pair is adequate (its held-out figures
     // are computed only then).
     let mut confirmed_single = None;
     if let Some(b) = &best {
-        match gates(b, none.rms, none_bic, margin_now) {
+        match sel.gates(b, margin(library.len())) {
             Some(v) => first_failure = v,
             None => {
-                match adequate(b) {
+                match sel.adequate(b) {
                     Some(InSample::WithinNoise) => {
-                        if let Some(a) = holds(b, InSample::WithinNoise) {
-                            return name_single(b.clone(), a);
+                        if let Some(a) = sel.holds(b, InSample::WithinNoise) {
+                            return sel.name_single(b.clone(), a);
                         }
                     }
                     Some(confirmed) => confirmed_single = Some((b, confirmed)),
@@ -460,125 +339,332 @@ pub fn select(ctx: &Context, library: &[Box<dyn Effect>], fits: Vec<Fit>) -> Sel
             }
         }
     }
-    // Pairs: each of the best singles together with every other effect of another name.
-    let mut jobs: Vec<(&Scored, &Scored)> = Vec::new();
-    for a in singles.iter().take(PAIR_SEEDS) {
-        for b in &singles {
-            let new = library[a.first].name() != library[b.first].name()
-                && !jobs
-                    .iter()
-                    .any(|(x, y)| x.first == b.first && y.first == a.first);
-            if new {
-                jobs.push((a, b));
-            }
-        }
-    }
-    structures += jobs.len();
-    margin_now = margin(structures);
-    let mut pairs: Vec<Scored> = jobs
-        .par_iter()
-        .map(|(a, b)| {
-            let pair = Pair::new(ctx, library[a.first].as_ref(), library[b.first].as_ref());
-            let e = 0.5 * (a.fit.restitution.unwrap_or(0.5) + b.fit.restitution.unwrap_or(0.5));
-            let mut start = [a.fit.values.clone(), b.fit.values.clone()].concat();
-            if a.fit.restitution.is_some() {
-                start.push(e);
-            }
-            let f = fit::fit_from(ctx, &pair, &[start], None, 1);
-            let bic = bic(ctx, f.rms, k(a.first) + k(b.first));
-            Scored {
-                first: a.first,
-                second: Some(b.first),
-                fit: f,
-                bic,
-            }
-        })
-        .collect();
-    pairs.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    let (pairs, structures) = sel.fit_pairs();
+    let margin_now = margin(library.len() + structures);
     if let (Some(p), Some(b)) = (pairs.first(), &best) {
-        let bic_gain = b.bic - p.bic;
-        let beats_single = bic_gain >= margin_now;
-        // The best single's effect is a member: without a significant gain the other member is
-        // only what adequacy needed beside it.
-        let with_best = p.first == b.first || p.second == Some(b.first);
-        // A pair confirmed only directly does not displace a single so confirmed unless it beats
-        // it by the margin.
-        let displaces =
-            |a: &Accepted| a.confirmation.is_none() || beats_single || confirmed_single.is_none();
-        if gates(p, none.rms, none_bic, margin_now).is_none() && (beats_single || with_best) {
-            if let Some(h) = accepted(p).filter(displaces) {
-                let whole = against_none(p);
-                let [first, second] = member_materiality(ctx, library, p);
-                let chosen = Some(p.clone());
-                let unnamed = |index: usize, why: Unnamed| Some(UnnamedMember { index, why });
-                if !beats_single {
-                    let (named, other) = if p.first == b.first {
-                        (first, p.second.expect("a pair has two members"))
-                    } else {
-                        (second, p.first)
-                    };
-                    let why = Unnamed::NotSignificant {
-                        bic_gain,
-                        margin: margin_now,
-                    };
-                    return if named.material {
-                        finish(
-                            chosen,
-                            Verdict::Effect,
-                            Some(h),
-                            Some(named),
-                            unnamed(other, why),
-                        )
-                    } else {
-                        finish(None, Verdict::Immaterial, None, Some(named), None)
-                    };
-                }
-                // A member that changes nothing reported is not named beside the other.
-                let immaterial = |index: usize| unnamed(index, Unnamed::Immaterial);
-                return match (first.material, second.material) {
-                    (true, true) => finish(chosen, Verdict::Effect, Some(h), Some(whole), None),
-                    (true, false) => finish(
-                        chosen,
-                        Verdict::Effect,
-                        Some(h),
-                        Some(first),
-                        p.second.and_then(immaterial),
-                    ),
-                    (false, true) => finish(
-                        chosen,
-                        Verdict::Effect,
-                        Some(h),
-                        Some(second),
-                        immaterial(p.first),
-                    ),
-                    (false, false) if whole.material => {
-                        finish(chosen, Verdict::Effect, Some(h), Some(whole), None)
-                    }
-                    (false, false) => finish(None, Verdict::Immaterial, None, Some(whole), None),
-                };
-            }
+        if let Some(named) = sel.name_pair(p, b, margin_now, confirmed_single.is_some()) {
+            return named;
         }
     }
-    if let Some(a) = confirmed_single.and_then(|(b, evidence)| Some((b, holds(b, evidence)?))) {
-        return name_single(a.0.clone(), a.1);
+    if let Some(a) = confirmed_single.and_then(|(b, evidence)| Some((b, sel.holds(b, evidence)?))) {
+        return sel.name_single(a.0.clone(), a.1);
     }
-    // Above the noise: the combined residual, or one channel misfitting by a margin that no
-    // imperfection of the QS curve explains.
-    let gross = channel_rms(obs, &none.prediction)
-        .iter()
-        .zip(&obs.channels)
-        .any(|((_, r), c)| *r > GROSS_MISFIT && *r > UNEXPLAINED_GATE * c.noise / c.scale);
-    // An oblique crash misfitting above the noise is physics outside the vocabulary, however
-    // small the misfit.
-    if none.rms > UNEXPLAINED_GATE * floor || gross || !collinear {
+    if sel.unexplained() {
         // Report the best partial explanation, single or pair.
         let partial = match (pairs.first(), &best) {
             (Some(p), Some(b)) if p.bic < b.bic => Some(p.clone()),
             (_, b) => b.clone(),
         };
-        return finish(partial, Verdict::Unexplained, None, None, None);
+        return sel.finish(partial, Verdict::Unexplained, None, None, None);
     }
-    finish(None, first_failure, None, None, None)
+    sel.finish(None, first_failure, None, None, None)
+}
+
+/// The candidates and what every gate measures them against: the refined paper's model, the
+/// noise floor, the fold baselines of the held-out test.
+struct Selector<'a> {
+    ctx: &'a Context<'a>,
+    library: &'a [Box<dyn Effect>],
+    /// Where `none` is in the library, its fit (the refined paper's model) and its BIC.
+    none_index: usize,
+    none: Fit,
+    none_bic: f64,
+    /// The best variant per (effect, vehicle), best BIC first.
+    singles: Vec<Scored>,
+    /// The combined noise floor the gates use.
+    floor: f64,
+    baselines: [Prediction; 2],
+    /// False for an oblique or yawing crash, outside the one-dimensional vocabulary.
+    collinear: bool,
+}
+
+impl<'a> Selector<'a> {
+    fn new(ctx: &'a Context<'a>, library: &'a [Box<dyn Effect>], fits: Vec<Fit>) -> Selector<'a> {
+        let obs = ctx.observation;
+        let k = |i: usize| library[i].parameters(ctx).len();
+        let none_index = library
+            .iter()
+            .position(|e| e.id() == EffectId::None)
+            .expect("the library holds none");
+        let mut none = None;
+        let mut singles: Vec<Scored> = Vec::new();
+        for (i, f) in fits.into_iter().enumerate() {
+            if i == none_index {
+                none = Some(f);
+                continue;
+            }
+            let b = bic(ctx, f.rms, k(i));
+            let key = (library[i].id(), library[i].vehicle());
+            match singles
+                .iter_mut()
+                .find(|s| (library[s.first].id(), library[s.first].vehicle()) == key)
+            {
+                Some(existing) if existing.bic <= b => {}
+                Some(existing) => *existing = single(i, f, b),
+                None => singles.push(single(i, f, b)),
+            }
+        }
+        singles.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+        let none = none.expect("none is fitted");
+        let best_rms = singles.first().map_or(none.rms, |s| s.fit.rms);
+        // The sensors' part of the floor is capped by the best candidate's residual (a model
+        // that fits below it shows the estimate held signal); the QS curve's part is not, since
+        // a flexible effect can follow the curve's own scatter.
+        let sensor_floor = (obs.noise_floor().powi(2) - obs.curve_floor.powi(2))
+            .max(0.0)
+            .sqrt();
+        let floor = sensor_floor
+            .min(best_rms)
+            .hypot(obs.curve_floor)
+            .max(f64::MIN_POSITIVE);
+        Selector {
+            ctx,
+            library,
+            none_index,
+            none_bic: bic(ctx, none.rms, 0),
+            none,
+            singles,
+            floor,
+            baselines: fold_baselines(ctx),
+            collinear: ctx.collinearity.is_none_or(|c| c.collinear),
+        }
+    }
+
+    /// The selection, with the held-out figures of the chosen model (computed here unless the
+    /// gates already did).
+    fn finish(
+        &self,
+        chosen: Option<Scored>,
+        verdict: Verdict,
+        accepted: Option<Accepted>,
+        material: Option<Materiality>,
+        unnamed_member: Option<UnnamedMember>,
+    ) -> Selection {
+        let ctx = self.ctx;
+        let (held, confirmation) = match accepted {
+            Some(a) => (Some(a.held_out), a.confirmation),
+            None => (None, None),
+        };
+        let held_out = held.unwrap_or_else(|| match &chosen {
+            Some(c) => held_out(
+                ctx,
+                effect_of(ctx, self.library, c).effect(),
+                &c.fit,
+                &self.baselines,
+            ),
+            None => held_out(
+                ctx,
+                self.library[self.none_index].as_ref(),
+                &self.none,
+                &self.baselines,
+            ),
+        });
+        Selection {
+            singles: self.singles.clone(),
+            chosen,
+            held_out,
+            verdict,
+            none: self.none.clone(),
+            materiality: material,
+            unnamed_member,
+            confirmation,
+        }
+    }
+
+    /// Within the noise means in every channel too: the paper's model passes the per-channel
+    /// test any candidate must pass, on the channels' own noise floors (a quiet tail's larger
+    /// scatter lets a candidate's residual count as noise, not the paper's model's misfit).
+    fn within_noise(&self) -> bool {
+        let none = &self.none.prediction;
+        self.none.rms <= NOISE_GATE * self.floor
+            && channels_above(self.ctx.observation, none, none, |c| c.noise).is_empty()
+    }
+
+    /// The first gate `s` fails against the paper's model: too little improvement, or a BIC
+    /// gain under `margin`.
+    fn gates(&self, s: &Scored, margin: f64) -> Option<Verdict> {
+        if s.fit.rms > MIN_IMPROVEMENT * self.none.rms {
+            Some(Verdict::TooLittleImprovement)
+        } else if self.none_bic - s.bic < margin {
+            Some(Verdict::NotSignificant)
+        } else {
+            None
+        }
+    }
+
+    /// How much `s` changes the reported figures against the paper's model.
+    fn against_none(&self, s: &Scored) -> Materiality {
+        let own = match s.second {
+            None => self.library[s.first].own_size(self.ctx, &s.fit.values),
+            Some(_) => None,
+        };
+        materiality::assess(
+            self.ctx.observation,
+            &s.fit.prediction,
+            &self.none.prediction,
+            own,
+        )
+    }
+
+    /// Adequate in every channel, or confirmed by the accelerometer of the part it moves on its
+    /// own; `None` when not adequate in sample (and always in a crash that was not collinear).
+    fn adequate(&self, s: &Scored) -> Option<InSample> {
+        let (ctx, obs) = (self.ctx, self.ctx.observation);
+        if !self.collinear {
+            return None;
+        }
+        if channels_left(obs, &s.fit.prediction, &self.none.prediction).is_empty() {
+            return Some(InSample::WithinNoise);
+        }
+        let x: Vec<f64> = s
+            .fit
+            .values
+            .iter()
+            .copied()
+            .chain(s.fit.restitution)
+            .collect();
+        let model = fit::augmented(ctx, effect_of(ctx, self.library, s).effect(), &x);
+        let evidence = DirectEvidence::gather(ctx, &model, &s.fit.prediction)?;
+        evidence
+            .confirms(MIN_IMPROVEMENT)
+            .then_some(InSample::Confirmed(evidence))
+    }
+
+    /// Holding on the held-out blocks.
+    fn holds(&self, s: &Scored, in_sample: InSample) -> Option<Accepted> {
+        let effect = effect_of(self.ctx, self.library, s);
+        let h = held_out(self.ctx, effect.effect(), &s.fit, &self.baselines);
+        h.passes().then_some(Accepted {
+            held_out: h,
+            confirmation: match in_sample {
+                InSample::WithinNoise => None,
+                InSample::Confirmed(evidence) => Some(evidence),
+            },
+        })
+    }
+
+    /// Adequate and holding.
+    fn accepted(&self, s: &Scored) -> Option<Accepted> {
+        self.holds(s, self.adequate(s)?)
+    }
+
+    /// An adequate single effect that changes nothing reported leaves the paper's model.
+    fn name_single(&self, s: Scored, a: Accepted) -> Selection {
+        let m = self.against_none(&s);
+        if m.material {
+            self.finish(Some(s), Verdict::Effect, Some(a), Some(m), None)
+        } else {
+            self.finish(None, Verdict::Immaterial, None, Some(m), None)
+        }
+    }
+
+    /// Pairs: each of the best singles together with every other effect of another name,
+    /// fitted, best BIC first; and how many structures were tried.
+    fn fit_pairs(&self) -> (Vec<Scored>, usize) {
+        let (ctx, library) = (self.ctx, self.library);
+        let k = |i: usize| library[i].parameters(ctx).len();
+        let mut jobs: Vec<(&Scored, &Scored)> = Vec::new();
+        for a in self.singles.iter().take(PAIR_SEEDS) {
+            for b in &self.singles {
+                let new = library[a.first].id() != library[b.first].id()
+                    && !jobs
+                        .iter()
+                        .any(|(x, y)| x.first == b.first && y.first == a.first);
+                if new {
+                    jobs.push((a, b));
+                }
+            }
+        }
+        let mut pairs: Vec<Scored> = jobs
+            .par_iter()
+            .map(|(a, b)| {
+                let pair = Pair::new(ctx, library[a.first].as_ref(), library[b.first].as_ref());
+                let e =
+                    0.5 * (a.fit.restitution.unwrap_or(0.5) + b.fit.restitution.unwrap_or(0.5));
+                let mut start = [a.fit.values.clone(), b.fit.values.clone()].concat();
+                if a.fit.restitution.is_some() {
+                    start.push(e);
+                }
+                let f = fit::fit_from(ctx, &pair, &[start], None, 1);
+                let bic = bic(ctx, f.rms, k(a.first) + k(b.first));
+                Scored {
+                    first: a.first,
+                    second: Some(b.first),
+                    fit: f,
+                    bic,
+                }
+            })
+            .collect();
+        pairs.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+        (pairs, jobs.len())
+    }
+
+    /// The best pair `p`, named when it passes the gates, is adequate and holds, and either
+    /// beats the best single `b` by the margin or has `b`'s effect as a member (then only that
+    /// member is named). A pair confirmed only directly does not displace a single so confirmed
+    /// (`confirmed_single`) unless it beats it by the margin. `None`: the pair is not named.
+    fn name_pair(
+        &self,
+        p: &Scored,
+        b: &Scored,
+        margin_now: f64,
+        confirmed_single: bool,
+    ) -> Option<Selection> {
+        let bic_gain = b.bic - p.bic;
+        let beats_single = bic_gain >= margin_now;
+        // The best single's effect is a member: without a significant gain the other member is
+        // only what adequacy needed beside it.
+        let with_best = p.first == b.first || p.second == Some(b.first);
+        let displaces = |a: &Accepted| a.confirmation.is_none() || beats_single || !confirmed_single;
+        if self.gates(p, margin_now).is_some() || !(beats_single || with_best) {
+            return None;
+        }
+        let h = self.accepted(p).filter(displaces)?;
+        let whole = self.against_none(p);
+        let [first, second] = member_materiality(self.ctx, self.library, p);
+        let chosen = Some(p.clone());
+        let unnamed = |index: usize, why: Unnamed| Some(UnnamedMember { index, why });
+        if !beats_single {
+            let (named, other) = if p.first == b.first {
+                (first, p.second.expect("a pair has two members"))
+            } else {
+                (second, p.first)
+            };
+            let why = Unnamed::NotSignificant {
+                bic_gain,
+                margin: margin_now,
+            };
+            return Some(if named.material {
+                self.finish(chosen, Verdict::Effect, Some(h), Some(named), unnamed(other, why))
+            } else {
+                self.finish(None, Verdict::Immaterial, None, Some(named), None)
+            });
+        }
+        // A member that changes nothing reported is not named beside the other.
+        let immaterial = |index: usize| unnamed(index, Unnamed::Immaterial);
+        let effect = |m: Materiality, u: Option<UnnamedMember>| {
+            self.finish(chosen.clone(), Verdict::Effect, Some(h), Some(m), u)
+        };
+        Some(match (first.material, second.material) {
+            (true, true) => effect(whole, None),
+            (true, false) => effect(first, p.second.and_then(immaterial)),
+            (false, true) => effect(second, immaterial(p.first)),
+            (false, false) if whole.material => effect(whole, None),
+            (false, false) => self.finish(None, Verdict::Immaterial, None, Some(whole), None),
+        })
+    }
+
+    /// Above the noise: the combined residual, or one channel misfitting by a margin that no
+    /// imperfection of the QS curve explains. An oblique crash misfitting above the noise is
+    /// physics outside the vocabulary, however small the misfit.
+    fn unexplained(&self) -> bool {
+        let obs = self.ctx.observation;
+        let gross = channel_rms(obs, &self.none.prediction)
+            .iter()
+            .zip(&obs.channels)
+            .any(|((_, r), c)| *r > GROSS_MISFIT && *r > UNEXPLAINED_GATE * c.noise / c.scale);
+        self.none.rms > UNEXPLAINED_GATE * self.floor || gross || !self.collinear
+    }
 }
 
 /// True when a channel's residual `after` is clearly worse than `before`, both normalised, the

@@ -5,7 +5,7 @@ use super::scenario::{
     harder_scenario, random_scenario, Scenario, TrueEffect, EFFECTS, HARDER_EXTRA_KINDS,
 };
 use crate::write_case;
-use fender_core::Case;
+use fender_core::{median, Case};
 use fender_core::Inputs;
 use fender_core::Result;
 use fender_diagnose::{diagnose_case, Diagnosis};
@@ -54,7 +54,7 @@ impl CaseResult {
                 .map(|e| {
                     (
                         e.name().to_string(),
-                        e.vehicle().map(|w| who(w).to_string()),
+                        e.vehicle().map(|w| w.name().to_string()),
                     )
                 })
                 .collect();
@@ -82,13 +82,6 @@ impl CaseResult {
 
 /// Cases whose paper-model residual is at least this many noise floors are "strong".
 pub const STRONG: f64 = 5.0;
-
-fn who(w: super::scenario::Who) -> &'static str {
-    match w {
-        super::scenario::Who::Bullet => "bullet",
-        super::scenario::Who::Target => "target",
-    }
-}
 
 /// Which generator an evaluation draws from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -302,21 +295,6 @@ fn found_kind(c: &CaseResult) -> &str {
     }
 }
 
-/// Median of the finite values of `x` (a refused case has none).
-fn median(mut x: Vec<f64>) -> f64 {
-    x.retain(|v| v.is_finite());
-    if x.is_empty() {
-        return f64::NAN;
-    }
-    x.sort_by(f64::total_cmp);
-    let n = x.len();
-    if n % 2 == 1 {
-        x[n / 2]
-    } else {
-        0.5 * (x[n / 2 - 1] + x[n / 2])
-    }
-}
-
 impl BlindReport {
     /// Fraction of cases whose effect was named correctly.
     pub fn accuracy(&self) -> f64 {
@@ -340,15 +318,17 @@ impl BlindReport {
     }
 
     /// Median held-out rms_after/rms_before over the cases where an in-vocabulary effect is
-    /// present.
+    /// present ([`median`]: of the finite ratios, NaN when there is none).
     pub fn median_held_out(&self) -> f64 {
         median(
-            self.cases
+            &self
+                .cases
                 .iter()
                 .filter(|c| c.kind != "none" && c.kind != "unexplained")
                 .map(|c| c.held_out_ratio)
-                .collect(),
+                .collect::<Vec<f64>>(),
         )
+        .unwrap_or(f64::NAN)
     }
 
     /// Fraction of correctly named per-vehicle effects whose vehicle is also right.
@@ -370,15 +350,18 @@ impl BlindReport {
         )
     }
 
-    /// Median rms_after/rms_before over cases where an effect is present.
+    /// Median rms_after/rms_before over cases where an effect is present (NaN when there is
+    /// none).
     pub fn median_improvement(&self) -> f64 {
         median(
-            self.cases
+            &self
+                .cases
                 .iter()
                 .filter(|c| c.kind != "none" && c.kind != "unexplained")
                 .map(|c| c.rms_after / c.rms_before)
-                .collect(),
+                .collect::<Vec<f64>>(),
         )
+        .unwrap_or(f64::NAN)
     }
 
     /// The printed report: confusion matrix, accuracy, false positives, improvement, parameter
@@ -473,7 +456,7 @@ impl BlindReport {
                 let _ = writeln!(
                     s,
                     "  {effect:>16} {k:<34} {:>8.3} {:>8.3}",
-                    median(v),
+                    median(&v).unwrap_or(f64::NAN),
                     worst
                 );
             }

@@ -15,5 +15,5 @@ pub use blind::{evaluate, evaluate_with, BlindReport, CaseResult, Generator};
 pub use recording_writer::{qs_rows, record, write_case, GeneratedCase};
 pub use scenario::{
     harder_scenario, random_scenario, DeformationOutside, OutOfVocabulary, Scenario, TrueEffect,
-    Who, EFFECTS,
+    EFFECTS,
 };

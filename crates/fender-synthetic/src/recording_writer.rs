@@ -2,7 +2,8 @@
 //! noise on every channel, then its CFC class — and written as a case, its QS curve, its
 //! recording and, apart, the truth.
 
-use crate::scenario::{DeformationOutside, Scenario, TrueEffect, Who};
+use crate::scenario::{DeformationOutside, Scenario, TrueEffect};
+use fender_core::Role;
 use crate::truth_model;
 use fender_core::recording::recording_csv_text;
 use fender_core::recording::{cfc_filter, Cfc};
@@ -48,7 +49,7 @@ pub fn record(s: &Scenario, seed: u64) -> Trace {
     let post = (s.duration_s / dt).round() as usize + 1;
     let truth = truth_model::run(s, post);
     let effects = s.effects();
-    let bias = |who: Who| {
+    let bias = |who: Role| {
         effects
             .iter()
             .map(|e| match *e {
@@ -78,8 +79,8 @@ pub fn record(s: &Scenario, seed: u64) -> Trace {
     );
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15);
     let mut trace = Trace::new(-(pre as f64) * dt, dt);
-    let b_b = bias(Who::Bullet);
-    let b_t = bias(Who::Target);
+    let b_b = bias(Role::Bullet);
+    let b_t = bias(Role::Target);
     let a_b: Vec<f64> = a_b_true.iter().map(|a| a + b_b).collect();
     let a_t: Vec<f64> = a_t_true.iter().map(|a| a + b_t).collect();
     trace.set_channel(

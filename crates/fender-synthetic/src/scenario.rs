@@ -3,17 +3,8 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use fender_core::Role;
 use serde::Serialize;
-
-/// Which vehicle an effect belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Who {
-    /// The striking vehicle.
-    Bullet,
-    /// The struck vehicle.
-    Target,
-}
 
 /// The concealed physics of one scenario, with its true parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -25,7 +16,7 @@ pub enum TrueEffect {
     /// The instrumented body carries `body_fraction` of the mass; the rest hangs on mounts.
     SprungMass {
         /// Vehicle.
-        vehicle: Who,
+        vehicle: Role,
         /// Instrumented body's share of the mass.
         body_fraction: f64,
         /// Mount frequency, Hz.
@@ -47,7 +38,7 @@ pub enum TrueEffect {
     /// Stick-slip tire or brake force.
     TireForces {
         /// Vehicle.
-        vehicle: Who,
+        vehicle: Role,
         /// Sliding force, N.
         kinetic_n: f64,
         /// Holding force at rest, N.
@@ -65,14 +56,14 @@ pub enum TrueEffect {
     /// The vehicle's true mass differs from the stated one.
     MassError {
         /// Vehicle.
-        vehicle: Who,
+        vehicle: Role,
         /// True mass, kg.
         true_mass_kg: f64,
     },
     /// The vehicle's accelerometer reads `offset_mps2` too much.
     SensorBias {
         /// Vehicle.
-        vehicle: Who,
+        vehicle: Role,
         /// Offset, m/s².
         offset_mps2: f64,
     },
@@ -93,7 +84,7 @@ impl TrueEffect {
     }
 
     /// The vehicle, if the effect has one.
-    pub fn vehicle(&self) -> Option<Who> {
+    pub fn vehicle(&self) -> Option<Role> {
         match *self {
             TrueEffect::SprungMass { vehicle, .. }
             | TrueEffect::TireForces { vehicle, .. }
@@ -268,9 +259,9 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
     let curve = random_curve(&mut rng, d_max, energy);
     let who = |rng: &mut ChaCha8Rng| {
         if rng.random_bool(0.65) {
-            Who::Target
+            Role::Target
         } else {
-            Who::Bullet
+            Role::Bullet
         }
     };
     let effect = match effect {
@@ -292,7 +283,7 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
         }
         "tire_forces" => {
             let vehicle = who(&mut rng);
-            let m = if vehicle == Who::Bullet { m_b } else { m_t };
+            let m = if vehicle == Role::Bullet { m_b } else { m_t };
             let kinetic = rng.random_range(0.2..0.8) * m * fender_core::STANDARD_GRAVITY_MPS2;
             TrueEffect::TireForces {
                 vehicle,
@@ -307,7 +298,7 @@ pub fn random_scenario(seed: u64, effect: &str) -> Scenario {
         },
         "mass_error" => {
             let vehicle = who(&mut rng);
-            let m = if vehicle == Who::Bullet { m_b } else { m_t };
+            let m = if vehicle == Role::Bullet { m_b } else { m_t };
             let change =
                 rng.random_range(0.1..0.35) * if rng.random_bool(0.5) { 1.0 } else { -1.0 };
             TrueEffect::MassError {

@@ -3,7 +3,8 @@
 //! integrator (semi-implicit Euler at a 10 µs step). Nothing here is shared with
 //! `fender_diagnose` or `fender_core::law`, so a diagnosis cannot succeed by recognising its own code.
 
-use super::scenario::{OutOfVocabulary, Scenario, TrueEffect, Who};
+use super::scenario::{OutOfVocabulary, Scenario, TrueEffect};
+use fender_core::Role;
 
 /// Integration step, s.
 const STEP_S: f64 = 1e-5;
@@ -144,7 +145,7 @@ struct Car {
 }
 
 impl Car {
-    fn new(mass_kg: f64, speed: f64, who: Who, effects: &[TrueEffect]) -> Car {
+    fn new(mass_kg: f64, speed: f64, who: Role, effects: &[TrueEffect]) -> Car {
         let mut car = Car {
             body_kg: mass_kg,
             hung_kg: 0.0,
@@ -253,7 +254,7 @@ impl Car {
 pub fn run(s: &Scenario, samples: usize) -> TruthSamples {
     let effects = s.effects();
     let effect = effects.as_slice();
-    let true_mass = |who: Who, stated: f64| {
+    let true_mass = |who: Role, stated: f64| {
         effect.iter().fold(stated, |m, e| match *e {
             TrueEffect::MassError {
                 vehicle,
@@ -263,15 +264,15 @@ pub fn run(s: &Scenario, samples: usize) -> TruthSamples {
         })
     };
     let mut bullet = Car::new(
-        true_mass(Who::Bullet, s.bullet_mass_kg),
+        true_mass(Role::Bullet, s.bullet_mass_kg),
         s.impact_speed_mps,
-        Who::Bullet,
+        Role::Bullet,
         effect,
     );
     let mut target = Car::new(
-        true_mass(Who::Target, s.target_mass_kg),
+        true_mass(Role::Target, s.target_mass_kg),
         0.0,
-        Who::Target,
+        Role::Target,
         effect,
     );
     let mut bumper = Bumper {
@@ -333,7 +334,7 @@ pub fn pre_impact_bullet_accel(s: &Scenario) -> f64 {
         .iter()
         .map(|e| match *e {
             TrueEffect::TireForces {
-                vehicle: Who::Bullet,
+                vehicle: Role::Bullet,
                 kinetic_n,
                 ..
             } => -kinetic_n / s.bullet_mass_kg,

@@ -9,7 +9,7 @@ use super::copula::Copula;
 use super::design::{Design, Sampler, SOBOL_MAX_DIMENSIONS, SOBOL_MAX_POINTS};
 use super::runner::{in_sample, Outputs, Runner, DELTA_V_BULLET, DELTA_V_TARGET, OUTPUTS};
 use super::sensitivity::{self, Indices};
-use super::spec::{self, Correlation, Input};
+use super::uncertainty_table::{self, Correlation, Input};
 use super::stats::Sorted;
 use fender_core::Case;
 use fender_core::{Error, InputError, Result};
@@ -172,7 +172,7 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
     let correlations = runner.correlations();
     let k = inputs.len();
     let copula = Copula::new(inputs, correlations).map_err(|p| {
-        spec::key_error(
+        uncertainty_table::key_error(
             case,
             "correlations",
             p,

@@ -3,7 +3,7 @@
 //! input keeps its own marginal distribution while the normal scores carry the correlation.
 
 use super::normal;
-use super::spec::{Correlation, Input, U_MIN};
+use super::uncertainty_table::{Correlation, Input, U_MIN};
 use nalgebra::DMatrix;
 
 /// The copula of a set of inputs; the identity when nothing is correlated.

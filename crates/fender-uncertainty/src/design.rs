@@ -7,7 +7,7 @@
 //!   dimension, random position within it), so that sampling can stop after any batch.
 //! - **Monte Carlo**: independent uniform numbers from ChaCha8, seeded per batch.
 
-use super::spec::U_MIN;
+use super::uncertainty_table::U_MIN;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

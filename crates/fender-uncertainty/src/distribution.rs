@@ -215,32 +215,7 @@ impl Distribution {
                 )),
             };
         match dist {
-            "normal" => {
-                entry.only(dist, &["mean", "sd", "rel_sd", "low", "high"])?;
-                let mean = center_or(entry.si("mean")?, center, "mean")?;
-                let sd = match (entry.si("sd")?, entry.number("rel_sd")?) {
-                    (Some(sd), None) => sd,
-                    (None, Some(rel)) => positive("rel_sd", rel)? * mean.abs(),
-                    _ => {
-                        return Err(problem(
-                            "a `normal` needs exactly one of `sd` and `rel_sd`",
-                            "give sd (in the key's unit) or rel_sd (a fraction of the mean)",
-                        ))
-                    }
-                };
-                let sd = positive("sd", sd)?;
-                let low = entry.si("low")?.unwrap_or(f64::NEG_INFINITY);
-                let high = entry.si("high")?.unwrap_or(f64::INFINITY);
-                ordered(low, high)?;
-                let d = Distribution::Normal {
-                    mean,
-                    sd,
-                    low,
-                    high,
-                };
-                d.check_mass()?;
-                Ok(d)
-            }
+            "normal" => Distribution::parse_normal(&entry, center),
             "uniform" => {
                 entry.only(dist, &["low", "high"])?;
                 let low = entry.required_si("low", dist)?;
@@ -248,76 +223,115 @@ impl Distribution {
                 ordered(low, high)?;
                 Ok(Distribution::Uniform { low, high })
             }
-            "triangular" => {
-                entry.only(dist, &["low", "mode", "high"])?;
-                let low = entry.required_si("low", dist)?;
-                let high = entry.required_si("high", dist)?;
-                ordered(low, high)?;
-                let mode = center_or(entry.si("mode")?, center, "mode")?;
-                if !(low..=high).contains(&mode) {
-                    return Err(problem(
-                        format!("mode {mode} lies outside [low, high] = [{low}, {high}]"),
-                        "give a mode between low and high",
-                    ));
-                }
-                Ok(Distribution::Triangular { low, mode, high })
-            }
-            "lognormal" => {
-                entry.only(dist, &["median", "sd", "low", "high"])?;
-                let median = positive("median", center_or(entry.si("median")?, center, "median")?)?;
-                let sd = entry.number("sd")?.ok_or_else(|| {
-                    problem(
-                        "a `lognormal` needs `sd`",
-                        "add sd = <standard deviation of the natural log>, e.g. 0.1 for about 10 %",
-                    )
-                })?;
-                let sd = positive("sd", sd)?;
-                let low = entry.si("low")?.unwrap_or(0.0);
-                if low < 0.0 {
-                    return Err(problem(
-                        format!("a lognormal is positive; low = {low}"),
-                        "give low ≥ 0",
-                    ));
-                }
-                let high = entry.si("high")?.unwrap_or(f64::INFINITY);
-                ordered(low, high)?;
-                let d = Distribution::Lognormal {
-                    median,
-                    sd,
-                    low,
-                    high,
-                };
-                d.check_mass()?;
-                Ok(d)
-            }
-            "list" => {
-                entry.only(dist, &["values"])?;
-                let values = match table.get("values") {
-                    Some(toml::Value::Array(items)) if !items.is_empty() => items
-                        .iter()
-                        .map(|v| match v {
-                            toml::Value::Float(x) if x.is_finite() => Ok(*x * to_si),
-                            toml::Value::Integer(i) => Ok(*i as f64 * to_si),
-                            _ => Err(problem(
-                                "`values` must hold finite numbers only",
-                                "write values = [1.0, 2.0, ...]",
-                            )),
-                        })
-                        .collect::<Result<Vec<f64>, Problem>>()?,
-                    _ => {
-                        return Err(problem(
-                            "a `list` needs a non-empty `values` array",
-                            "write values = [1.0, 2.0, ...]",
-                        ))
-                    }
-                };
-                Ok(Distribution::List { values })
-            }
+            "triangular" => Distribution::parse_triangular(&entry, center),
+            "lognormal" => Distribution::parse_lognormal(&entry, center),
+            "list" => Distribution::parse_list(&entry),
             other => Err(problem(
                 format!("unknown dist `{other}`"),
                 "use \"normal\", \"uniform\", \"triangular\", \"lognormal\" or \"list\"",
             )),
         }
+    }
+
+    /// A `normal`: mean (or the case's value), `sd` or `rel_sd`, optional truncation.
+    fn parse_normal(entry: &Entry, center: Option<f64>) -> Result<Self, Problem> {
+        entry.only("normal", &["mean", "sd", "rel_sd", "low", "high"])?;
+        let mean = center_or(entry.si("mean")?, center, "mean")?;
+        let sd = match (entry.si("sd")?, entry.number("rel_sd")?) {
+            (Some(sd), None) => sd,
+            (None, Some(rel)) => positive("rel_sd", rel)? * mean.abs(),
+            _ => {
+                return Err(problem(
+                    "a `normal` needs exactly one of `sd` and `rel_sd`",
+                    "give sd (in the key's unit) or rel_sd (a fraction of the mean)",
+                ))
+            }
+        };
+        let sd = positive("sd", sd)?;
+        let low = entry.si("low")?.unwrap_or(f64::NEG_INFINITY);
+        let high = entry.si("high")?.unwrap_or(f64::INFINITY);
+        ordered(low, high)?;
+        let d = Distribution::Normal {
+            mean,
+            sd,
+            low,
+            high,
+        };
+        d.check_mass()?;
+        Ok(d)
+    }
+
+    /// A `triangular`: low, high and a mode (or the case's value) between them.
+    fn parse_triangular(entry: &Entry, center: Option<f64>) -> Result<Self, Problem> {
+        let dist = "triangular";
+        entry.only(dist, &["low", "mode", "high"])?;
+        let low = entry.required_si("low", dist)?;
+        let high = entry.required_si("high", dist)?;
+        ordered(low, high)?;
+        let mode = center_or(entry.si("mode")?, center, "mode")?;
+        if !(low..=high).contains(&mode) {
+            return Err(problem(
+                format!("mode {mode} lies outside [low, high] = [{low}, {high}]"),
+                "give a mode between low and high",
+            ));
+        }
+        Ok(Distribution::Triangular { low, mode, high })
+    }
+
+    /// A `lognormal`: a positive median (or the case's value), the log's `sd`, optional
+    /// truncation at or above zero.
+    fn parse_lognormal(entry: &Entry, center: Option<f64>) -> Result<Self, Problem> {
+        entry.only("lognormal", &["median", "sd", "low", "high"])?;
+        let median = positive("median", center_or(entry.si("median")?, center, "median")?)?;
+        let sd = entry.number("sd")?.ok_or_else(|| {
+            problem(
+                "a `lognormal` needs `sd`",
+                "add sd = <standard deviation of the natural log>, e.g. 0.1 for about 10 %",
+            )
+        })?;
+        let sd = positive("sd", sd)?;
+        let low = entry.si("low")?.unwrap_or(0.0);
+        if low < 0.0 {
+            return Err(problem(
+                format!("a lognormal is positive; low = {low}"),
+                "give low ≥ 0",
+            ));
+        }
+        let high = entry.si("high")?.unwrap_or(f64::INFINITY);
+        ordered(low, high)?;
+        let d = Distribution::Lognormal {
+            median,
+            sd,
+            low,
+            high,
+        };
+        d.check_mass()?;
+        Ok(d)
+    }
+
+    /// A `list`: a non-empty array of finite values.
+    fn parse_list(entry: &Entry) -> Result<Self, Problem> {
+        entry.only("list", &["values"])?;
+        let values = match entry.table.get("values") {
+            Some(toml::Value::Array(items)) if !items.is_empty() => items
+                .iter()
+                .map(|v| match v {
+                    toml::Value::Float(x) if x.is_finite() => Ok(*x * entry.to_si),
+                    toml::Value::Integer(i) => Ok(*i as f64 * entry.to_si),
+                    _ => Err(problem(
+                        "`values` must hold finite numbers only",
+                        "write values = [1.0, 2.0, ...]",
+                    )),
+                })
+                .collect::<Result<Vec<f64>, Problem>>()?,
+            _ => {
+                return Err(problem(
+                    "a `list` needs a non-empty `values` array",
+                    "write values = [1.0, 2.0, ...]",
+                ))
+            }
+        };
+        Ok(Distribution::List { values })
     }
 
     /// Truncation must leave some probability.

@@ -10,7 +10,7 @@ mod distribution;
 mod normal;
 mod runner;
 mod sensitivity;
-mod spec;
+mod uncertainty_table;
 mod stats;
 mod unit;
 
@@ -19,5 +19,5 @@ pub use design::Sampler;
 pub use distribution::Distribution;
 pub use runner::{ModelRun, Runner, OUTPUTS};
 pub use sensitivity::Indices;
-pub use spec::{Correlation, Input, Spec, Target};
+pub use uncertainty_table::{Correlation, Input, Spec, Target};
 pub use stats::Sorted;

@@ -1,7 +1,7 @@
 //! One sampled crash: the case with a point's input values applied, run by the 1-D or the 3-D
 //! model (or reconstructed from a maximum deformation), reduced to the reported outputs.
 
-use super::spec::{self, Correlation, Input, Spec, Target};
+use super::uncertainty_table::{self, Correlation, Input, Spec, Target};
 use fender_core::law::{fit_segments, BumperLaw, PiecewiseLinear, QsMeasurement, ReboundRule};
 use fender_core::model::reconstruct_with_resistance;
 use fender_core::model::replay_1d;
@@ -238,7 +238,7 @@ impl<'a> Runner<'a> {
             let restitution = matches!(&input.target, Target::CaseKey { path, .. }
                 if path.len() == 2 && path[0] == "bumper_system" && path[1] == "restitution");
             if restitution && law.rule() == ReboundRule::QsBranch {
-                return Err(spec::key_error(
+                return Err(uncertainty_table::key_error(
                     case,
                     &input.key,
                     "the case uses the QS rebound branch (rebound = \"qs\"), on which the restitution has no effect",
@@ -251,7 +251,7 @@ impl<'a> Runner<'a> {
             );
             if let ModelRun::ThreeD { orientation, .. } = &model {
                 if curve_key && matches!(orientation, OrientationRule::CurveSet(_)) {
-                    return Err(spec::key_error(
+                    return Err(uncertainty_table::key_error(
                         case,
                         &input.key,
                         "the 3-D run takes its law from the case's orientation curve set",
@@ -335,10 +335,10 @@ impl<'a> Runner<'a> {
                 Target::CaseKey { path, .. } if self.direct => {
                     set_known_key(&mut direct, path, x);
                 }
-                Target::CaseKey { path, integer } => spec::set(
+                Target::CaseKey { path, integer } => uncertainty_table::set(
                     raw.get_or_insert_with(|| self.raw.clone()),
                     path,
-                    spec::toml_number(x, *integer),
+                    uncertainty_table::toml_number(x, *integer),
                 ),
                 Target::ForceScale => force = x,
                 Target::DeformationScale => deformation = x,

@@ -12,14 +12,13 @@ use super::face_friction::DEFAULT_FACE_FRICTION;
 use super::orientation::OrientationRule;
 use super::vehicle::{BumperFace, Vehicle};
 use super::vehicle_catalog::{vehicle_for, BUCKS, TARGETS};
-use fender_core::law::{BumperLaw, ReboundRule};
+use fender_core::law::BumperLaw;
 use fender_core::model::Collision;
-use fender_core::model::{mean_accel_g, Summary};
+use fender_core::model::{FirstContact, Summary};
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Replay;
 use fender_core::Trace;
-use fender_core::STANDARD_GRAVITY_MPS2;
 use fender_core::{Error, Result};
 use serde::Serialize;
 
@@ -415,57 +414,33 @@ fn summarise(
             overhang * 1e3
         ));
     }
-    let collision = crash.collision();
-    let branch = law.rebound_branch(d_max);
-    let scale = settings.scale;
     let angles = record.recorder.extreme_angles();
     let peak = |i: usize| angles[i].abs();
-    let [v_bullet0, v_target0] = record.initial_velocity;
-    let summary = Summary {
-        model: "3d".into(),
-        delta_v_bullet_mps: v_bullet_sep - v_bullet0,
-        delta_v_target_mps: if world.barrier {
-            0.0
-        } else {
-            v_target_sep - v_target0
-        },
-        max_deformation_m: d_max,
-        peak_force_n: record.peak_force_n,
-        pulse_duration_s: t_sep,
-        common_velocity_time_s: t_dmax,
-        restitution: (v_target_sep - v_bullet_sep) / crash.impact_speed_mps,
-        energy_absorbed_j: scale * law.energy_absorbed(d_max),
+    let first_contact = FirstContact {
+        model: "3d",
         impact_speed_mps: crash.impact_speed_mps,
-        energy_returned_j: scale * branch.total_work(),
-        energy_available_eq6_j: collision.energy_available(),
+        barrier: world.barrier,
+        initial_velocity_mps: record.initial_velocity,
+        separation_velocity_mps: [v_bullet_sep, v_target_sep],
+        pulse_duration_s: t_sep,
+        max_deformation_m: d_max,
+        common_velocity_time_s: t_dmax,
         force_at_max_deformation_n: force_at_dmax,
-        permanent_deformation_m: branch.first_deformation(),
-        peak_accel_bullet_g: record.peak_accel[0] / STANDARD_GRAVITY_MPS2,
-        peak_accel_target_g: if world.barrier {
-            0.0
-        } else {
-            record.peak_accel[1] / STANDARD_GRAVITY_MPS2
-        },
-        rebound_rule: match law.rule() {
-            ReboundRule::RestitutionLine { .. } => "line".into(),
-            ReboundRule::QsBranch => "qs".into(),
-        },
-        warnings,
-        mean_accel_bullet_g: mean_accel_g(v_bullet_sep - v_bullet0, t_sep),
-        mean_accel_target_g: if world.barrier {
-            0.0
-        } else {
-            mean_accel_g(v_target_sep - v_target0, t_sep)
-        },
+        peak_force_n: record.peak_force_n,
         time_to_peak_force_s: record.peak_force_time_s,
-        energy_balance_error: Some(record.ledger.balance_error()),
-        energy: Some(record.ledger),
+        peak_accel_mps2: record.peak_accel,
+        law_scale: settings.scale,
+        energy_available_eq6_j: crash.collision().energy_available(),
+        ledger: record.ledger,
+        warnings,
+    };
+    let summary = Summary {
         peak_pitch_bullet_deg: Some(peak(0)),
         peak_pitch_target_deg: Some(peak(1)),
         peak_yaw_bullet_deg: Some(peak(2)),
         peak_yaw_target_deg: Some(peak(3)),
         peak_vertical_force_n: Some(record.recorder.extreme_vertical_force().abs()),
-        overlap_fraction: None,
+        ..Summary::of_first_contact(law, first_contact)
     };
     let results = Results3d {
         vertical_force_target_n: record.recorder.extreme_vertical_force(),

@@ -21,4 +21,4 @@ pub use reconstruct::{
 };
 pub use replay_1d::replay_1d;
 pub use resistance::Resistance;
-pub use summary::{mean_accel_g, Summary};
+pub use summary::{FirstContact, Summary};

@@ -9,11 +9,10 @@ use super::collision::Collision;
 use super::energy::EnergyLedger;
 use super::piecewise::{solve, Bodies, Piece, Solution};
 use super::resistance::Resistance;
-use super::summary::{mean_accel_g, Summary};
+use super::summary::{FirstContact, Summary};
 use crate::error::Result;
-use crate::law::{BumperLaw, ReboundRule};
+use crate::law::BumperLaw;
 use crate::trace::{names, Trace};
-use crate::units::STANDARD_GRAVITY_MPS2;
 
 /// Output sampling and length of a simulation.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -174,10 +173,7 @@ fn summarise(collision: &Collision, law: &BumperLaw, solution: &Solution) -> Sum
     ledger.final_kinetic_target_j = m_t.map_or(0.0, |m| 0.5 * m * end.v_target_mps.powi(2));
     ledger.final_kinetic_j = ledger.final_kinetic_bullet_j + ledger.final_kinetic_target_j;
     ledger.final_translational_j = ledger.final_kinetic_j;
-    let delta_v_bullet = end.v_bullet_mps - v_impact;
-    let delta_v_target = if m_t.is_some() { end.v_target_mps } else { 0.0 };
     let pulse = solution.contact_end_s;
-    let branch = law.rebound_branch(d_max);
     let mut warnings: Vec<String> = law.range_warning(d_max).into_iter().collect();
     if solution.rest_in_contact {
         warnings.push(format!(
@@ -189,40 +185,27 @@ fn summarise(collision: &Collision, law: &BumperLaw, solution: &Solution) -> Sum
             "the bullet strikes the target again at {t:.4} s (the target is braked harder); the summary describes the first contact"
         ));
     }
-    Summary {
-        model: "1d".into(),
-        delta_v_bullet_mps: delta_v_bullet,
-        delta_v_target_mps: delta_v_target,
-        max_deformation_m: d_max,
-        peak_force_n: peak_force,
-        pulse_duration_s: pulse,
-        common_velocity_time_s: t_max,
-        restitution: (end.v_target_mps - end.v_bullet_mps) / v_impact,
-        energy_absorbed_j: law.energy_absorbed(d_max),
-        impact_speed_mps: v_impact,
-        energy_returned_j: branch.total_work(),
-        energy_available_eq6_j: collision.energy_available(),
-        force_at_max_deformation_n: law.compression().force(d_max),
-        permanent_deformation_m: branch.first_deformation(),
-        peak_accel_bullet_g: peak_a_b / STANDARD_GRAVITY_MPS2,
-        peak_accel_target_g: peak_a_t / STANDARD_GRAVITY_MPS2,
-        rebound_rule: match law.rule() {
-            ReboundRule::RestitutionLine { .. } => "line".into(),
-            ReboundRule::QsBranch => "qs".into(),
+    Summary::of_first_contact(
+        law,
+        FirstContact {
+            model: "1d",
+            impact_speed_mps: v_impact,
+            barrier: m_t.is_none(),
+            initial_velocity_mps: [v_impact, 0.0],
+            separation_velocity_mps: [end.v_bullet_mps, end.v_target_mps],
+            pulse_duration_s: pulse,
+            max_deformation_m: d_max,
+            common_velocity_time_s: t_max,
+            force_at_max_deformation_n: law.compression().force(d_max),
+            peak_force_n: peak_force,
+            time_to_peak_force_s: t_peak,
+            peak_accel_mps2: [peak_a_b, peak_a_t],
+            law_scale: 1.0,
+            energy_available_eq6_j: collision.energy_available(),
+            ledger,
+            warnings,
         },
-        warnings,
-        mean_accel_bullet_g: mean_accel_g(delta_v_bullet, pulse),
-        mean_accel_target_g: mean_accel_g(delta_v_target, pulse),
-        time_to_peak_force_s: t_peak,
-        energy_balance_error: Some(ledger.balance_error()),
-        energy: Some(ledger),
-        peak_pitch_bullet_deg: None,
-        peak_pitch_target_deg: None,
-        peak_yaw_bullet_deg: None,
-        peak_yaw_target_deg: None,
-        peak_vertical_force_n: None,
-        overlap_fraction: None,
-    }
+    )
 }
 
 /// Samples the exact solution into a trace of both vehicles' motion.

@@ -2,7 +2,7 @@
 //! applied by the 1-D model as Coulomb forces k·m·g (interchange v2).
 
 use crate::case::Case;
-use crate::units::STANDARD_GRAVITY_MPS2;
+use crate::constants::STANDARD_GRAVITY_MPS2;
 
 /// Braking and rolling resistance of the two vehicles. All coefficients are dimensionless
 /// (force over weight); zero everywhere is the paper's free-rolling model.

@@ -1,7 +1,8 @@
 //! `Summary`: the headline results of a simulation, serialised as the interchange JSON.
 
 use super::energy::EnergyLedger;
-use crate::units::STANDARD_GRAVITY_MPS2;
+use crate::law::{BumperLaw, ReboundRule};
+use crate::constants::STANDARD_GRAVITY_MPS2;
 use serde::{Deserialize, Serialize};
 
 /// Results of one simulated collision. Field names follow ../shared/interchange.md; the fields
@@ -77,9 +78,47 @@ pub struct Summary {
     pub overlap_fraction: Option<f64>,
 }
 
+/// What a model measured of the first contact, from which [`Summary::of_first_contact`] forms
+/// the headline figures. Vectors are `[bullet, target]`.
+#[derive(Debug, Clone)]
+pub struct FirstContact {
+    /// `"1d"` or `"3d"`.
+    pub model: &'static str,
+    /// Closing speed at first contact, m/s.
+    pub impact_speed_mps: f64,
+    /// True for a rigid barrier target (its velocity change and accelerations are 0).
+    pub barrier: bool,
+    /// The vehicles' x-velocities at first contact, m/s.
+    pub initial_velocity_mps: [f64; 2],
+    /// The vehicles' x-velocities at separation (or rest), m/s.
+    pub separation_velocity_mps: [f64; 2],
+    /// Time from first contact to separation, s.
+    pub pulse_duration_s: f64,
+    /// Maximum deformation D_max, m.
+    pub max_deformation_m: f64,
+    /// Time of maximum deformation (common velocity), s.
+    pub common_velocity_time_s: f64,
+    /// Impact force at maximum deformation, N.
+    pub force_at_max_deformation_n: f64,
+    /// Peak impact force, N.
+    pub peak_force_n: f64,
+    /// Time of the peak impact force, s.
+    pub time_to_peak_force_s: f64,
+    /// Peak acceleration magnitudes, m/s².
+    pub peak_accel_mps2: [f64; 2],
+    /// The law's force multiplier (1 in 1-D; the overlap or width scaling in 3-D).
+    pub law_scale: f64,
+    /// E_afc of Eq. 6 from the masses and impact speed, J.
+    pub energy_available_eq6_j: f64,
+    /// The energy ledger of the first contact.
+    pub ledger: EnergyLedger,
+    /// Warnings for the user.
+    pub warnings: Vec<String>,
+}
+
 /// The mean acceleration magnitude of a pulse, g: |ΔV| over the pulse duration (first contact to
 /// separation), with g = [`STANDARD_GRAVITY_MPS2`]; 0 for a pulse of no duration.
-pub fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
+fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
     if pulse_duration_s > 0.0 {
         delta_v_mps.abs() / pulse_duration_s / STANDARD_GRAVITY_MPS2
     } else {
@@ -88,6 +127,54 @@ pub fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
 }
 
 impl Summary {
+    /// The headline figures of a first contact under `law`: ΔV and the mean accelerations
+    /// from the velocities at first contact and separation, the restitution of Eq. 8, the energy
+    /// absorbed to D_max and returned on the rebound branch (scaled like the law), the permanent
+    /// set, and the ledger with its balance error. The 3-D-only fields are left empty.
+    pub fn of_first_contact(law: &BumperLaw, c: FirstContact) -> Summary {
+        let [v0_b, v0_t] = c.initial_velocity_mps;
+        let [v_b, v_t] = c.separation_velocity_mps;
+        let delta_v_bullet = v_b - v0_b;
+        let delta_v_target = if c.barrier { 0.0 } else { v_t - v0_t };
+        let pulse = c.pulse_duration_s;
+        let branch = law.rebound_branch(c.max_deformation_m);
+        let target_g = |a: f64| if c.barrier { 0.0 } else { a };
+        Summary {
+            model: c.model.into(),
+            delta_v_bullet_mps: delta_v_bullet,
+            delta_v_target_mps: delta_v_target,
+            max_deformation_m: c.max_deformation_m,
+            peak_force_n: c.peak_force_n,
+            pulse_duration_s: pulse,
+            common_velocity_time_s: c.common_velocity_time_s,
+            restitution: (v_t - v_b) / c.impact_speed_mps,
+            energy_absorbed_j: c.law_scale * law.energy_absorbed(c.max_deformation_m),
+            impact_speed_mps: c.impact_speed_mps,
+            energy_returned_j: c.law_scale * branch.total_work(),
+            energy_available_eq6_j: c.energy_available_eq6_j,
+            force_at_max_deformation_n: c.force_at_max_deformation_n,
+            permanent_deformation_m: branch.first_deformation(),
+            peak_accel_bullet_g: c.peak_accel_mps2[0] / STANDARD_GRAVITY_MPS2,
+            peak_accel_target_g: target_g(c.peak_accel_mps2[1] / STANDARD_GRAVITY_MPS2),
+            rebound_rule: match law.rule() {
+                ReboundRule::RestitutionLine { .. } => "line".into(),
+                ReboundRule::QsBranch => "qs".into(),
+            },
+            warnings: c.warnings,
+            mean_accel_bullet_g: mean_accel_g(delta_v_bullet, pulse),
+            mean_accel_target_g: target_g(mean_accel_g(delta_v_target, pulse)),
+            time_to_peak_force_s: c.time_to_peak_force_s,
+            energy_balance_error: Some(c.ledger.balance_error()),
+            energy: Some(c.ledger),
+            peak_pitch_bullet_deg: None,
+            peak_pitch_target_deg: None,
+            peak_yaw_bullet_deg: None,
+            peak_yaw_target_deg: None,
+            peak_vertical_force_n: None,
+            overlap_fraction: None,
+        }
+    }
+
     /// Pretty JSON text of the summary.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("summary serialises")

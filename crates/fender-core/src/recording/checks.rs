@@ -9,7 +9,7 @@ use crate::recording::quantities::{
     IF_LC_SOURCE, IF_T_SOURCE,
 };
 use crate::recording::Recording;
-use crate::units::STANDARD_GRAVITY_MPS2;
+use crate::constants::STANDARD_GRAVITY_MPS2;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

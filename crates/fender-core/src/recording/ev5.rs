@@ -2,7 +2,7 @@
 //! VEHICLE, BARRIER, OCCUPANT, RESTRAINT, INSTRUMENTATION) and one `.NNN` file per channel, each
 //! line `time<TAB>value` in seconds and the header's unit.
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{parse_finite, Error, InputError, Result};
 use crate::inputs::Inputs;
 use crate::recording::source::{SampledChannel, SourceChannel};
 use crate::recording::uniform_time_base;
@@ -98,17 +98,12 @@ fn field_error(
 
 fn number(path: &Path, line: usize, fields: &[&str], field: usize, name: &str) -> Result<f64> {
     let text = fields.get(field - 1).map(|s| s.trim()).unwrap_or("");
-    match text.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(field_error(
-            path,
-            line,
-            field,
-            name,
-            format!("`{text}` is not a number"),
-            "the EV5 header is damaged; compare it with the NHTSA original",
-        )),
-    }
+    parse_finite(
+        path,
+        text,
+        || format!("line {line}, field {field} ({name})"),
+        "the EV5 header is damaged; compare it with the NHTSA original",
+    )
 }
 
 /// Parses EV5 header text; `path` is used in messages and to find the channel files.
@@ -149,79 +144,8 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
                     "closing speed, km/h",
                 )? * kmh;
             }
-            "VEHICLE" => {
-                if fields.len() < F_VEHICLE_SPEED {
-                    return Err(field_error(
-                        path,
-                        line,
-                        fields.len() + 1,
-                        "VEHICLE line",
-                        format!(
-                            "truncated VEHICLE line: {} fields, at least {F_VEHICLE_SPEED} expected",
-                            fields.len()
-                        ),
-                        "the EV5 header is damaged; compare it with the NHTSA original",
-                    ));
-                }
-                header.vehicles.push(Ev5Vehicle {
-                    number: number(path, line, &fields, 1, "vehicle number")? as u32,
-                    test_mass_kg: number(
-                        path,
-                        line,
-                        &fields,
-                        F_VEHICLE_TEST_WEIGHT,
-                        "test weight, kg",
-                    )?,
-                    speed_mps: number(path, line, &fields, F_VEHICLE_SPEED, "vehicle speed, km/h")?
-                        * kmh,
-                    length_m: fields[F_VEHICLE_LENGTH - 1]
-                        .trim()
-                        .parse::<f64>()
-                        .ok()
-                        .map(|mm| mm / 1000.0)
-                        .filter(|m| (1.0..=30.0).contains(m)),
-                });
-            }
-            "INSTRUMENTATION" => {
-                if fields.len() < INSTRUMENTATION_FIELDS {
-                    return Err(field_error(
-                        path,
-                        line,
-                        fields.len() + 1,
-                        "INSTRUMENTATION line",
-                        format!(
-                            "truncated INSTRUMENTATION line: {} of {INSTRUMENTATION_FIELDS} fields",
-                            fields.len()
-                        ),
-                        "the EV5 header is damaged; each channel line has 20 `|`-separated fields",
-                    ));
-                }
-                let vehicle = number(path, line, &fields, F_VEHICLE, "vehicle number")? as u32;
-                let curve = number(path, line, &fields, F_CURVE, "curve number")? as u32;
-                let unit = fields[F_UNIT - 1].trim().to_string();
-                header.channels.push(Ev5Channel {
-                    vehicle,
-                    sensor_type: fields[2].trim().to_string(),
-                    location: fields[4].trim().to_string(),
-                    axis: fields[5].trim().to_string(),
-                    occupant: fields[3].trim().to_string(),
-                    source: SourceChannel {
-                        number: curve,
-                        description: fields[F_DESCRIPTION - 1].trim().to_string(),
-                        code: String::new(),
-                        unit,
-                        unit_at: (
-                            path.to_path_buf(),
-                            format!("line {line}, field {F_UNIT} (unit)"),
-                        ),
-                        valid_samples: fields[F_FIRST_SAMPLE - 1]
-                            .trim()
-                            .parse()
-                            .ok()
-                            .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
-                    },
-                });
-            }
+            "VEHICLE" => header.vehicles.push(vehicle_line(path, line, &fields)?),
+            "INSTRUMENTATION" => header.channels.push(channel_line(path, line, &fields)?),
             _ => {}
         }
     }
@@ -234,6 +158,84 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
         .into());
     }
     Ok(header)
+}
+
+/// One line of the VEHICLE section.
+fn vehicle_line(path: &Path, line: usize, fields: &[&str]) -> Result<Ev5Vehicle> {
+    let kmh = 1.0 / 3.6;
+        if fields.len() < F_VEHICLE_SPEED {
+            return Err(field_error(
+                path,
+                line,
+                fields.len() + 1,
+                "VEHICLE line",
+                format!(
+                    "truncated VEHICLE line: {} fields, at least {F_VEHICLE_SPEED} expected",
+                    fields.len()
+                ),
+                "the EV5 header is damaged; compare it with the NHTSA original",
+            ));
+        }
+        Ok(Ev5Vehicle {
+            number: number(path, line, fields, 1, "vehicle number")? as u32,
+            test_mass_kg: number(
+                path,
+                line,
+                fields,
+                F_VEHICLE_TEST_WEIGHT,
+                "test weight, kg",
+            )?,
+            speed_mps: number(path, line, fields, F_VEHICLE_SPEED, "vehicle speed, km/h")?
+                * kmh,
+            length_m: fields[F_VEHICLE_LENGTH - 1]
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .map(|mm| mm / 1000.0)
+                .filter(|m| (1.0..=30.0).contains(m)),
+        })
+}
+
+/// One channel line of the INSTRUMENTATION section.
+fn channel_line(path: &Path, line: usize, fields: &[&str]) -> Result<Ev5Channel> {
+        if fields.len() < INSTRUMENTATION_FIELDS {
+            return Err(field_error(
+                path,
+                line,
+                fields.len() + 1,
+                "INSTRUMENTATION line",
+                format!(
+                    "truncated INSTRUMENTATION line: {} of {INSTRUMENTATION_FIELDS} fields",
+                    fields.len()
+                ),
+                "the EV5 header is damaged; each channel line has 20 `|`-separated fields",
+            ));
+        }
+        let vehicle = number(path, line, fields, F_VEHICLE, "vehicle number")? as u32;
+        let curve = number(path, line, fields, F_CURVE, "curve number")? as u32;
+        let unit = fields[F_UNIT - 1].trim().to_string();
+        Ok(Ev5Channel {
+            vehicle,
+            sensor_type: fields[2].trim().to_string(),
+            location: fields[4].trim().to_string(),
+            axis: fields[5].trim().to_string(),
+            occupant: fields[3].trim().to_string(),
+            source: SourceChannel {
+                number: curve,
+                description: fields[F_DESCRIPTION - 1].trim().to_string(),
+                code: String::new(),
+                unit,
+                unit_at: (
+                    path.to_path_buf(),
+                    format!("line {line}, field {F_UNIT} (unit)"),
+                ),
+                valid_samples: fields[F_FIRST_SAMPLE - 1]
+                    .trim()
+                    .parse()
+                    .ok()
+                    .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
+            },
+        })
 }
 
 /// The data file of channel `number` next to the header: `<stem>.NNN`.
@@ -308,16 +310,12 @@ pub fn parse_channel(file: &Path, text: &str) -> Result<SampledChannel> {
                     "each line is time<TAB>value",
                 )
             })?;
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(InputError::at(
-                    file,
-                    format!("line {line}, field {field} ({name})"),
-                    format!("`{text}` is not a finite number"),
-                    "remove or repair the sample; fender does not fill gaps",
-                )
-                .into()),
-            }
+            parse_finite(
+                file,
+                text,
+                || format!("line {line}, field {field} ({name})"),
+                "remove or repair the sample; fender does not fill gaps",
+            )
         };
         times.push(cell(1, "time")?);
         values.push(cell(2, "value")?);

@@ -3,7 +3,7 @@
 //! gives the channel's name, code, unit, time of first sample and sampling interval, followed by
 //! one value per line.
 
-use crate::error::{Error, InputError, Result};
+use crate::error::{parse_finite, Error, InputError, Result};
 use crate::inputs::Inputs;
 use crate::recording::source::{SampledChannel, SourceChannel};
 use std::path::{Path, PathBuf};
@@ -215,16 +215,12 @@ pub fn parse_channel(file: &Path, text: &str) -> Result<SampledChannel> {
     let mut count = None;
     let mut values = Vec::new();
     let header_value = |line: usize, key: &str, value: &str| -> Result<f64> {
-        match value.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(InputError::at(
-                file,
-                format!("line {line}, field `{key}`"),
-                format!("`{value}` is not a number"),
-                "fender reads channels with an implicit time base: give a number of seconds",
-            )
-            .into()),
-        }
+        parse_finite(
+            file,
+            value,
+            || format!("line {line}, field `{key}`"),
+            "fender reads channels with an implicit time base: give a number of seconds",
+        )
     };
     for (index, raw) in text.lines().enumerate() {
         let line = index + 1;
@@ -243,18 +239,12 @@ pub fn parse_channel(file: &Path, text: &str) -> Result<SampledChannel> {
             }
             continue;
         }
-        match trimmed.parse::<f64>() {
-            Ok(v) if v.is_finite() => values.push(v),
-            _ => {
-                return Err(InputError::at(
-                    file,
-                    format!("line {line}, field `value`"),
-                    format!("`{trimmed}` is not a finite number"),
-                    "remove or repair the sample; fender does not fill gaps",
-                )
-                .into())
-            }
-        }
+        values.push(parse_finite(
+            file,
+            trimmed,
+            || format!("line {line}, field `value`"),
+            "remove or repair the sample; fender does not fill gaps",
+        )?);
     }
     let missing = |key: &str| -> Error {
         InputError::at(

@@ -1,6 +1,6 @@
 //! Units found in crash-test files and their conversion to SI.
 
-use crate::units::STANDARD_GRAVITY_MPS2;
+use crate::constants::STANDARD_GRAVITY_MPS2;
 
 /// An SI unit a recording channel can be converted to, with the factor from the file's unit.
 #[derive(Debug, Clone, Copy, PartialEq)]

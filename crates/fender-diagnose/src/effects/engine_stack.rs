@@ -5,9 +5,10 @@
 //! reads nothing until the gap closes, then a hard pulse that stops it, while the body's
 //! accelerometer reads less than IF/M during that pulse and more after it.
 
+use fender_core::Role;
 use super::sprung_mass::SprungMass;
-use crate::augmented_model::{AugmentedModel, SecondMass, Stack, Vehicle};
-use crate::effect::{blocks_mut, Context, Effect, Parameter};
+use crate::augmented_model::{AugmentedModel, SecondMass, Stack};
+use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut};
 use crate::materiality::{separately_moving_share, OwnSize};
 use crate::observation::Observation;
 use fender_core::STANDARD_GRAVITY_MPS2 as G;
@@ -24,7 +25,7 @@ pub const STACK_RESTITUTION: f64 = 0.1;
 #[derive(Debug, Clone, Copy)]
 pub struct EngineStack {
     /// The vehicle.
-    pub vehicle: Vehicle,
+    pub vehicle: Role,
 }
 
 impl EngineStack {
@@ -35,17 +36,17 @@ impl EngineStack {
 }
 
 impl Effect for EngineStack {
-    fn name(&self) -> &'static str {
-        "sprung_mass"
+    fn id(&self) -> EffectId {
+        EffectId::SprungMass
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         Some(self.vehicle)
     }
 
     fn applies(&self, obs: &Observation) -> bool {
         // Ahead of the striking vehicle's accelerometer, behind ENGINE_REACH_M of structure.
-        self.vehicle == Vehicle::Bullet && obs.max_deformation_m() >= ENGINE_REACH_M
+        self.vehicle == Role::Bullet && obs.max_deformation_m() >= ENGINE_REACH_M
     }
 
     fn parameters(&self, ctx: &Context) -> Vec<Parameter> {

@@ -6,8 +6,9 @@
 //!   mount) lets go, and the force is the curve less that share (`shed_force_n`), whatever the
 //!   deformation.
 
-use crate::augmented_model::{AugmentedModel, Failure, Vehicle};
-use crate::effect::{deformation_integrated, Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::{AugmentedModel, Failure};
+use crate::effect::{Context, Effect, EffectId, Parameter, deformation_integrated};
 use crate::materiality::{OwnSize, PEAK_TOLERANCE};
 
 /// A component failure in the bumper system.
@@ -34,11 +35,11 @@ impl Fracture {
 }
 
 impl Effect for Fracture {
-    fn name(&self) -> &'static str {
-        "fracture"
+    fn id(&self) -> EffectId {
+        EffectId::Fracture
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         None
     }
 

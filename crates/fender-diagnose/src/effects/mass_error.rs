@@ -1,23 +1,24 @@
 //! `mass_error`: a vehicle's real mass differs from the stated one (occupants, cargo, wrong
 //! data), so M·A/IF is a constant other than one. A changed model parameter.
 
-use crate::augmented_model::{AugmentedModel, Vehicle};
-use crate::effect::{blocks_mut, Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::AugmentedModel;
+use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut};
 use crate::materiality::{OwnSize, KINEMATIC_TOLERANCE};
 
 /// A wrong stated mass of `vehicle`.
 #[derive(Debug, Clone, Copy)]
 pub struct MassError {
     /// The vehicle.
-    pub vehicle: Vehicle,
+    pub vehicle: Role,
 }
 
 impl Effect for MassError {
-    fn name(&self) -> &'static str {
-        "mass_error"
+    fn id(&self) -> EffectId {
+        EffectId::MassError
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         Some(self.vehicle)
     }
 
@@ -71,7 +72,7 @@ impl Effect for MassError {
         )
     }
 
-    fn fitted_mass(&self, v: &[f64]) -> Option<(Vehicle, f64)> {
+    fn fitted_mass(&self, v: &[f64]) -> Option<(Role, f64)> {
         Some((self.vehicle, v[0]))
     }
 

@@ -9,6 +9,7 @@ mod sensor_bias;
 mod sprung_mass;
 mod tire_forces;
 
+use fender_core::Role;
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;
 
@@ -43,7 +44,7 @@ pub fn catalogue(obs: &Observation) -> Vec<Box<dyn Effect>> {
             building: false,
         }));
         // Only the bullet's driver brakes into the crash.
-        if vehicle == super::augmented_model::Vehicle::Bullet {
+        if vehicle == Role::Bullet {
             all.push(Box::new(tire_forces::TireForces {
                 vehicle,
                 building: true,

@@ -1,19 +1,20 @@
 //! `none`: the paper's model as it stands. Fitted like the others (only the restitution is
 //! refined), so that every effect is judged against the best the paper's model can do.
 
-use crate::augmented_model::{AugmentedModel, Vehicle};
-use crate::effect::{Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::AugmentedModel;
+use crate::effect::{Context, Effect, EffectId, Parameter};
 
 /// No added physics.
 #[derive(Debug, Clone, Copy)]
 pub struct NoEffect;
 
 impl Effect for NoEffect {
-    fn name(&self) -> &'static str {
-        "none"
+    fn id(&self) -> EffectId {
+        EffectId::None
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         None
     }
 

@@ -7,8 +7,9 @@
 //!   the impact speed. It raises the plastic flow stress only: the elastic unloading along the
 //!   rebound line has no rate term.
 
-use crate::augmented_model::{AugmentedModel, Vehicle};
-use crate::effect::{deformation_integrated, Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::AugmentedModel;
+use crate::effect::{Context, Effect, EffectId, Parameter, deformation_integrated};
 use crate::materiality::{OwnSize, PEAK_TOLERANCE};
 
 /// A rate term in the bumper law.
@@ -25,11 +26,11 @@ impl RateDependence {
 }
 
 impl Effect for RateDependence {
-    fn name(&self) -> &'static str {
-        "rate_dependence"
+    fn id(&self) -> EffectId {
+        EffectId::RateDependence
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         None
     }
 

@@ -1,22 +1,23 @@
 //! `sensor_bias`: an accelerometer has a zero offset, present before impact and after
 //! separation alike, which drifts the integrated velocity. A changed sensor reading.
 
-use crate::augmented_model::{AugmentedModel, Vehicle};
-use crate::effect::{blocks_mut, without_pre_impact, Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::AugmentedModel;
+use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut, without_pre_impact};
 
 /// A zero offset of `vehicle`'s accelerometer.
 #[derive(Debug, Clone, Copy)]
 pub struct SensorBias {
     /// The vehicle.
-    pub vehicle: Vehicle,
+    pub vehicle: Role,
 }
 
 impl Effect for SensorBias {
-    fn name(&self) -> &'static str {
-        "sensor_bias"
+    fn id(&self) -> EffectId {
+        EffectId::SensorBias
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         Some(self.vehicle)
     }
 

@@ -1,15 +1,16 @@
 //! `sprung_mass`: the vehicle is two masses on a spring and damper (body on suspension, engine
 //! on mounts), so its accelerometer does not read IF/M. An extra degree of freedom.
 
-use crate::augmented_model::{AugmentedModel, SecondMass, Vehicle};
-use crate::effect::{blocks_mut, Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::{AugmentedModel, SecondMass};
+use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut};
 use crate::materiality::{separately_moving_share, OwnSize};
 
 /// A separately moving part of `vehicle`'s mass.
 #[derive(Debug, Clone, Copy)]
 pub struct SprungMass {
     /// The vehicle.
-    pub vehicle: Vehicle,
+    pub vehicle: Role,
     /// True: the bumper force acts on the instrumented body and the rest (wheels, engine) hangs
     /// on it. False: the force acts on a part ahead of the accelerometer (engine and front
     /// structure), which then pushes the instrumented body.
@@ -26,11 +27,11 @@ pub struct SprungMass {
 const MAX_FREE_PLAY_M: f64 = 0.02;
 
 impl Effect for SprungMass {
-    fn name(&self) -> &'static str {
-        "sprung_mass"
+    fn id(&self) -> EffectId {
+        EffectId::SprungMass
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         Some(self.vehicle)
     }
 
@@ -125,7 +126,7 @@ impl Effect for SprungMass {
         let Some(e) = ctx.evidence.vehicle(self.vehicle) else {
             return String::new();
         };
-        let m = if self.vehicle == Vehicle::Bullet {
+        let m = if self.vehicle == Role::Bullet {
             "M_B·|A_B|"
         } else {
             "M_T·A_T"

@@ -5,14 +5,15 @@
 //! the impact: the brake force builds linearly from an onset over a ramp, as the brake pressure
 //! rises, and may still be building through the crash).
 
-use crate::augmented_model::{weight_n, AugmentedModel, TireForce, Vehicle};
-use crate::effect::{blocks_mut, without_pre_impact, Context, Effect, Parameter};
+use fender_core::Role;
+use crate::augmented_model::{weight_n, AugmentedModel, TireForce};
+use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut, without_pre_impact};
 
 /// A tire or brake force on `vehicle`.
 #[derive(Debug, Clone, Copy)]
 pub struct TireForces {
     /// The vehicle.
-    pub vehicle: Vehicle,
+    pub vehicle: Role,
     /// True for the building form (onset and ramp fitted), false for the constant one.
     pub building: bool,
 }
@@ -21,11 +22,11 @@ pub struct TireForces {
 const BUILDING_STATIC_RATIO: f64 = 1.2;
 
 impl Effect for TireForces {
-    fn name(&self) -> &'static str {
-        "tire_forces"
+    fn id(&self) -> EffectId {
+        EffectId::TireForces
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         Some(self.vehicle)
     }
 
