@@ -836,7 +836,7 @@ fn a_braking_bullet_that_stops_after_the_crash_keeps_its_sign() {
 
 /// A standard scenario whose `who` is braked with a kinetic friction coefficient `mu` (static
 /// 0.9), and nothing else.
-fn braked(seed: u64, who: fender_synthetic::Role, mu: f64) -> fender_synthetic::Scenario {
+fn braked(seed: u64, who: fender_core::Role, mu: f64) -> fender_synthetic::Scenario {
     use fender_core::Role;
     use fender_synthetic::TrueEffect;
     let mut s = random_scenario(seed, "none");

@@ -54,8 +54,7 @@ fn code_only(text: &str) -> Vec<char> {
                     i += 1;
                 }
             }
-        } else if !ident_before && (c[i] == 'r' || (c[i] == 'b' && c.get(i + 1) == Some(&'r')))
-        {
+        } else if !ident_before && (c[i] == 'r' || (c[i] == 'b' && c.get(i + 1) == Some(&'r'))) {
             // A raw string r"…", r#"…"#, br"…": its end is the quote and as many hashes.
             let start = i + if c[i] == 'b' { 2 } else { 1 };
             let mut j = start;
@@ -212,7 +211,10 @@ fn no_library_function_is_longer_than_the_limit() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
     for krate in std::fs::read_dir(root.join("crates")).expect("the crates folder") {
-        rust_files(&krate.expect("a crate folder").path().join("src"), &mut files);
+        rust_files(
+            &krate.expect("a crate folder").path().join("src"),
+            &mut files,
+        );
     }
     assert!(
         files.len() > 50,
@@ -227,7 +229,10 @@ fn no_library_function_is_longer_than_the_limit() {
             counted += 1;
             if f.lines > MAX_LINES {
                 let path = file.strip_prefix(root).unwrap_or(file).display();
-                long.push(format!("{path}:{} `{}` has {} lines", f.line, f.name, f.lines));
+                long.push(format!(
+                    "{path}:{} `{}` has {} lines",
+                    f.line, f.name, f.lines
+                ));
             }
         }
     }

@@ -10,6 +10,7 @@ pub mod model;
 pub mod recording;
 
 mod case;
+mod constants;
 mod csv_input;
 mod error;
 mod inputs;
@@ -17,13 +18,12 @@ mod median;
 mod replay;
 mod role;
 mod trace;
-mod constants;
 
 pub use case::{Bullet, BumperSystem, Case, Instrumentation, Target};
+pub use constants::STANDARD_GRAVITY_MPS2;
 pub use error::{parse_finite, Error, InputError, Result};
 pub use inputs::{shipped_path, FileIdentity, Inputs, ShippedFiles, SHIPPED_ROOT};
 pub use median::median;
 pub use replay::{BodyTrack, BoxShape, ContactSample, Pose, Replay};
 pub use role::Role;
 pub use trace::{names, Channel, Trace};
-pub use constants::STANDARD_GRAVITY_MPS2;

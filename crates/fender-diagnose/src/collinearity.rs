@@ -10,10 +10,10 @@
 //!
 //! A misfit is then physics outside the vocabulary, and no effect is named.
 
-use fender_core::Role;
 use super::observation::{ChannelKind, Observation};
 use super::prediction_test::{Measures, UnfittedChannel};
 use fender_core::recording::SensorAxis;
+use fender_core::Role;
 use serde::Serialize;
 
 /// The largest angle between a vehicle's velocity change and the x axis for which the crash

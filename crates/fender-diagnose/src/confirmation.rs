@@ -8,10 +8,10 @@
 //! channel above its noise floor. The selection ([`super::select`]) judges the figures gathered
 //! here.
 
-use fender_core::Role;
 use super::augmented_model::{AugmentedModel, Prediction};
 use super::effect::Context;
 use super::prediction_test::{self, Measures, PredictionTest};
+use fender_core::Role;
 
 /// The channels no fit used, predicted by a model that moves part of a vehicle on its own.
 #[derive(Debug, Clone)]

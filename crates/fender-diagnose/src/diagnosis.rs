@@ -1,6 +1,5 @@
 //! The diagnosis result as the interchange JSON, and the explanation a reconstructionist reads.
 
-use fender_core::Role;
 use super::augmented_model::Prediction;
 use super::collinearity::Collinearity;
 use super::effect::{Context, Effect, EffectId};
@@ -8,14 +7,15 @@ use super::evidence::Evidence;
 use super::fit::{parameter_sd, Fit};
 use super::materiality::Materiality;
 use super::measurement_model::MeasurementModel;
-use super::observation::Observation;
 use super::misfit::{describe, Misfit};
+use super::observation::Observation;
 use super::prediction_test::PredictionTest;
 use super::residual::{channel_rms, locate, phases, rms, Phase};
 use super::select::{
     bic, channels_left, effect_of, Chosen, HeldOut, Scored, Selection, Unnamed, Verdict,
     ADEQUATE_FRACTION, ADEQUATE_NOISE, INDISTINGUISHABLE, MIN_IMPROVEMENT,
 };
+use fender_core::Role;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -311,7 +311,11 @@ pub fn build(ctx: &Context, library: &[Box<dyn Effect>], sel: Selection) -> Diag
 }
 
 /// Every candidate by BIC, `none` included (first when it is the verdict).
-fn ranked_candidates(ctx: &Context, library: &[Box<dyn Effect>], sel: &Selection) -> Vec<Candidate> {
+fn ranked_candidates(
+    ctx: &Context,
+    library: &[Box<dyn Effect>],
+    sel: &Selection,
+) -> Vec<Candidate> {
     let none = &sel.none;
     let mut candidates: Vec<Candidate> = sel
         .singles

@@ -2,12 +2,12 @@
 //! parameters and a way to add it to the model. The candidate library (the effects), the fitting
 //! ([`super::fit`]) and the selection ([`super::select`]) are separate parts.
 
-use fender_core::Role;
 use super::augmented_model::{AugmentedModel, Prediction};
 use super::collinearity::Collinearity;
 use super::evidence::Evidence;
 use super::observation::Observation;
 use super::prediction_test::UnfittedChannel;
+use fender_core::Role;
 
 /// A named parameter with physical bounds.
 #[derive(Debug, Clone, PartialEq)]

@@ -2,10 +2,10 @@
 //! momentum and impulse balance, accelerometer offsets before impact, accelerations after
 //! separation, IF against the QS curve, and the paper's energy check (E_afcm vs E_afc).
 
-use fender_core::Role;
 use super::observation::{ChannelKind, Observation};
 use fender_core::law::BumperLaw;
 use fender_core::recording::integrate;
+use fender_core::Role;
 use serde::Serialize;
 
 /// Figures for one instrumented vehicle.
@@ -101,7 +101,13 @@ pub fn gather(obs: &Observation, law: &BumperLaw) -> Evidence {
         let (Some(a), Some(v), Some(m)) = (obs.channel(accel), obs.channel(velocity), mass) else {
             return None;
         };
-        Some(vehicle_evidence(obs, vehicle, &a.values, &v.values, (m, sign)))
+        Some(vehicle_evidence(
+            obs,
+            vehicle,
+            &a.values,
+            &v.values,
+            (m, sign),
+        ))
     })
     .collect();
     let momentum_imbalance = match (

@@ -247,7 +247,10 @@ impl Observation {
             },
             qs_curve_scatter_n: 0.0,
             curve_floor: 0.0,
-            model_filters: MeasurementModel::model_filters(MeasurementModel::recording_class(case).0, w.dt_c),
+            model_filters: MeasurementModel::model_filters(
+                MeasurementModel::recording_class(case).0,
+                w.dt_c,
+            ),
             measurement,
         };
         obs.max_deformation_s = obs.time_of_max_deformation().unwrap_or(obs.peak_force_s);

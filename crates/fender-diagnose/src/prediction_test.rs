@@ -3,7 +3,6 @@
 //! diagnosed model, each compared only inside the span its sensor is declared valid. A model that
 //! names the right physics predicts what it never saw better than the paper's model.
 
-use fender_core::Role;
 use super::augmented_model::Prediction;
 use super::measurement_model::{COMPARISON_CFC, FILTER_GUARD_S};
 use fender_core::recording::{
@@ -12,6 +11,7 @@ use fender_core::recording::{
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
+use fender_core::Role;
 use serde::Serialize;
 
 /// What an unfitted sensor measures: which part of the vehicle, along which axis, or rotation.

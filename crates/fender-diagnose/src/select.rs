@@ -579,8 +579,7 @@ impl<'a> Selector<'a> {
             .par_iter()
             .map(|(a, b)| {
                 let pair = Pair::new(ctx, library[a.first].as_ref(), library[b.first].as_ref());
-                let e =
-                    0.5 * (a.fit.restitution.unwrap_or(0.5) + b.fit.restitution.unwrap_or(0.5));
+                let e = 0.5 * (a.fit.restitution.unwrap_or(0.5) + b.fit.restitution.unwrap_or(0.5));
                 let mut start = [a.fit.values.clone(), b.fit.values.clone()].concat();
                 if a.fit.restitution.is_some() {
                     start.push(e);
@@ -615,7 +614,8 @@ impl<'a> Selector<'a> {
         // The best single's effect is a member: without a significant gain the other member is
         // only what adequacy needed beside it.
         let with_best = p.first == b.first || p.second == Some(b.first);
-        let displaces = |a: &Accepted| a.confirmation.is_none() || beats_single || !confirmed_single;
+        let displaces =
+            |a: &Accepted| a.confirmation.is_none() || beats_single || !confirmed_single;
         if self.gates(p, margin_now).is_some() || !(beats_single || with_best) {
             return None;
         }
@@ -635,7 +635,13 @@ impl<'a> Selector<'a> {
                 margin: margin_now,
             };
             return Some(if named.material {
-                self.finish(chosen, Verdict::Effect, Some(h), Some(named), unnamed(other, why))
+                self.finish(
+                    chosen,
+                    Verdict::Effect,
+                    Some(h),
+                    Some(named),
+                    unnamed(other, why),
+                )
             } else {
                 self.finish(None, Verdict::Immaterial, None, Some(named), None)
             });

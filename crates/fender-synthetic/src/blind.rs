@@ -5,9 +5,9 @@ use super::scenario::{
     harder_scenario, random_scenario, Scenario, TrueEffect, EFFECTS, HARDER_EXTRA_KINDS,
 };
 use crate::write_case;
-use fender_core::{median, Case};
 use fender_core::Inputs;
 use fender_core::Result;
+use fender_core::{median, Case};
 use fender_diagnose::{diagnose_case, Diagnosis};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -75,7 +75,7 @@ impl CaseResult {
         if self.kind == "pair" {
             return self.effect_correct();
         }
-        let truth = self.scenario.effect.vehicle().map(who);
+        let truth = self.scenario.effect.vehicle().map(|w| w.name());
         truth == self.found_vehicle.as_deref()
     }
 }

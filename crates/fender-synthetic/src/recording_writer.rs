@@ -3,11 +3,11 @@
 //! recording and, apart, the truth.
 
 use crate::scenario::{DeformationOutside, Scenario, TrueEffect};
-use fender_core::Role;
 use crate::truth_model;
 use fender_core::recording::recording_csv_text;
 use fender_core::recording::{cfc_filter, Cfc};
 use fender_core::Result;
+use fender_core::Role;
 use fender_core::{names, Trace};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

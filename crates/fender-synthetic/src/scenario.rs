@@ -1,9 +1,9 @@
 //! Randomised scenarios: masses, speed, curve shape, restitution, concealed effect and its
 //! strength (subtle to strong), noise, sampling rate and which channels were recorded.
 
+use fender_core::Role;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use fender_core::Role;
 use serde::Serialize;
 
 /// The concealed physics of one scenario, with its true parameters.

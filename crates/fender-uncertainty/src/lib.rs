@@ -10,8 +10,8 @@ mod distribution;
 mod normal;
 mod runner;
 mod sensitivity;
-mod uncertainty_table;
 mod stats;
+mod uncertainty_table;
 mod unit;
 
 pub use analysis::{analyse, percentile_key, Analysis, OutputSummary, Settings};
@@ -19,5 +19,5 @@ pub use design::Sampler;
 pub use distribution::Distribution;
 pub use runner::{ModelRun, Runner, OUTPUTS};
 pub use sensitivity::Indices;
-pub use uncertainty_table::{Correlation, Input, Spec, Target};
 pub use stats::Sorted;
+pub use uncertainty_table::{Correlation, Input, Spec, Target};

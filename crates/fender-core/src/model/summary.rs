@@ -1,8 +1,8 @@
 //! `Summary`: the headline results of a simulation, serialised as the interchange JSON.
 
 use super::energy::EnergyLedger;
-use crate::law::{BumperLaw, ReboundRule};
 use crate::constants::STANDARD_GRAVITY_MPS2;
+use crate::law::{BumperLaw, ReboundRule};
 use serde::{Deserialize, Serialize};
 
 /// Results of one simulated collision. Field names follow ../shared/interchange.md; the fields

@@ -4,12 +4,12 @@
 //! clipped or flat-lined channels, header facts against the case).
 
 use super::RecordingFormat;
+use crate::constants::STANDARD_GRAVITY_MPS2;
 use crate::recording::quantities::{
     energy_available_for_crush, DeformationSource, PaperQuantities, TestInputs, IF_B_SOURCE,
     IF_LC_SOURCE, IF_T_SOURCE,
 };
 use crate::recording::Recording;
-use crate::constants::STANDARD_GRAVITY_MPS2;
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -163,79 +163,72 @@ pub fn parse_header(path: &Path, text: &str) -> Result<Ev5Header> {
 /// One line of the VEHICLE section.
 fn vehicle_line(path: &Path, line: usize, fields: &[&str]) -> Result<Ev5Vehicle> {
     let kmh = 1.0 / 3.6;
-        if fields.len() < F_VEHICLE_SPEED {
-            return Err(field_error(
-                path,
-                line,
-                fields.len() + 1,
-                "VEHICLE line",
-                format!(
-                    "truncated VEHICLE line: {} fields, at least {F_VEHICLE_SPEED} expected",
-                    fields.len()
-                ),
-                "the EV5 header is damaged; compare it with the NHTSA original",
-            ));
-        }
-        Ok(Ev5Vehicle {
-            number: number(path, line, fields, 1, "vehicle number")? as u32,
-            test_mass_kg: number(
-                path,
-                line,
-                fields,
-                F_VEHICLE_TEST_WEIGHT,
-                "test weight, kg",
-            )?,
-            speed_mps: number(path, line, fields, F_VEHICLE_SPEED, "vehicle speed, km/h")?
-                * kmh,
-            length_m: fields[F_VEHICLE_LENGTH - 1]
-                .trim()
-                .parse::<f64>()
-                .ok()
-                .map(|mm| mm / 1000.0)
-                .filter(|m| (1.0..=30.0).contains(m)),
-        })
+    if fields.len() < F_VEHICLE_SPEED {
+        return Err(field_error(
+            path,
+            line,
+            fields.len() + 1,
+            "VEHICLE line",
+            format!(
+                "truncated VEHICLE line: {} fields, at least {F_VEHICLE_SPEED} expected",
+                fields.len()
+            ),
+            "the EV5 header is damaged; compare it with the NHTSA original",
+        ));
+    }
+    Ok(Ev5Vehicle {
+        number: number(path, line, fields, 1, "vehicle number")? as u32,
+        test_mass_kg: number(path, line, fields, F_VEHICLE_TEST_WEIGHT, "test weight, kg")?,
+        speed_mps: number(path, line, fields, F_VEHICLE_SPEED, "vehicle speed, km/h")? * kmh,
+        length_m: fields[F_VEHICLE_LENGTH - 1]
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .map(|mm| mm / 1000.0)
+            .filter(|m| (1.0..=30.0).contains(m)),
+    })
 }
 
 /// One channel line of the INSTRUMENTATION section.
 fn channel_line(path: &Path, line: usize, fields: &[&str]) -> Result<Ev5Channel> {
-        if fields.len() < INSTRUMENTATION_FIELDS {
-            return Err(field_error(
-                path,
-                line,
-                fields.len() + 1,
-                "INSTRUMENTATION line",
-                format!(
-                    "truncated INSTRUMENTATION line: {} of {INSTRUMENTATION_FIELDS} fields",
-                    fields.len()
-                ),
-                "the EV5 header is damaged; each channel line has 20 `|`-separated fields",
-            ));
-        }
-        let vehicle = number(path, line, fields, F_VEHICLE, "vehicle number")? as u32;
-        let curve = number(path, line, fields, F_CURVE, "curve number")? as u32;
-        let unit = fields[F_UNIT - 1].trim().to_string();
-        Ok(Ev5Channel {
-            vehicle,
-            sensor_type: fields[2].trim().to_string(),
-            location: fields[4].trim().to_string(),
-            axis: fields[5].trim().to_string(),
-            occupant: fields[3].trim().to_string(),
-            source: SourceChannel {
-                number: curve,
-                description: fields[F_DESCRIPTION - 1].trim().to_string(),
-                code: String::new(),
-                unit,
-                unit_at: (
-                    path.to_path_buf(),
-                    format!("line {line}, field {F_UNIT} (unit)"),
-                ),
-                valid_samples: fields[F_FIRST_SAMPLE - 1]
-                    .trim()
-                    .parse()
-                    .ok()
-                    .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
-            },
-        })
+    if fields.len() < INSTRUMENTATION_FIELDS {
+        return Err(field_error(
+            path,
+            line,
+            fields.len() + 1,
+            "INSTRUMENTATION line",
+            format!(
+                "truncated INSTRUMENTATION line: {} of {INSTRUMENTATION_FIELDS} fields",
+                fields.len()
+            ),
+            "the EV5 header is damaged; each channel line has 20 `|`-separated fields",
+        ));
+    }
+    let vehicle = number(path, line, fields, F_VEHICLE, "vehicle number")? as u32;
+    let curve = number(path, line, fields, F_CURVE, "curve number")? as u32;
+    let unit = fields[F_UNIT - 1].trim().to_string();
+    Ok(Ev5Channel {
+        vehicle,
+        sensor_type: fields[2].trim().to_string(),
+        location: fields[4].trim().to_string(),
+        axis: fields[5].trim().to_string(),
+        occupant: fields[3].trim().to_string(),
+        source: SourceChannel {
+            number: curve,
+            description: fields[F_DESCRIPTION - 1].trim().to_string(),
+            code: String::new(),
+            unit,
+            unit_at: (
+                path.to_path_buf(),
+                format!("line {line}, field {F_UNIT} (unit)"),
+            ),
+            valid_samples: fields[F_FIRST_SAMPLE - 1]
+                .trim()
+                .parse()
+                .ok()
+                .zip(fields[F_LAST_SAMPLE - 1].trim().parse().ok()),
+        },
+    })
 }
 
 /// The data file of channel `number` next to the header: `<stem>.NNN`.

@@ -5,12 +5,12 @@
 //! reads nothing until the gap closes, then a hard pulse that stops it, while the body's
 //! accelerometer reads less than IF/M during that pulse and more after it.
 
-use fender_core::Role;
 use super::sprung_mass::SprungMass;
 use crate::augmented_model::{AugmentedModel, SecondMass, Stack};
-use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut};
+use crate::effect::{blocks_mut, Context, Effect, EffectId, Parameter};
 use crate::materiality::{separately_moving_share, OwnSize};
 use crate::observation::Observation;
+use fender_core::Role;
 use fender_core::STANDARD_GRAVITY_MPS2 as G;
 
 /// Least crush of the front structure before an engine stack can be reached, m: bumper beam,

@@ -6,10 +6,10 @@
 //!   mount) lets go, and the force is the curve less that share (`shed_force_n`), whatever the
 //!   deformation.
 
-use fender_core::Role;
 use crate::augmented_model::{AugmentedModel, Failure};
-use crate::effect::{Context, Effect, EffectId, Parameter, deformation_integrated};
+use crate::effect::{deformation_integrated, Context, Effect, EffectId, Parameter};
 use crate::materiality::{OwnSize, PEAK_TOLERANCE};
+use fender_core::Role;
 
 /// A component failure in the bumper system.
 #[derive(Debug, Clone, Copy)]

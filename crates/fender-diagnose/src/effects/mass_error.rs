@@ -1,10 +1,10 @@
 //! `mass_error`: a vehicle's real mass differs from the stated one (occupants, cargo, wrong
 //! data), so M·A/IF is a constant other than one. A changed model parameter.
 
-use fender_core::Role;
 use crate::augmented_model::AugmentedModel;
-use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut};
+use crate::effect::{blocks_mut, Context, Effect, EffectId, Parameter};
 use crate::materiality::{OwnSize, KINEMATIC_TOLERANCE};
+use fender_core::Role;
 
 /// A wrong stated mass of `vehicle`.
 #[derive(Debug, Clone, Copy)]

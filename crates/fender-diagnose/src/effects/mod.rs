@@ -9,9 +9,9 @@ mod sensor_bias;
 mod sprung_mass;
 mod tire_forces;
 
-use fender_core::Role;
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;
+use fender_core::Role;
 
 /// Every registered effect: the law's effects once, the per-vehicle effects for each
 /// instrumented vehicle.

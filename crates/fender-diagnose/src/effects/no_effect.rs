@@ -1,9 +1,9 @@
 //! `none`: the paper's model as it stands. Fitted like the others (only the restitution is
 //! refined), so that every effect is judged against the best the paper's model can do.
 
-use fender_core::Role;
 use crate::augmented_model::AugmentedModel;
 use crate::effect::{Context, Effect, EffectId, Parameter};
+use fender_core::Role;
 
 /// No added physics.
 #[derive(Debug, Clone, Copy)]

@@ -7,10 +7,10 @@
 //!   the impact speed. It raises the plastic flow stress only: the elastic unloading along the
 //!   rebound line has no rate term.
 
-use fender_core::Role;
 use crate::augmented_model::AugmentedModel;
-use crate::effect::{Context, Effect, EffectId, Parameter, deformation_integrated};
+use crate::effect::{deformation_integrated, Context, Effect, EffectId, Parameter};
 use crate::materiality::{OwnSize, PEAK_TOLERANCE};
+use fender_core::Role;
 
 /// A rate term in the bumper law.
 #[derive(Debug, Clone, Copy)]

@@ -1,9 +1,9 @@
 //! `sensor_bias`: an accelerometer has a zero offset, present before impact and after
 //! separation alike, which drifts the integrated velocity. A changed sensor reading.
 
-use fender_core::Role;
 use crate::augmented_model::AugmentedModel;
-use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut, without_pre_impact};
+use crate::effect::{blocks_mut, without_pre_impact, Context, Effect, EffectId, Parameter};
+use fender_core::Role;
 
 /// A zero offset of `vehicle`'s accelerometer.
 #[derive(Debug, Clone, Copy)]

@@ -1,10 +1,10 @@
 //! `sprung_mass`: the vehicle is two masses on a spring and damper (body on suspension, engine
 //! on mounts), so its accelerometer does not read IF/M. An extra degree of freedom.
 
-use fender_core::Role;
 use crate::augmented_model::{AugmentedModel, SecondMass};
-use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut};
+use crate::effect::{blocks_mut, Context, Effect, EffectId, Parameter};
 use crate::materiality::{separately_moving_share, OwnSize};
+use fender_core::Role;
 
 /// A separately moving part of `vehicle`'s mass.
 #[derive(Debug, Clone, Copy)]

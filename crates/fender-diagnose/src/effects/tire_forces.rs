@@ -5,9 +5,9 @@
 //! the impact: the brake force builds linearly from an onset over a ramp, as the brake pressure
 //! rises, and may still be building through the crash).
 
-use fender_core::Role;
 use crate::augmented_model::{weight_n, AugmentedModel, TireForce};
-use crate::effect::{Context, Effect, EffectId, Parameter, blocks_mut, without_pre_impact};
+use crate::effect::{blocks_mut, without_pre_impact, Context, Effect, EffectId, Parameter};
+use fender_core::Role;
 
 /// A tire or brake force on `vehicle`.
 #[derive(Debug, Clone, Copy)]
