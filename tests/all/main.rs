@@ -9,6 +9,7 @@ mod function_length;
 mod hardening;
 mod paper_model;
 mod paper_tables;
+mod physics_bounds;
 mod recordings;
 mod replay;
 mod uncertainty;

@@ -21,6 +21,7 @@ use fender_core::Replay;
 use fender_core::Trace;
 use fender_core::{Error, Result};
 use serde::Serialize;
+use std::path::PathBuf;
 
 /// One crash for the 3-D model: the two vehicles, the impact speed and the orientation.
 #[derive(Debug, Clone)]
@@ -40,6 +41,8 @@ pub struct Crash3d {
     pub face_friction: Option<f64>,
     /// Brakes and rolling resistance of [bullet, target].
     pub drivetrains: [Drivetrain; 2],
+    /// The case file the crash comes from, for messages.
+    pub case: PathBuf,
 }
 
 impl Crash3d {
@@ -97,6 +100,7 @@ impl Crash3d {
                     rolling_resistance: case.target.rolling_resistance,
                 },
             ],
+            case: case.path.clone(),
         })
     }
 
@@ -226,6 +230,9 @@ pub struct Simulation3d {
     pub replay: Replay,
     /// Steps taken at the crash step and at the coarse step after separation.
     pub steps: [usize; 2],
+    /// The deepest deformation the bumper law was loaded to while the bumpers were engaged, m
+    /// (`max_deformation_m` is the geometric one, which grows on after an override).
+    pub law_max_deformation_m: f64,
 }
 
 impl Simulation3d {
@@ -466,6 +473,7 @@ fn summarise(
         trace,
         replay,
         steps: record.steps,
+        law_max_deformation_m: record.law_max_deformation_m,
     }
 }
 
