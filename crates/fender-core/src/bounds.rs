@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::law::BumperLaw;
 use crate::limits;
 use crate::model::{Collision, Resistance, Summary};
-use crate::units::STANDARD_GRAVITY_MPS2;
+use crate::constants::STANDARD_GRAVITY_MPS2;
 use std::path::Path;
 
 /// The largest share of the absorbed energy an answer may take from beyond the measured curve.
