@@ -10,6 +10,7 @@ mod hardening;
 mod paper_model;
 mod paper_tables;
 mod physics_bounds;
+mod product_text;
 mod recordings;
 mod replay;
 mod uncertainty;
