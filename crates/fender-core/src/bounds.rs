@@ -19,12 +19,12 @@
 //! A run that breaks a bound is an error naming the figures and the likely cause; a run outside
 //! the paper's validated envelope gets the envelope's warnings ([`crate::envelope`]).
 
+use crate::constants::STANDARD_GRAVITY_MPS2;
 use crate::envelope;
 use crate::error::{Error, Result};
 use crate::law::BumperLaw;
 use crate::limits;
 use crate::model::{Collision, Resistance, Summary};
-use crate::constants::STANDARD_GRAVITY_MPS2;
 use std::path::Path;
 
 /// The largest share of the absorbed energy an answer may take from beyond the measured curve.
