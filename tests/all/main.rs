@@ -7,6 +7,7 @@ mod confirmation;
 mod diagnosis;
 mod function_length;
 mod hardening;
+mod hostile_inputs;
 mod paper_model;
 mod paper_tables;
 mod physics_bounds;

@@ -25,7 +25,7 @@ mod trace;
 pub use case::{Bullet, BumperSystem, Case, Instrumentation, Target};
 pub use constants::STANDARD_GRAVITY_MPS2;
 pub use error::{parse_finite, Error, InputError, Result};
-pub use inputs::{shipped_path, FileIdentity, Inputs, ShippedFiles, SHIPPED_ROOT};
+pub use inputs::{shipped_path, FileIdentity, Inputs, ShippedFiles, MAX_INPUT_BYTES, SHIPPED_ROOT};
 pub use median::median;
 pub use replay::{BodyTrack, BoxShape, ContactSample, Pose, Replay};
 pub use role::Role;

@@ -11,6 +11,7 @@ use super::vehicle::{Bumper, BumperFace, Vehicle, VehicleBox, Wheel};
 use super::vehicle_catalog::read_text;
 use fender_core::Inputs;
 use fender_core::{InputError, Result};
+use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 /// Reads and checks a vehicle description.
@@ -38,6 +39,8 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     let ext = read_extensions(path, text)?;
     let robot = read_robot(path, text)?;
     let chassis = chassis_link(path, &robot)?;
+    let links: HashMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     require_inertial(path, &ext, &chassis.name)?;
     let body = first_box(path, chassis, [0.0; 3])?.ok_or_else(|| {
         bad(
@@ -51,9 +54,9 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     let mut rear = None;
     let mut wheels = Vec::new();
     for joint in &robot.joints {
-        let (child, offset) = joint_child(path, &robot, chassis, joint)?;
+        let (child, offset) = joint_child(path, &links, chassis, joint)?;
         if let Some(b) = ext.bumpers.get(&child.name) {
-            let bumper = read_bumper(inputs, path, child, offset, b)?;
+            let bumper = read_bumper(inputs, path, child, offset, b, &body)?;
             let slot = match b.face {
                 BumperFace::Front => &mut front,
                 BumperFace::Rear => &mut rear,
@@ -125,11 +128,11 @@ fn read_robot(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
 
 /// The one link that is no joint's child: the chassis.
 fn chassis_link<'r>(path: &Path, robot: &'r urdf_rs::Robot) -> Result<&'r urdf_rs::Link> {
-    let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    let children: HashSet<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
     let roots: Vec<&urdf_rs::Link> = robot
         .links
         .iter()
-        .filter(|l| !children.contains(&l.name.as_str()))
+        .filter(|l| !children.contains(l.name.as_str()))
         .collect();
     match roots.as_slice() {
         [one] => Ok(*one),
@@ -142,10 +145,11 @@ fn chassis_link<'r>(path: &Path, robot: &'r urdf_rs::Robot) -> Result<&'r urdf_r
     }
 }
 
-/// The child link of a joint on the chassis, and the joint's (unrotated) offset, m.
+/// The child link of a joint on the chassis (looked up in `links`, by name), and the joint's
+/// (unrotated) offset, m.
 fn joint_child<'r>(
     path: &Path,
-    robot: &'r urdf_rs::Robot,
+    links: &HashMap<&str, &'r urdf_rs::Link>,
     chassis: &urdf_rs::Link,
     joint: &urdf_rs::Joint,
 ) -> Result<(&'r urdf_rs::Link, [f64; 3])> {
@@ -158,10 +162,9 @@ fn joint_child<'r>(
             "attach bumpers and wheels directly to the chassis link",
         ));
     }
-    let child = robot
-        .links
-        .iter()
-        .find(|l| l.name == joint.child.link)
+    let child = links
+        .get(joint.child.link.as_str())
+        .copied()
         .ok_or_else(|| {
             bad(
                 path,
@@ -181,10 +184,12 @@ fn read_bumper(
     child: &urdf_rs::Link,
     offset: [f64; 3],
     b: &BumperExtension,
+    body: &VehicleBox,
 ) -> Result<Bumper> {
     let parts = bumper_parts(inputs, path, child, offset)?;
     let shape = bounding_box(&parts);
     check_bumper_extension(path, &child.name, &shape, b)?;
+    check_bumper_on_body(path, &child.name, &shape, body)?;
     Ok(Bumper {
         face: b.face,
         shape,
@@ -305,7 +310,86 @@ fn principal_inertia(
     for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
         *value = check(path, location, key, *value, range)?;
     }
+    let off_diagonal = [i.ixy, i.ixz, i.iyz];
+    if let Some(problem) = impossible_inertia(inertia, off_diagonal) {
+        return Err(InputError::at(
+            path,
+            location,
+            problem,
+            "give the body's inertia about its centre of mass (each principal moment is at most \
+             the sum of the other two, and the tensor is positive definite)",
+        )
+        .into());
+    }
     Ok(inertia)
+}
+
+/// Why the inertia tensor with `diagonal` (`ixx`, `iyy`, `izz`) and `off_diagonal` (`ixy`,
+/// `ixz`, `iyz`) belongs to no body, if it does not: a moment about one axis exceeds the sum of
+/// the other two (I_xx + I_yy − I_zz = 2∫z² dm ≥ 0, for any axes), or the tensor is not positive
+/// definite (a leading minor is not positive, Sylvester's criterion).
+fn impossible_inertia(diagonal: [f64; 3], off_diagonal: [f64; 3]) -> Option<String> {
+    let [xx, yy, zz] = diagonal;
+    let names = ["ixx", "iyy", "izz"];
+    for k in 0..3 {
+        let others = diagonal[(k + 1) % 3] + diagonal[(k + 2) % 3];
+        if diagonal[k] > others * (1.0 + 1e-9) {
+            return Some(format!(
+                "`{}` = {} exceeds `{}` + `{}` = {}: no body has such an inertia",
+                names[k],
+                diagonal[k],
+                names[(k + 1) % 3],
+                names[(k + 2) % 3],
+                others
+            ));
+        }
+    }
+    let [xy, xz, yz] = off_diagonal;
+    if !off_diagonal.iter().all(|v| v.is_finite()) {
+        return Some("an off-diagonal product of inertia is not a finite number".into());
+    }
+    let minor_2 = xx * yy - xy * xy;
+    let det = xx * (yy * zz - yz * yz) - xy * (xy * zz - yz * xz) + xz * (xy * yz - yy * xz);
+    if !(minor_2 > 0.0 && det > 0.0) {
+        return Some(format!(
+            "the inertia tensor (ixx {xx}, iyy {yy}, izz {zz}, ixy {xy}, ixz {xz}, iyz {yz}) is \
+             not positive definite: no body has such an inertia"
+        ));
+    }
+    None
+}
+
+/// The largest gap between a bumper's box and the body's box, m: a bumper is mounted on the
+/// body (its beam and brackets reach a few centimetres to a few decimetres out).
+const MAX_BUMPER_GAP_M: f64 = 0.5;
+
+/// A bumper must sit on its body: its box within [`MAX_BUMPER_GAP_M`] of the body's box along
+/// every axis. One placed metres away would carry the crash with no body behind it.
+fn check_bumper_on_body(
+    path: &Path,
+    link: &str,
+    shape: &VehicleBox,
+    body: &VehicleBox,
+) -> Result<()> {
+    let gap = (0..3)
+        .map(|k| {
+            (shape.center_m[k] - body.center_m[k]).abs()
+                - (shape.half_extents_m[k] + body.half_extents_m[k])
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    if gap > MAX_BUMPER_GAP_M {
+        return Err(InputError::at(
+            path,
+            format!("link `{link}`, element <collision>"),
+            format!(
+                "the bumper lies {gap:.2} m from the chassis body box, more than \
+                 {MAX_BUMPER_GAP_M} m: a bumper is mounted on its body"
+            ),
+            "place the bumper link's joint origin at the end of the body",
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// The extension's reference height must lie on the box's face and its width match the box.
@@ -351,7 +435,7 @@ fn check_bumper_extension(
 const WIDTH_TOLERANCE_M: f64 = 0.01;
 
 fn require_inertial(path: &Path, ext: &Extensions, link: &str) -> Result<()> {
-    if ext.links_with_inertial.iter().any(|l| l == link) {
+    if ext.links_with_inertial.contains(link) {
         Ok(())
     } else {
         Err(InputError::at(
