@@ -13,16 +13,20 @@ pub mod model;
 pub mod recording;
 
 mod case;
+mod constants;
 mod csv_input;
 mod error;
 mod inputs;
+mod median;
 mod replay;
+mod role;
 mod trace;
-mod units;
 
 pub use case::{Bullet, BumperSystem, Case, Instrumentation, Target};
-pub use error::{Error, InputError, Result};
+pub use constants::STANDARD_GRAVITY_MPS2;
+pub use error::{parse_finite, Error, InputError, Result};
 pub use inputs::{shipped_path, FileIdentity, Inputs, ShippedFiles, MAX_INPUT_BYTES, SHIPPED_ROOT};
+pub use median::median;
 pub use replay::{BodyTrack, BoxShape, ContactSample, Pose, Replay};
+pub use role::Role;
 pub use trace::{names, Channel, Trace};
-pub use units::STANDARD_GRAVITY_MPS2;

@@ -6,9 +6,10 @@
 //!   mount) lets go, and the force is the curve less that share (`shed_force_n`), whatever the
 //!   deformation.
 
-use crate::augmented_model::{AugmentedModel, Failure, Vehicle};
-use crate::effect::{deformation_integrated, Context, Effect, Parameter};
+use crate::augmented_model::{AugmentedModel, Failure};
+use crate::effect::{deformation_integrated, Context, Effect, EffectId, Parameter};
 use crate::materiality::{OwnSize, PEAK_TOLERANCE};
+use fender_core::Role;
 
 /// A component failure in the bumper system.
 #[derive(Debug, Clone, Copy)]
@@ -34,11 +35,11 @@ impl Fracture {
 }
 
 impl Effect for Fracture {
-    fn name(&self) -> &'static str {
-        "fracture"
+    fn id(&self) -> EffectId {
+        EffectId::Fracture
     }
 
-    fn vehicle(&self) -> Option<Vehicle> {
+    fn vehicle(&self) -> Option<Role> {
         None
     }
 

@@ -11,6 +11,7 @@ mod tire_forces;
 
 use super::effect::{instrumented_vehicles, Effect};
 use super::observation::Observation;
+use fender_core::Role;
 
 /// Every registered effect: the law's effects once, the per-vehicle effects for each
 /// instrumented vehicle.
@@ -43,7 +44,7 @@ pub fn catalogue(obs: &Observation) -> Vec<Box<dyn Effect>> {
             building: false,
         }));
         // Only the bullet's driver brakes into the crash.
-        if vehicle == super::augmented_model::Vehicle::Bullet {
+        if vehicle == Role::Bullet {
             all.push(Box::new(tire_forces::TireForces {
                 vehicle,
                 building: true,
