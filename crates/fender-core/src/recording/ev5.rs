@@ -5,6 +5,7 @@
 use crate::error::{Error, InputError, Result};
 use crate::inputs::Inputs;
 use crate::recording::source::{SampledChannel, SourceChannel};
+use crate::recording::RecordingSpec;
 use crate::recording::uniform_time_base;
 use std::path::{Path, PathBuf};
 
@@ -281,6 +282,52 @@ pub fn read_channel(
             Error::io(&file, "reading", source)
         }
     })?;
+    parse_channel(&file, &text)
+}
+
+/// The source channels of a test given as EV5 channel files without their header (format
+/// `ev5_channels`): one for each channel number `spec` maps, in the unit its map states, named
+/// by its file `<stem>.NNN`.
+pub fn headerless_channels(spec: &RecordingSpec) -> Vec<SourceChannel> {
+    let mut channels: Vec<SourceChannel> = Vec::new();
+    for (name, map) in &spec.channels {
+        for &number in &map.numbers {
+            if channels.iter().any(|c| c.number == number) {
+                continue;
+            }
+            let file = channel_file(&spec.file, number);
+            channels.push(SourceChannel {
+                number,
+                description: String::new(),
+                code: file
+                    .file_name()
+                    .map(|f| f.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+                unit: map.unit.clone().unwrap_or_default(),
+                unit_at: (
+                    spec.case_file.clone(),
+                    format!("recording.channels.{name}.unit"),
+                ),
+                valid_samples: None,
+            });
+        }
+    }
+    channels
+}
+
+/// Reads the channel file `<stem>.NNN` of `channel` beside the test stem `stem` (format
+/// `ev5_channels`).
+///
+/// # Errors
+///
+/// An input error when the file is missing, or as [`parse_channel`].
+pub fn read_headerless_channel(
+    inputs: &Inputs,
+    stem: &Path,
+    channel: &SourceChannel,
+) -> Result<SampledChannel> {
+    let file = channel_file(stem, channel.number);
+    let text = inputs.read_text(&file)?;
     parse_channel(&file, &text)
 }
 

@@ -131,6 +131,12 @@ pub fn load_recording(inputs: &Inputs, spec: &RecordingSpec) -> Result<Recording
             };
             recording
         }
+        RecordingFormat::Ev5Channels => {
+            let channels = ev5::headerless_channels(spec);
+            assemble(spec, case_file, &channels, |i| {
+                ev5::read_headerless_channel(inputs, &spec.file, &channels[i])
+            })?
+        }
         RecordingFormat::Mme => {
             let test = mme::read_test(inputs, &spec.file)?;
             assemble(spec, case_file, &test.channels, |i| {

@@ -45,6 +45,11 @@ pub enum RecordingFormat {
     Ev5,
     /// ISO 13499 (ISO-MME): a `.mme` file, its `Channel/` folder, `.chn` list and data files.
     Mme,
+    /// NHTSA's EV5 channel files without their `.EV5` header (`ev5_channels`): `file` is the
+    /// test's stem (`v04429`), each mapped channel number is the file `<stem>.NNN`, and each
+    /// channel map states the `unit` the header would have declared.
+    #[serde(rename = "ev5_channels")]
+    Ev5Channels,
 }
 
 /// How one interchange channel is made from the source file's channels.
@@ -64,6 +69,10 @@ pub struct ChannelMap {
     /// compression. Default 1.
     #[serde(default = "unit_scale")]
     pub scale: f64,
+    /// The unit the source channels are written in (`"g"`, `"N"`, ...): required by the
+    /// `ev5_channels` format, whose header would have declared it, and refused by the others,
+    /// whose files declare it.
+    pub unit: Option<String>,
 }
 
 fn unit_scale() -> f64 {
@@ -115,7 +124,7 @@ impl RecordingSpec {
                     "remove [recording.channels], or set format = \"ev5\" or \"mme\"",
                 ))
             }
-            (RecordingFormat::Ev5 | RecordingFormat::Mme, true) => return Err(bad(
+            (RecordingFormat::Ev5 | RecordingFormat::Mme | RecordingFormat::Ev5Channels, true) => return Err(bad(
                 "recording.channels".into(),
                 "no channel mapping".into(),
                 "map at least one interchange channel, e.g. [recording.channels.contact_force_n]",
@@ -136,6 +145,21 @@ impl RecordingSpec {
                     key,
                     "give exactly one of `numbers` and `description`".into(),
                     "select the source channels by number or by description pattern",
+                ));
+            }
+            let headerless = spec.format == RecordingFormat::Ev5Channels;
+            if headerless && (map.unit.is_none() || map.description.is_some()) {
+                return Err(bad(
+                    key,
+                    "the channel files of format ev5_channels have no header to declare their unit or description".into(),
+                    "select the channels by `numbers` and give their `unit`, e.g. unit = \"g\"",
+                ));
+            }
+            if !headerless && map.unit.is_some() {
+                return Err(bad(
+                    format!("{key}.unit"),
+                    "the recording's own header declares the unit".into(),
+                    "remove `unit` (it is for format = \"ev5_channels\" only)",
                 ));
             }
             if limits::CHANNEL_SCALE.check(map.scale).is_err() || map.scale == 0.0 {

@@ -184,7 +184,7 @@ fn declared_mme(test: &mme::MmeTest) -> Vec<Declared> {
 pub fn unmapped_sensors(inputs: &Inputs, spec: &RecordingSpec) -> Result<Unmapped> {
     let mut out = Unmapped::default();
     let declared = match spec.format {
-        RecordingFormat::Csv => return Ok(out),
+        RecordingFormat::Csv | RecordingFormat::Ev5Channels => return Ok(out),
         RecordingFormat::Ev5 => declared_ev5(&ev5::read_header(inputs, &spec.file)?),
         RecordingFormat::Mme => declared_mme(&mme::read_test(inputs, &spec.file)?),
     };
