@@ -8,5 +8,9 @@ fn main() {
             eprintln!("fender: error: {e}");
             std::process::exit(2);
         }
+        Err(fender::Failure::CasesFailed(n)) => {
+            eprintln!("fender: {n} case(s) failed; each is a row of the summary with its error");
+            std::process::exit(1);
+        }
     }
 }

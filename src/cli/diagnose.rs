@@ -2,6 +2,7 @@
 //! it left out, fit it and report the improvement.
 
 use crate::output::Outputs;
+use fender_core::recording::Recording;
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
@@ -13,18 +14,46 @@ use std::path::PathBuf;
 /// Arguments of `diagnose`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// The case file (TOML) with a `[recording]`.
-    pub case: PathBuf,
-    /// Write the diagnosis JSON here.
+    /// The case file (TOML) with a `[recording]`; several case files, or folders of them
+    /// (every `*.toml` inside), diagnose each case in parallel and print a summary table.
+    #[arg(value_name = "CASE", required = true, num_args = 1..)]
+    pub cases: Vec<PathBuf>,
+    /// Write the diagnosis JSON here (with several cases: a folder, one `<case stem>.json`
+    /// per case).
     #[arg(long)]
     pub json: Option<PathBuf>,
     /// Write a rerun file: the paper's model and the augmented model, each over the recording,
-    /// with the mismatch window and the explanation.
+    /// with the mismatch window and the explanation (with several cases: a folder).
     #[arg(long, value_name = "OUT.rrd")]
     pub rrd: Option<PathBuf>,
-    /// Write a PNG report: recording, paper's model and augmented model, window shaded.
+    /// Write a PNG report: recording, paper's model and augmented model, window shaded (with
+    /// several cases: a folder).
     #[arg(long, value_name = "OUT.png")]
     pub report: Option<PathBuf>,
+    /// With several cases: write the summary table here as CSV, one row per case
+    /// (`case,effect,vehicle,rms_before,rms_after,held_out_rms_before,held_out_rms_after,error`).
+    #[arg(long, value_name = "OUT.csv")]
+    pub summary: Option<PathBuf>,
+}
+
+/// Where the outputs of one diagnosed case go.
+#[derive(Debug, Clone, Default)]
+pub struct CaseOutputs {
+    /// The diagnosis JSON.
+    pub json: Option<PathBuf>,
+    /// The rerun file.
+    pub rrd: Option<PathBuf>,
+    /// The PNG report.
+    pub report: Option<PathBuf>,
+}
+
+impl CaseOutputs {
+    /// The requested paths.
+    pub fn paths(&self) -> impl Iterator<Item = &std::path::Path> {
+        [&self.json, &self.rrd, &self.report]
+            .into_iter()
+            .filter_map(Option::as_deref)
+    }
 }
 
 /// The text printed on stdout.
@@ -104,25 +133,93 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
     s
 }
 
-/// Runs `diagnose`.
-pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
-    let case = Case::load(inputs, &args.case)?;
+/// Runs `diagnose`: one case file as the single-case command, several (or a folder) as
+/// [`super::diagnose_many`]. Returns how many cases failed (always 0 for one case, whose
+/// failure is an error).
+pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<usize> {
+    if let [case] = args.cases.as_slice() {
+        if !case.is_dir() {
+            if let Some(path) = &args.summary {
+                return Err(fender_core::InputError::at(
+                    path,
+                    "--summary",
+                    "a summary table needs several cases",
+                    "give several case files or a folder of cases, or leave out --summary",
+                )
+                .into());
+            }
+            let to = CaseOutputs {
+                json: args.json,
+                rrd: args.rrd,
+                report: args.report,
+            };
+            return run_one(case, &to, inputs, outputs).map(|()| 0);
+        }
+    }
+    super::diagnose_many::run(args, inputs, outputs)
+}
+
+/// A case diagnosed against its recording.
+pub struct Diagnosed {
+    /// The case.
+    pub case: Case,
+    /// Its recording.
+    pub recording: Trace,
+    /// The diagnosis.
+    pub diagnosis: Diagnosis,
+}
+
+/// Loads the case at `path` and its recording.
+fn load(inputs: &Inputs, path: &std::path::Path) -> Result<(Case, Recording)> {
+    let case = Case::load(inputs, path)?;
     let recording = fender_core::recording::load_recording(
         inputs,
         case.require_recording("to diagnose against")?,
     )?;
-    outputs.check(
-        [&args.json, &args.rrd, &args.report]
-            .into_iter()
-            .filter_map(Option::as_deref),
-    )?;
-    let d = diagnose(inputs, &case, &recording)?;
-    print!("{}", text(&case, &d));
-    if let Some(path) = &args.json {
-        super::write_json(outputs, path, &d.to_json())?;
+    Ok((case, recording))
+}
+
+/// Loads the case at `path` and its recording, and diagnoses it.
+///
+/// # Errors
+///
+/// As [`Case::load`], the recording's reader and [`diagnose`].
+pub fn diagnose_file(inputs: &Inputs, path: &std::path::Path) -> Result<Diagnosed> {
+    let (case, recording) = load(inputs, path)?;
+    let diagnosis = diagnose(inputs, &case, &recording)?;
+    Ok(Diagnosed {
+        case,
+        recording: recording.trace,
+        diagnosis,
+    })
+}
+
+/// Diagnoses one case: prints the text and stages the outputs `to`.
+fn run_one(
+    path: &std::path::Path,
+    to: &CaseOutputs,
+    inputs: &Inputs,
+    outputs: &mut Outputs,
+) -> Result<()> {
+    let (case, recording) = load(inputs, path)?;
+    outputs.check(to.paths())?;
+    let diagnosis = diagnose(inputs, &case, &recording)?;
+    print!("{}", text(&case, &diagnosis));
+    let done = Diagnosed {
+        case,
+        recording: recording.trace,
+        diagnosis,
+    };
+    stage(outputs, to, &done)
+}
+
+/// Stages the requested outputs `to` of a diagnosed case.
+pub fn stage(outputs: &mut Outputs, to: &CaseOutputs, done: &Diagnosed) -> Result<()> {
+    if let Some(path) = &to.json {
+        super::write_json(outputs, path, &done.diagnosis.to_json())?;
     }
-    if args.rrd.is_some() || args.report.is_some() {
-        write_visuals(outputs, &args, &case, &recording.trace, &d)?;
+    if to.rrd.is_some() || to.report.is_some() {
+        write_visuals(outputs, to, &done.case, &done.recording, &done.diagnosis)?;
     }
     Ok(())
 }
@@ -130,7 +227,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
 /// Stages the `--rrd` and `--report` outputs of a diagnosis.
 fn write_visuals(
     outputs: &mut Outputs,
-    args: &Args,
+    args: &CaseOutputs,
     case: &Case,
     recording: &Trace,
     d: &Diagnosis,

@@ -3,6 +3,7 @@
 mod check;
 mod derive_curve;
 mod diagnose;
+mod diagnose_many;
 mod reconstruct;
 mod simulate;
 mod sweep;
@@ -57,6 +58,9 @@ pub enum Failure {
     Usage(clap::Error),
     /// The command ran and failed; it wrote no output file.
     Command(fender_core::Error),
+    /// The command wrote its outputs, but this many of its cases failed (a `diagnose` of
+    /// several cases: each failure is a row of its summary, with its error).
+    CasesFailed(usize),
 }
 
 /// Parses the command line `args` (the program name first, as [`std::env::args_os`] gives it)
@@ -66,7 +70,7 @@ pub enum Failure {
 /// # Errors
 ///
 /// [`Failure::Usage`] for a command line clap refuses (or `--help`), [`Failure::Command`] when
-/// the command fails.
+/// the command fails, [`Failure::CasesFailed`] when some cases of several failed.
 pub fn run_args<I, T>(args: I) -> std::result::Result<(), Failure>
 where
     I: IntoIterator<Item = T>,
@@ -75,19 +79,25 @@ where
     let cli = Cli::try_parse_from(args).map_err(Failure::Usage)?;
     let inputs = Inputs::with_shipped(crate::builtin::FILES);
     let mut outputs = Outputs::begin(&inputs);
-    let outcome = run_command(cli.command, &inputs, &mut outputs);
-    outputs.finish(outcome).map_err(Failure::Command)
+    let mut failed = 0;
+    let outcome = run_command(cli.command, &inputs, &mut outputs).map(|n| failed = n);
+    outputs.finish(outcome).map_err(Failure::Command)?;
+    match failed {
+        0 => Ok(()),
+        n => Err(Failure::CasesFailed(n)),
+    }
 }
 
-/// Runs one command (the built-in default case when none is given).
-fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
-    match command {
+/// Runs one command (the built-in default case when none is given); returns how many of its
+/// cases failed (only a `diagnose` of several cases has more than one).
+fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs) -> Result<usize> {
+    let done = match command {
         Some(Command::Simulate(args)) => simulate::run(args, inputs, outputs),
         Some(Command::Reconstruct(args)) => reconstruct::run(args, inputs, outputs),
         Some(Command::Sweep(args)) => sweep::run(args, inputs, outputs),
         Some(Command::Check(args)) => check::run(args, inputs, outputs),
         Some(Command::DeriveCurve(args)) => derive_curve::run(args, inputs, outputs),
-        Some(Command::Diagnose(args)) => diagnose::run(args, inputs, outputs),
+        Some(Command::Diagnose(args)) => return diagnose::run(args, inputs, outputs),
         Some(Command::Uncertainty(args)) => uncertainty::run(args, inputs, outputs),
         None => {
             println!(
@@ -96,7 +106,8 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
             println!("(Run `fender --help` for the commands.)\n");
             simulate::run(simulate::Args::for_case(default_case()), inputs, outputs)
         }
-    }
+    };
+    done.map(|()| 0)
 }
 
 /// Stages JSON text for `path`.
