@@ -1,7 +1,6 @@
 //! `fender check CASE [--json OUT]`: the consistency checks on the case's recording.
 
 use crate::output::Outputs;
-use fender_core::recording::load_recording;
 use fender_core::recording::{run_checks, Status};
 use fender_core::Case;
 use fender_core::Inputs;
@@ -21,8 +20,7 @@ pub struct Args {
 /// Runs `check`: prints each check with its figures, pass or warn; exits 0 when the checks ran.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let case = Case::load(inputs, &args.case)?;
-    let spec = case.require_recording("to check")?;
-    let recording = load_recording(inputs, spec)?;
+    let (recording, _) = super::load_crash_recording(inputs, &case, "to check")?;
     outputs.check(args.json.as_deref())?;
     let checks = run_checks(&case.test_inputs(), &recording);
     println!(

@@ -172,10 +172,7 @@ pub struct Diagnosed {
 /// Loads the case at `path` and its recording.
 fn load(inputs: &Inputs, path: &std::path::Path) -> Result<(Case, Recording)> {
     let case = Case::load(inputs, path)?;
-    let recording = fender_core::recording::load_recording(
-        inputs,
-        case.require_recording("to diagnose against")?,
-    )?;
+    let (recording, _) = super::load_crash_recording(inputs, &case, "to diagnose against")?;
     Ok((case, recording))
 }
 

@@ -13,6 +13,7 @@ mod visual_args;
 
 use crate::output::Outputs;
 use clap::{Parser, Subcommand};
+use fender_core::recording::{crash_span, load_recording, CrashSpan, Recording};
 use fender_core::Result;
 use fender_core::{shipped_path, Inputs};
 use std::ffi::OsString;
@@ -108,6 +109,19 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
         }
     };
     done.map(|()| 0)
+}
+
+/// Reads the recording of `case` (the one `purpose` needs) and finds the crash in it; a
+/// recording that does not hold the crash is refused with the reason.
+fn load_crash_recording(
+    inputs: &Inputs,
+    case: &fender_core::Case,
+    purpose: &str,
+) -> Result<(Recording, CrashSpan)> {
+    let spec = case.require_recording(purpose)?;
+    let recording = load_recording(inputs, spec)?;
+    let span = crash_span(&recording.trace, &case.test_inputs(), spec)?;
+    Ok((recording, span))
 }
 
 /// Stages JSON text for `path`.

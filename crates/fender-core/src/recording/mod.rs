@@ -3,10 +3,12 @@
 
 pub(crate) mod cfc;
 pub(crate) mod checks;
+pub(crate) mod crash_span;
 pub(crate) mod csv_reader;
 pub(crate) mod derive_curve;
 pub mod ev5;
 pub mod mme;
+mod provenance;
 pub(crate) mod quantities;
 mod source;
 mod spec;
@@ -19,8 +21,10 @@ use crate::inputs::Inputs;
 use crate::trace::Trace;
 pub use cfc::{cfc_filter, cfc_filter_many, j211_corridor_db, Cfc};
 pub use checks::{run_checks, Check, Status};
+pub use crash_span::{crash_span, CrashSpan, MIN_IMPULSE_FRACTION};
 pub use csv_reader::{parse_recording_csv, read_recording_csv, recording_csv_text};
 pub use derive_curve::{derive_curve, DerivedCurve};
+pub use provenance::{recording_sha256, CurveProvenance, PROVENANCE_PREFIX};
 pub use quantities::TestInputs;
 pub use quantities::{
     energy_available_for_crush, impact_force_from_load_cells, integrate, DeformationSource,
