@@ -7,7 +7,7 @@ use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
 use fender_core::Trace;
-use fender_diagnose::{diagnose, Diagnosis};
+use fender_diagnose::{circularity, diagnose, Circularity, Diagnosis};
 use fender_viz::{render_diagnosis_report, DiagnosisNote, MismatchWindow, RunView};
 use std::path::PathBuf;
 
@@ -57,7 +57,8 @@ impl CaseOutputs {
 }
 
 /// The text printed on stdout.
-pub fn text(case: &Case, d: &Diagnosis) -> String {
+pub fn text(done: &Diagnosed) -> String {
+    let (case, d) = (&done.case, &done.diagnosis);
     let mut s = format!(
         "Diagnosis of {}\n  effect:   {}{}\n  window:   {:.1} to {:.1} ms\n  residual: {:.4} -> {:.4} (noise floor {:.4}, {})\n",
         case.name,
@@ -117,10 +118,11 @@ pub fn text(case: &Case, d: &Diagnosis) -> String {
             }
         ));
     }
-    s.push_str(&format!(
-        "\n{}\n\nCandidates (best first):\n",
-        d.explanation
-    ));
+    s.push_str(&format!("\n{}\n", d.explanation));
+    if let Some(c) = &done.circularity {
+        s.push_str(&format!("\nCircularity: {}\n", c.note));
+    }
+    s.push_str("\nCandidates (best first):\n");
     for c in &d.candidates {
         s.push_str(&format!(
             "  {:<16} {:<7} rms {:.4}  BIC {:.1}\n",
@@ -167,6 +169,41 @@ pub struct Diagnosed {
     pub recording: Trace,
     /// The diagnosis.
     pub diagnosis: Diagnosis,
+    /// Whether the case's curve was derived from the same recording.
+    pub circularity: Option<Circularity>,
+}
+
+/// The diagnose JSON: the diagnosis, and `circularity` when the case's curve was derived from
+/// the same recording (absent otherwise).
+#[derive(serde::Serialize)]
+struct DiagnosisJson<'a> {
+    #[serde(flatten)]
+    diagnosis: &'a Diagnosis,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    circularity: Option<&'a Circularity>,
+}
+
+impl Diagnosed {
+    /// Diagnoses `case` against `recording`, and names the circularity.
+    fn of(inputs: &Inputs, case: Case, recording: Recording) -> Result<Self> {
+        let diagnosis = diagnose(inputs, &case, &recording)?;
+        let circularity = circularity(inputs, &case, &diagnosis)?;
+        Ok(Diagnosed {
+            case,
+            recording: recording.trace,
+            diagnosis,
+            circularity,
+        })
+    }
+
+    /// The JSON text.
+    fn json(&self) -> String {
+        serde_json::to_string_pretty(&DiagnosisJson {
+            diagnosis: &self.diagnosis,
+            circularity: self.circularity.as_ref(),
+        })
+        .expect("diagnosis serialises")
+    }
 }
 
 /// Loads the case at `path` and its recording.
@@ -183,12 +220,7 @@ fn load(inputs: &Inputs, path: &std::path::Path) -> Result<(Case, Recording)> {
 /// As [`Case::load`], the recording's reader and [`diagnose`].
 pub fn diagnose_file(inputs: &Inputs, path: &std::path::Path) -> Result<Diagnosed> {
     let (case, recording) = load(inputs, path)?;
-    let diagnosis = diagnose(inputs, &case, &recording)?;
-    Ok(Diagnosed {
-        case,
-        recording: recording.trace,
-        diagnosis,
-    })
+    Diagnosed::of(inputs, case, recording)
 }
 
 /// Diagnoses one case: prints the text and stages the outputs `to`.
@@ -200,20 +232,15 @@ fn run_one(
 ) -> Result<()> {
     let (case, recording) = load(inputs, path)?;
     outputs.check(to.paths())?;
-    let diagnosis = diagnose(inputs, &case, &recording)?;
-    print!("{}", text(&case, &diagnosis));
-    let done = Diagnosed {
-        case,
-        recording: recording.trace,
-        diagnosis,
-    };
+    let done = Diagnosed::of(inputs, case, recording)?;
+    print!("{}", text(&done));
     stage(outputs, to, &done)
 }
 
 /// Stages the requested outputs `to` of a diagnosed case.
 pub fn stage(outputs: &mut Outputs, to: &CaseOutputs, done: &Diagnosed) -> Result<()> {
     if let Some(path) = &to.json {
-        super::write_json(outputs, path, &done.diagnosis.to_json())?;
+        super::write_json(outputs, path, &done.json())?;
     }
     if to.rrd.is_some() || to.report.is_some() {
         write_visuals(outputs, to, &done.case, &done.recording, &done.diagnosis)?;

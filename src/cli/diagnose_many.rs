@@ -135,6 +135,8 @@ struct SummaryRow {
     effects: Vec<(String, Option<String>)>,
     rms: [f64; 2],
     held_out: [f64; 2],
+    /// True when the case's curve was derived from the same recording.
+    circular: bool,
     error: Option<String>,
 }
 
@@ -157,6 +159,7 @@ impl SummaryRow {
                     effects,
                     rms: [d.fit.rms_before, d.fit.rms_after],
                     held_out: [d.fit.held_out.rms_before, d.fit.held_out.rms_after],
+                    circular: done.circularity.is_some(),
                     error: None,
                 }
             }
@@ -165,6 +168,7 @@ impl SummaryRow {
                 effects: vec![("error".to_string(), None)],
                 rms: [f64::NAN; 2],
                 held_out: [f64::NAN; 2],
+                circular: false,
                 error: Some(e.to_string()),
             },
         }
@@ -210,16 +214,22 @@ fn summary_table(rows: &[SummaryRow]) -> String {
         match &r.error {
             Some(e) => s.push_str(&format!("  {:<case_w$}  error: {e}\n", r.case)),
             None => s.push_str(&format!(
-                "  {:<case_w$}  {:<verdict_w$}  {:.4} -> {:.4}  {:.4} -> {:.4}  {:.3}\n",
+                "  {:<case_w$}  {:<verdict_w$}  {:.4} -> {:.4}  {:.4} -> {:.4}  {:.3}{}\n",
                 r.case,
                 r.effects_text(),
                 r.rms[0],
                 r.rms[1],
                 r.held_out[0],
                 r.held_out[1],
-                r.held_out[1] / r.held_out[0]
+                r.held_out[1] / r.held_out[0],
+                if r.circular { "  (circular)" } else { "" }
             )),
         }
+    }
+    if rows.iter().any(|r| r.circular) {
+        s.push_str(
+            "  (circular): the case's curve was derived from the same recording, so the agreement is partly by construction (its JSON `circularity` says which parts still carry information)\n",
+        );
     }
     s
 }

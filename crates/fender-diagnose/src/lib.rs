@@ -15,6 +15,7 @@
 //! explanation).
 
 mod augmented_model;
+mod circularity;
 mod collinearity;
 mod confirmation;
 mod curve_floor;
@@ -35,6 +36,7 @@ mod sensor_lag;
 pub use augmented_model::{
     AugmentedModel, Prediction, SecondMass, Stack, TireForce, VehicleBlocks,
 };
+pub use circularity::{circularity, Circularity};
 pub use collinearity::{
     Collinearity, LateralMotion, Rotation, SideMotion, YawMotion, ASSUMED_LENGTH_M,
     ASSUMED_SIDE_SPACING_M, ECCENTRIC_LIMIT, OBLIQUE_LIMIT_DEG,
