@@ -5,8 +5,8 @@
 
 use crate::output::Outputs;
 use fender_core::law::QsMeasurement;
-use fender_core::recording::{derive_curve, recording_sha256, CurveProvenance, DeformationSource};
 use fender_core::names;
+use fender_core::recording::{derive_curve, recording_sha256, CurveProvenance, DeformationSource};
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
@@ -30,7 +30,9 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     let curve = derive_curve(&case.test_inputs(), &recording, &span, &case.path)?;
     let chi = match curve.deformation_source {
         DeformationSource::Measured => "measured deformation_m",
-        DeformationSource::DoubleIntegrated if curve.channels.iter().any(|c| c == names::TARGET_ACCEL) => {
+        DeformationSource::DoubleIntegrated
+            if curve.channels.iter().any(|c| c == names::TARGET_ACCEL) =>
+        {
             "χ double-integrated from bullet_accel_mps2 and target_accel_mps2"
         }
         DeformationSource::DoubleIntegrated => "χ double-integrated from bullet_accel_mps2",

@@ -22,11 +22,17 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<usize> 
         .map(|case| case_outputs(&args, case))
         .collect::<Result<_>>()?;
     refuse_shared_stems(&args, &cases)?;
-    outputs.check(to.iter().flat_map(CaseOutputs::paths).chain(args.summary.as_deref()))?;
+    outputs.check(
+        to.iter()
+            .flat_map(CaseOutputs::paths)
+            .chain(args.summary.as_deref()),
+    )?;
     let bar = ProgressBar::new(cases.len() as u64).with_style(
-        ProgressStyle::with_template("diagnose [{bar:40}] {pos}/{len} cases, {elapsed} elapsed, eta {eta}")
-            .expect("valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "diagnose [{bar:40}] {pos}/{len} cases, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
     );
     let results: Vec<Result<Diagnosed>> = cases
         .par_iter()
@@ -193,7 +199,12 @@ impl SummaryRow {
 /// data it did not use better than the paper's model).
 fn summary_table(rows: &[SummaryRow]) -> String {
     let failed = rows.iter().filter(|r| r.error.is_some()).count();
-    let case_w = rows.iter().map(|r| r.case.chars().count()).max().unwrap_or(0).max(4);
+    let case_w = rows
+        .iter()
+        .map(|r| r.case.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(4);
     let verdict_w = rows
         .iter()
         .filter(|r| r.error.is_none())
@@ -240,7 +251,13 @@ fn summary_csv(rows: &[SummaryRow]) -> String {
     let mut s = format!("{SUMMARY_COLUMNS}\n");
     for r in rows {
         let (effect, vehicle) = &r.effects[0];
-        let number = |v: f64| if v.is_finite() { v.to_string() } else { String::new() };
+        let number = |v: f64| {
+            if v.is_finite() {
+                v.to_string()
+            } else {
+                String::new()
+            }
+        };
         let cells = [
             csv_cell(&r.case),
             effect.clone(),

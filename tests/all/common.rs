@@ -32,20 +32,30 @@ pub fn repo() -> std::path::PathBuf {
 /// `None` with a skip message when it is absent. Under `CI` its absence fails the test: CI always
 /// has `../shared` beside the clone.
 pub fn nhtsa_dir() -> Option<std::path::PathBuf> {
-    let dir = std::env::var_os("FENDER_NHTSA_10146")
+    shared_test("FENDER_NHTSA_10146", "nhtsa-10146", "v10146.EV5")
+}
+
+/// The shared NHTSA 4429 folder (`FENDER_NHTSA_4429`, else `../shared/data/nhtsa-4429`), as
+/// [`nhtsa_dir`].
+pub fn nhtsa_4429_dir() -> Option<std::path::PathBuf> {
+    shared_test("FENDER_NHTSA_4429", "nhtsa-4429", "v04429.179")
+}
+
+/// The folder `../shared/data/<folder>` (or the one `variable` names) when it holds `marker`;
+/// else `None` with a skip message, or, under `CI`, a failed test.
+fn shared_test(variable: &str, folder: &str, marker: &str) -> Option<std::path::PathBuf> {
+    let dir = std::env::var_os(variable)
         .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared/data/nhtsa-10146"));
-    if dir.join("v10146.EV5").exists() {
+        .unwrap_or_else(|| repo().join("../shared/data").join(folder));
+    if dir.join(marker).exists() {
         return Some(dir);
     }
     assert!(
         std::env::var_os("CI").is_none(),
-        "CI: the NHTSA 10146 data is missing at {} (../shared must sit beside the clone)",
+        "CI: the {folder} data is missing at {} (../shared must sit beside the clone)",
         dir.display()
     );
-    println!(
-        "skipping: ../shared not found (NHTSA 10146 data; set FENDER_NHTSA_10146 to its folder)"
-    );
+    println!("skipping: ../shared not found ({folder} data; set {variable} to its folder)");
     None
 }
 

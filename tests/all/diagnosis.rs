@@ -476,8 +476,15 @@ fn an_accelerometer_only_recording_is_diagnosed_checked_and_derived() {
         "{}",
         forces.message
     );
+    let span = fender_core::recording::crash_span(
+        &recording.trace,
+        &case.test_inputs(),
+        case.recording.as_ref().unwrap(),
+    )
+    .unwrap();
     let curve =
-        fender_core::recording::derive_curve(&case.test_inputs(), &recording, &case.path).unwrap();
+        fender_core::recording::derive_curve(&case.test_inputs(), &recording, &span, &case.path)
+            .unwrap();
     assert!(
         curve.force_source.contains("inferred"),
         "{}",

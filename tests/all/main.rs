@@ -8,6 +8,7 @@ mod diagnosis;
 mod hardening;
 mod paper_model;
 mod paper_tables;
+mod real_tests;
 mod recordings;
 mod replay;
 mod uncertainty;

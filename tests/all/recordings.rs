@@ -65,6 +65,7 @@ fn map(
         description: description.map(Into::into),
         combine,
         scale,
+        unit: None,
     }
 }
 

@@ -102,10 +102,7 @@ pub fn circularity(inputs: &Inputs, case: &Case, d: &Diagnosis) -> Result<Option
     if informative.is_empty() {
         note.push_str(". Nothing else in this comparison is independent of the curve.");
     } else {
-        note.push_str(&format!(
-            ". Still informative: {}.",
-            informative.join("; ")
-        ));
+        note.push_str(&format!(". Still informative: {}.", informative.join("; ")));
     }
     Ok(Some(Circularity {
         curve,

@@ -5,7 +5,9 @@
 //! noise.
 
 use crate::error::{InputError, Result};
-use crate::recording::quantities::{PaperQuantities, TestInputs, CONTACT_END_FRACTION};
+use crate::recording::quantities::{
+    energy_available_for_crush, PaperQuantities, TestInputs, CONTACT_END_FRACTION,
+};
 use crate::recording::RecordingSpec;
 use crate::trace::Trace;
 
@@ -35,10 +37,9 @@ pub struct CrashSpan {
 /// # Errors
 ///
 /// An input error naming the case file when the stated contact time lies outside the record,
-/// when the channels carry no pulse (their impulse is below [`MIN_IMPULSE_FRACTION`] of the
-/// least a collision at the stated masses and speed transfers), or when the record ends before
-/// separation (the force is still above [`CONTACT_END_FRACTION`] of its peak at the last
-/// sample).
+/// when the record ends before separation (the force is still above [`CONTACT_END_FRACTION`]
+/// of its peak at the last sample), or when the channels carry no pulse (their impulse is below
+/// [`MIN_IMPULSE_FRACTION`] of the least a collision at the stated masses and speed transfers).
 pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> Result<CrashSpan> {
     let file = spec.case_file.as_path();
     let (start, end) = (trace.start_s, trace.time(trace.len().saturating_sub(1)));
@@ -58,11 +59,29 @@ pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> R
     }
     let q = PaperQuantities::from_trace(trace, inputs);
     if let Some(force) = &q.impact_force_n {
-        let reduced_mass = match inputs.target_mass_kg {
-            Some(m_t) => inputs.bullet_mass_kg * m_t / (inputs.bullet_mass_kg + m_t),
-            None => inputs.bullet_mass_kg,
-        };
-        let least = reduced_mass * inputs.impact_speed_mps;
+        let peak = force[q.contact_index..].iter().copied().fold(0.0, f64::max);
+        let last = force.len() - 1;
+        if q.end_index == last && force[last] >= CONTACT_END_FRACTION * peak {
+            return Err(InputError::at(
+                file,
+                "recording",
+                format!(
+                    "the record ends at {:.1} ms before separation: the impact force ({}) is still {:.0} % of its peak there",
+                    1e3 * end,
+                    q.impact_force_source,
+                    100.0 * force[last] / peak
+                ),
+                "use a record that runs until the vehicles separate, and check that the mapped channels hold the crash",
+            )
+            .into());
+        }
+        // μ·V = 2·E_afc/V (Eq. 6, μ the reduced mass).
+        let least =
+            2.0 * energy_available_for_crush(
+                inputs.bullet_mass_kg,
+                inputs.target_mass_kg,
+                inputs.impact_speed_mps,
+            ) / inputs.impact_speed_mps;
         let impulse = q.impulse_ns(trace.dt_s).unwrap_or(0.0);
         if !(impulse >= MIN_IMPULSE_FRACTION * least) {
             return Err(InputError::at(
@@ -75,25 +94,6 @@ pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> R
                     inputs.impact_speed_mps
                 ),
                 "check the mapped channels, their sign and unit, the contact time, the masses and the speed",
-            )
-            .into());
-        }
-        let peak = force[q.contact_index..]
-            .iter()
-            .copied()
-            .fold(0.0, f64::max);
-        let last = force.len() - 1;
-        if q.end_index == last && force[last] >= CONTACT_END_FRACTION * peak {
-            return Err(InputError::at(
-                file,
-                "recording",
-                format!(
-                    "the record ends at {:.1} ms before separation: the impact force ({}) is still {:.0} % of its peak there",
-                    1e3 * end,
-                    q.impact_force_source,
-                    100.0 * force[last] / peak
-                ),
-                "use a record that runs until the vehicles separate",
             )
             .into());
         }

@@ -15,8 +15,8 @@ use crate::recording::quantities::TestInputs;
 use crate::recording::quantities::{
     DeformationSource, PaperQuantities, CONTACT_END_FRACTION, IF_LC_SOURCE, IF_T_SOURCE,
 };
-use crate::trace::names;
 use crate::recording::Recording;
+use crate::trace::names;
 use std::path::Path;
 
 /// A dynamic curve: rows in recording order, loading then unloading.

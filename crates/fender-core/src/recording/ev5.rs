@@ -5,8 +5,8 @@
 use crate::error::{Error, InputError, Result};
 use crate::inputs::Inputs;
 use crate::recording::source::{SampledChannel, SourceChannel};
-use crate::recording::RecordingSpec;
 use crate::recording::uniform_time_base;
+use crate::recording::RecordingSpec;
 use std::path::{Path, PathBuf};
 
 /// Number of fields of an EV5 INSTRUMENTATION line.

@@ -69,7 +69,11 @@ pub fn recording_sha256(inputs: &Inputs, spec: &RecordingSpec) -> Result<String>
             .collect();
         numbers.sort_unstable();
         for n in numbers {
-            hasher.update(inputs.read_text(&ev5::channel_file(&spec.file, n))?.as_bytes());
+            hasher.update(
+                inputs
+                    .read_text(&ev5::channel_file(&spec.file, n))?
+                    .as_bytes(),
+            );
         }
     } else {
         hasher.update(inputs.read_text(&spec.file)?.as_bytes());
@@ -92,8 +96,14 @@ mod tests {
             channels: vec!["contact_force_n".into(), "bullet_accel_mps2".into()],
             recording: "../data/a test.csv".into(),
         };
-        let text = format!("# a curve\n{}\ndeformation_m,force_n\n0,0\n", p.comment_line());
+        let text = format!(
+            "# a curve\n{}\ndeformation_m,force_n\n0,0\n",
+            p.comment_line()
+        );
         assert_eq!(CurveProvenance::from_curve_text(&text), Some(p));
-        assert_eq!(CurveProvenance::from_curve_text("deformation_m,force_n\n0,0\n"), None);
+        assert_eq!(
+            CurveProvenance::from_curve_text("deformation_m,force_n\n0,0\n"),
+            None
+        );
     }
 }
