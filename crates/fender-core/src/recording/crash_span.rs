@@ -28,7 +28,7 @@ pub struct CrashSpan {
     /// velocity), when both velocities are known and they reach it within the record.
     pub common_velocity_index: Option<usize>,
     /// Separation: the first sample after the force peak from which the force stays below
-    /// [`CONTACT_END_FRACTION`] of the peak.
+    /// `CONTACT_END_FRACTION` of the peak.
     pub separation_index: usize,
 }
 
@@ -37,7 +37,7 @@ pub struct CrashSpan {
 /// # Errors
 ///
 /// An input error naming the case file when the stated contact time lies outside the record,
-/// when the record ends before separation (the force is still above [`CONTACT_END_FRACTION`]
+/// when the record ends before separation (the force is still above `CONTACT_END_FRACTION`
 /// of its peak at the last sample), or when the channels carry no pulse (their impulse is below
 /// [`MIN_IMPULSE_FRACTION`] of the least a collision at the stated masses and speed transfers).
 pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> Result<CrashSpan> {
