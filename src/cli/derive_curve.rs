@@ -46,6 +46,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     );
     let provenance = CurveProvenance {
         sha256: recording_sha256(inputs, spec)?,
+        force_channels: curve.force_channels.clone(),
         channels: curve.channels.clone(),
         recording: spec
             .file

@@ -64,14 +64,15 @@ pub fn circularity(inputs: &Inputs, case: &Case, d: &Diagnosis) -> Result<Option
             "the rebound (its restitution, Eq. 8, is measured from the same recording)".into(),
         ),
     }
-    let force_measured = used(names::CONTACT_FORCE) || used(names::LOADCELL_FORCE);
-    if force_measured && used(names::BULLET_ACCEL) {
-        informative.push(
-            "bullet_accel_mps2 against the force: the curve's force is measured by force \
-             sensors and χ integrated from the accelerometer, so the model's M·A tests one \
-             sensor against the other"
-                .into(),
-        );
+    let bullet_is_force =
+        provenance.force_channels.first().map(String::as_str) == Some(names::BULLET_ACCEL);
+    if used(names::BULLET_ACCEL) && !bullet_is_force {
+        informative.push(format!(
+            "bullet_accel_mps2 against the force: the curve's force comes from {} and the \
+             model's bullet deceleration is that force over the bullet's mass, so the bullet's \
+             accelerometer is tested against it (χ is partly integrated from it)",
+            provenance.force_channels.join(" and ")
+        ));
     }
     for channel in &d.channels {
         let source = recording_channel(&channel.channel);

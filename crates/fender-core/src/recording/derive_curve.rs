@@ -28,7 +28,9 @@ pub struct DerivedCurve {
     pub deformation_source: DeformationSource,
     /// Which channel IF is.
     pub force_source: &'static str,
-    /// The interchange channels the curve was made from (force and χ).
+    /// The interchange channels IF was made from.
+    pub force_channels: Vec<String>,
+    /// Every interchange channel the curve was made from (force and χ).
     pub channels: Vec<String>,
     /// How the loading branch was ended.
     pub loading_end: String,
@@ -131,16 +133,25 @@ pub fn derive_curve(
         DeformationSource::Measured => &[names::DEFORMATION],
         DeformationSource::DoubleIntegrated => &[names::BULLET_ACCEL, names::TARGET_ACCEL],
     };
-    let mut channels: Vec<String> = Vec::new();
-    for name in force_channels.iter().chain(chi_channels) {
-        if trace.values(name).is_some() && !channels.iter().any(|c| c == name) {
-            channels.push(name.to_string());
+    let recorded = |names: &[&str]| -> Vec<String> {
+        names
+            .iter()
+            .filter(|name| trace.values(name).is_some())
+            .map(|name| name.to_string())
+            .collect()
+    };
+    let force_channels = recorded(force_channels);
+    let mut channels = force_channels.clone();
+    for name in recorded(chi_channels) {
+        if !channels.contains(&name) {
+            channels.push(name);
         }
     }
     Ok(DerivedCurve {
         rows,
         deformation_source: source,
         force_source: q.impact_force_source,
+        force_channels,
         channels,
         loading_end,
         unloading_end,

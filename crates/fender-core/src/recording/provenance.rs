@@ -15,18 +15,22 @@ pub const PROVENANCE_PREFIX: &str = "# derived-from:";
 pub struct CurveProvenance {
     /// SHA-256 of the recording's content ([`recording_sha256`]), lower-case hex.
     pub sha256: String,
-    /// The interchange channels the curve was made from.
+    /// The interchange channels the curve's force was made from.
+    pub force_channels: Vec<String>,
+    /// Every interchange channel the curve was made from (force and χ).
     pub channels: Vec<String>,
     /// The recording's file name (the hash, not the name, identifies it).
     pub recording: String,
 }
 
 impl CurveProvenance {
-    /// The comment line: `# derived-from: sha256=<hex> channels=<a,b> recording=<path>`.
+    /// The comment line:
+    /// `# derived-from: sha256=<hex> force=<a> channels=<a,b> recording=<file name>`.
     pub fn comment_line(&self) -> String {
         format!(
-            "{PROVENANCE_PREFIX} sha256={} channels={} recording={}",
+            "{PROVENANCE_PREFIX} sha256={} force={} channels={} recording={}",
             self.sha256,
+            self.force_channels.join(","),
             self.channels.join(","),
             self.recording
         )
@@ -39,15 +43,19 @@ impl CurveProvenance {
             .take_while(|l| l.trim_start().starts_with('#'))
             .find_map(|l| l.trim().strip_prefix(PROVENANCE_PREFIX))?;
         let rest = line.trim().strip_prefix("sha256=")?;
-        let (sha256, rest) = rest.split_once(" channels=")?;
+        let (sha256, rest) = rest.split_once(" force=")?;
+        let (force, rest) = rest.split_once(" channels=")?;
         let (channels, recording) = rest.split_once(" recording=")?;
-        Some(CurveProvenance {
-            sha256: sha256.to_string(),
-            channels: channels
-                .split(',')
+        let list = |text: &str| -> Vec<String> {
+            text.split(',')
                 .filter(|c| !c.is_empty())
                 .map(str::to_string)
-                .collect(),
+                .collect()
+        };
+        Some(CurveProvenance {
+            sha256: sha256.to_string(),
+            force_channels: list(force),
+            channels: list(channels),
             recording: recording.to_string(),
         })
     }
@@ -93,6 +101,7 @@ mod tests {
     fn the_comment_line_reads_back() {
         let p = CurveProvenance {
             sha256: "ab12".into(),
+            force_channels: vec!["contact_force_n".into()],
             channels: vec!["contact_force_n".into(), "bullet_accel_mps2".into()],
             recording: "../data/a test.csv".into(),
         };
