@@ -112,16 +112,26 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
 }
 
 /// Reads the recording of `case` (the one `purpose` needs) and finds the crash in it; a
-/// recording that does not hold the crash is refused with the reason.
+/// recording that does not hold the crash is refused with the reason. Warns first of the case's
+/// inputs outside the validated envelope.
 fn load_crash_recording(
     inputs: &Inputs,
     case: &fender_core::Case,
     purpose: &str,
 ) -> Result<(Recording, CrashSpan)> {
+    warn_envelope(case);
     let spec = case.require_recording(purpose)?;
     let recording = load_recording(inputs, spec)?;
     let span = crash_span(&recording.trace, &case.test_inputs(), spec)?;
     Ok((recording, span))
+}
+
+/// Prints on stderr the warnings for the case's inputs outside the paper's validated envelope
+/// (commands whose JSON has no `warnings` array; a run's summary carries its own).
+fn warn_envelope(case: &fender_core::Case) {
+    for warning in case.envelope_warnings() {
+        eprintln!("warning: {}: {warning}", case.path.display());
+    }
 }
 
 /// Stages JSON text for `path`.

@@ -10,6 +10,7 @@
 //! so.
 
 use crate::error::{InputError, Result};
+use crate::law::DEFORMATION_RESOLUTION;
 use crate::recording::crash_span::CrashSpan;
 use crate::recording::quantities::TestInputs;
 use crate::recording::quantities::{
@@ -112,6 +113,9 @@ pub fn derive_curve(
             .filter(|(d, _)| *d > 0.0)
             .map(|(d, f)| (d, f.max(0.0))),
     );
+    // Samples closer in χ than the solver resolves (about the turn of the pulse) would make
+    // the curve one that fender refuses to read: the later of two such samples is dropped.
+    rows.dedup_by(|b, a| (b.0 - a.0).abs() < DEFORMATION_RESOLUTION * b.0.abs().max(1.0));
     let unloading_end = common.map(|_| {
         if let Some(end) = rows.last_mut() {
             end.1 = 0.0;
