@@ -492,9 +492,16 @@ fn vehicles_that_reach_no_common_velocity_give_a_loading_branch_only() {
         stderr(&out),
         stdout(&out)
     );
-    // The curve is readable: a case with it simulates.
+    // The curve is readable: a case with it simulates a crash its loading branch can stop
+    // (at the recorded 10 m/s it cannot: the vehicles did not stop closing in the test).
     let m = fender_core::law::QsMeasurement::read_csv(&fender_core::Inputs::new(), &curve).unwrap();
     assert!(m.rebound.is_none());
     let copy = case_with_curve(&case, &curve, dir.path(), "slide-derived");
+    let text = std::fs::read_to_string(&copy).unwrap();
+    std::fs::write(
+        &copy,
+        text.replace("impact_speed_mps = 10", "impact_speed_mps = 2"),
+    )
+    .unwrap();
     run_ok(fender().arg("simulate").arg(&copy));
 }
