@@ -72,13 +72,13 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     for w in &curve.warnings {
         eprintln!("warning: {w}");
     }
-    println!(
-        "{description}\n{}\n{} rows, maximum deformation {:.4} m, peak force {:.0} N -> {}",
+    crate::console::print(format_args!(
+        "{description}\n{}\n{} rows, maximum deformation {:.4} m, peak force {:.0} N -> {}\n",
         curve.branches(),
         curve.rows.len(),
         d_max,
         peak,
         args.output.display()
-    );
+    ));
     Ok(())
 }

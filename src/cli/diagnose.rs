@@ -233,7 +233,7 @@ fn run_one(
     let (case, recording) = load(inputs, path)?;
     outputs.check(to.paths())?;
     let done = Diagnosed::of(inputs, case, recording)?;
-    print!("{}", text(&done));
+    crate::console::print(format_args!("{}", text(&done)));
     stage(outputs, to, &done)
 }
 

@@ -48,7 +48,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<usize> 
         .zip(&results)
         .map(|(case, result)| SummaryRow::of(case, result))
         .collect();
-    print!("{}", summary_table(&rows));
+    crate::console::print(format_args!("{}", summary_table(&rows)));
     for (result, to) in results.iter().zip(&to) {
         if let Ok(done) = result {
             stage(outputs, to, done)?;
