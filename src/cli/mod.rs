@@ -4,6 +4,7 @@ mod budget;
 mod check;
 mod derive_curve;
 mod diagnose;
+mod diagnose_many;
 mod reconstruct;
 mod simulate;
 mod sweep;
@@ -13,6 +14,7 @@ mod visual_args;
 
 use crate::output::Outputs;
 use clap::{Parser, Subcommand};
+use fender_core::recording::{crash_span, load_recording, CrashSpan, Recording};
 use fender_core::Result;
 use fender_core::{shipped_path, Inputs};
 use std::ffi::OsString;
@@ -58,6 +60,9 @@ pub enum Failure {
     Usage(clap::Error),
     /// The command ran and failed; it wrote no output file.
     Command(fender_core::Error),
+    /// The command wrote its outputs, but this many of its cases failed (a `diagnose` of
+    /// several cases: each failure is a row of its summary, with its error).
+    CasesFailed(usize),
 }
 
 impl Failure {
@@ -78,6 +83,12 @@ impl Failure {
             Failure::Command(e) => {
                 eprintln!("fender: error: {e}");
                 2
+            }
+            Failure::CasesFailed(n) => {
+                eprintln!(
+                    "fender: {n} case(s) failed; each is a row of the summary with its error"
+                );
+                1
             }
         }
     }
@@ -111,7 +122,7 @@ fn usage_line(rendered: &str) -> String {
 /// # Errors
 ///
 /// [`Failure::Usage`] for a command line clap refuses (or `--help`), [`Failure::Command`] when
-/// the command fails.
+/// the command fails, [`Failure::CasesFailed`] when some cases of several failed.
 pub fn run_args<I, T>(args: I) -> std::result::Result<(), Failure>
 where
     I: IntoIterator<Item = T>,
@@ -120,19 +131,25 @@ where
     let cli = Cli::try_parse_from(args).map_err(Failure::Usage)?;
     let inputs = Inputs::with_shipped(crate::builtin::FILES);
     let mut outputs = Outputs::begin(&inputs);
-    let outcome = run_command(cli.command, &inputs, &mut outputs);
-    outputs.finish(outcome).map_err(Failure::Command)
+    let mut failed = 0;
+    let outcome = run_command(cli.command, &inputs, &mut outputs).map(|n| failed = n);
+    outputs.finish(outcome).map_err(Failure::Command)?;
+    match failed {
+        0 => Ok(()),
+        n => Err(Failure::CasesFailed(n)),
+    }
 }
 
-/// Runs one command (the built-in default case when none is given).
-fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
-    match command {
+/// Runs one command (the built-in default case when none is given); returns how many of its
+/// cases failed (only a `diagnose` of several cases has more than one).
+fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs) -> Result<usize> {
+    let done = match command {
         Some(Command::Simulate(args)) => simulate::run(args, inputs, outputs),
         Some(Command::Reconstruct(args)) => reconstruct::run(args, inputs, outputs),
         Some(Command::Sweep(args)) => sweep::run(args, inputs, outputs),
         Some(Command::Check(args)) => check::run(args, inputs, outputs),
         Some(Command::DeriveCurve(args)) => derive_curve::run(args, inputs, outputs),
-        Some(Command::Diagnose(args)) => diagnose::run(args, inputs, outputs),
+        Some(Command::Diagnose(args)) => return diagnose::run(args, inputs, outputs),
         Some(Command::Uncertainty(args)) => uncertainty::run(args, inputs, outputs),
         None => {
             crate::console::print(format_args!(
@@ -141,7 +158,23 @@ fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs)
             crate::console::print(format_args!("(Run `fender --help` for the commands.)\n\n"));
             simulate::run(simulate::Args::for_case(default_case()), inputs, outputs)
         }
-    }
+    };
+    done.map(|()| 0)
+}
+
+/// Reads the recording of `case` (the one `purpose` needs) and finds the crash in it; a
+/// recording that does not hold the crash is refused with the reason. Warns first of the case's
+/// inputs outside the validated envelope.
+fn load_crash_recording(
+    inputs: &Inputs,
+    case: &fender_core::Case,
+    purpose: &str,
+) -> Result<(Recording, CrashSpan)> {
+    warn_envelope(case);
+    let spec = case.require_recording(purpose)?;
+    let recording = load_recording(inputs, spec)?;
+    let span = crash_span(&recording.trace, &case.test_inputs(), spec)?;
+    Ok((recording, span))
 }
 
 /// Says on stderr the case's inputs that the run did not use ([`fender_core::Case::unused_inputs`]),

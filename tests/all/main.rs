@@ -12,6 +12,7 @@ mod paper_model;
 mod paper_tables;
 mod physics_bounds;
 mod product_text;
+mod real_tests;
 mod recordings;
 mod replay;
 mod uncertainty;
