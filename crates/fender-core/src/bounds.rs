@@ -234,35 +234,39 @@ fn broken_bounds(b: &AnswerBounds, s: &Summary) -> Vec<String> {
             ));
         }
     };
-    let bullet_extra = (j_b + slack) / m_b;
+    // The external impulses change the relative speed S = ΔV_T − ΔV_B by at most x; the bumper
+    // force only pushes the vehicles apart (S ≥ −x), by at most twice the closing speed
+    // (restitution 1: S ≤ 2v + x). Momentum gives the rest: m_B·ΔV_B + m_T·ΔV_T = P, with
+    // |P| ≤ J. A braked target thus hands its brakes' impulse to the bullet through the bumpers.
+    let (j, x_b) = (j_b + j_t + slack, (j_b + slack) / m_b);
     match b.target_mass_kg {
         Some(m_t) => {
             let total = m_b + m_t;
-            let target_extra = (j_t + slack) / m_t;
+            let x = x_b + (j_t + slack) / m_t;
+            let (s_min, s_max) = (-x, 2.0 * v + x);
             within(
                 "bullet",
                 dv_b,
-                -2.0 * m_t / total * v - bullet_extra,
-                bullet_extra,
+                (-j - m_t * s_max) / total,
+                (j - m_t * s_min) / total,
             );
             within(
                 "target",
                 dv_t,
-                -target_extra,
-                2.0 * m_b / total * v + target_extra,
+                (-j + m_b * s_min) / total,
+                (j + m_b * s_max) / total,
             );
             let change = m_b * dv_b + m_t * dv_t;
-            if !(change.abs() <= j_b + j_t + slack) {
+            if !(change.abs() <= j) {
                 broken.push(format!(
                     "the momentum of the two vehicles changes by {change:.4} N·s, more than the \
-                     brakes, rolling resistance and tyres can explain ({:.4} N·s of {:.4} N·s \
+                     brakes, rolling resistance and tyres can explain ({j:.4} N·s of {:.4} N·s \
                      at first contact)",
-                    j_b + j_t + slack,
                     m_b * v
                 ));
             }
         }
-        None => within("bullet", dv_b, -2.0 * v - bullet_extra, bullet_extra),
+        None => within("bullet", dv_b, -2.0 * v - x_b, x_b),
     }
     if let Some(e) = s.energy_balance_error {
         if !(e.abs() <= b.energy_tolerance) {

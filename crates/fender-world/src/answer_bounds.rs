@@ -20,6 +20,12 @@ pub const MOMENTUM_TOLERANCE: f64 = 0.01;
 /// paper case in both worlds, and rapier's position correction is held below 1 % (docs/3d.md).
 pub const ENERGY_TOLERANCE: f64 = 0.01;
 
+/// The most the body contact may let the bodies overlap beyond the bumpers' depths. It is a stop
+/// that keeps the vehicles from passing through each other (1 kJ is stopped within 1 cm), not a
+/// crush model: an answer in which the bodies overlap further rests on its stiffness, not on
+/// the measured curve.
+pub const MAX_BODY_OVERLAP_M: f64 = 0.1;
+
 /// Runs `crash` ([`simulate_3d`]) and checks its answer against the physics bounds.
 ///
 /// # Errors
@@ -45,7 +51,7 @@ pub fn simulate_3d_checked(
 /// (sprung); and, for wheels the options lock against spin, sliding friction on at most both
 /// vehicles' weight, μ_tyre·(m + m_other)·g·T. The body contact stops the closing energy E
 /// within √(2E/k) beyond the bumpers' depth, so the bodies interpenetrate at most by the two
-/// bumpers' depths plus that.
+/// bumpers' depths plus that, and never by more than [`MAX_BODY_OVERLAP_M`] beyond them.
 pub fn bounds_3d(
     crash: &Crash3d,
     law: &BumperLaw,
@@ -96,7 +102,9 @@ pub fn bounds_3d(
     let closing_energy = 0.5 * m_b * crash.impact_speed_mps.powi(2);
     let allowance = depth(&crash.bullet, true)
         + crash.target.as_ref().map_or(0.0, |t| depth(t, false))
-        + (2.0 * closing_energy / BODY_STIFFNESS_NPM).sqrt();
+        + (2.0 * closing_energy / BODY_STIFFNESS_NPM)
+            .sqrt()
+            .min(MAX_BODY_OVERLAP_M);
     let penetration = sim.results.max_body_penetration_m;
     let stiffest = if penetration > 0.0 {
         stiffest_slope(law).max(BODY_STIFFNESS_NPM)

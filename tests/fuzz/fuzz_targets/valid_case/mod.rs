@@ -134,22 +134,23 @@ pub fn assert_physical(
             fail("a result is not finite");
         }
     }
+    // S = ΔV_T − ΔV_B lies in [−x, 2v + x] (the contact only pushes apart, restitution at
+    // most 1, x what the wheels change the relative speed by); m_B·ΔV_B + m_T·ΔV_T within ±tol.
     let dv_b = s.delta_v_bullet_mps;
     match m_t {
         Some(m_t) => {
             let dv_t = s.delta_v_target_mps;
-            if dv_b < -2.0 * m_t / (m_b + m_t) * v - 2.0 * tol / m_b || dv_b > 2.0 * tol / m_b {
-                fail("the bullet's ΔV lies outside what restitution 0..1 allows");
+            let x = tol / m_b + tol / m_t;
+            let relative = dv_t - dv_b;
+            if relative < -x || relative > 2.0 * v + x {
+                fail("the relative ΔV lies outside what restitution 0..1 and the wheels allow");
             }
-            if dv_t > 2.0 * m_b / (m_b + m_t) * v + 2.0 * tol / m_t || dv_t < -2.0 * tol / m_t {
-                fail("the target's ΔV lies outside what restitution 0..1 allows");
-            }
-            if (m_b * dv_b + m_t * dv_t).abs() > 2.0 * tol {
+            if (m_b * dv_b + m_t * dv_t).abs() > tol {
                 fail("the vehicles' momentum changed more than the wheels can explain");
             }
         }
         None => {
-            if dv_b < -2.0 * v - 2.0 * tol / m_b || dv_b > 2.0 * tol / m_b {
+            if dv_b < -2.0 * v - tol / m_b || dv_b > tol / m_b {
                 fail("the bullet's ΔV lies outside what restitution 0..1 allows");
             }
         }
