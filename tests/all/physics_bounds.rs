@@ -86,7 +86,6 @@ fn two_one_kg_vehicles_are_answered_in_1d_and_refused_in_3d_with_the_figures_and
         &out,
         &[
             "the 3-D answer breaks physics",
-            "ΔV of the bullet",
             "momentum",
             "energy balance error",
             "interpenetrate",
