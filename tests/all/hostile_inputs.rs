@@ -360,36 +360,34 @@ fn a2_with_edited_tercel(dir: &Path, name: &str, edit: impl Fn(String) -> String
 fn an_impossible_inertia_and_a_bumper_far_from_its_body_are_refused() {
     let dir = a2_dir();
     let chassis = "ixx=\"232.7\" ixy=\"0\" ixz=\"0\" iyy=\"983.5\" iyz=\"0\" izz=\"1025.5\"";
-    let triangle = a2_with_edited_tercel(dir.path(), "triangle", |t| {
-        t.replace(
+    // (name, text replaced in the Tercel description, its replacement, the message)
+    let cases = [
+        (
+            "triangle",
             chassis,
             "ixx=\"232.7\" ixy=\"0\" ixz=\"0\" iyy=\"983.5\" iyz=\"0\" izz=\"3000\"",
-        )
-    });
-    assert_one_line(
-        &simulate_args(&triangle, &["--model", "3d"]),
-        "`izz` = 3000 exceeds `ixx` + `iyy` = 1216.2: no body has such an inertia",
-    );
-    let indefinite = a2_with_edited_tercel(dir.path(), "indefinite", |t| {
-        t.replace(
+            "`izz` = 3000 exceeds `ixx` + `iyy` = 1216.2: no body has such an inertia",
+        ),
+        (
+            "indefinite",
             chassis,
             "ixx=\"232.7\" ixy=\"600\" ixz=\"0\" iyy=\"983.5\" iyz=\"0\" izz=\"1025.5\"",
-        )
-    });
-    assert_one_line(
-        &simulate_args(&indefinite, &["--model", "3d"]),
-        "is not positive definite",
-    );
-    let far = a2_with_edited_tercel(dir.path(), "far", |t| {
-        t.replace(
+            "is not positive definite",
+        ),
+        (
+            "far",
             "<origin xyz=\"1.96 0 0.47\"/>",
             "<origin xyz=\"24.96 0 0.47\"/>",
-        )
-    });
-    assert_one_line(
-        &simulate_args(&far, &["--model", "3d"]),
-        "link `front_bumper`, element <collision>: the bumper lies",
-    );
+            "link `front_bumper`, element <collision>: the bumper lies",
+        ),
+    ];
+    for (name, from, to, message) in cases {
+        let case = a2_with_edited_tercel(dir.path(), name, |t| {
+            assert!(t.contains(from), "{name}");
+            t.replace(from, to)
+        });
+        assert_one_line(&simulate_args(&case, &["--model", "3d"]), message);
+    }
 }
 
 #[test]
