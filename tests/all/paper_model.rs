@@ -336,7 +336,15 @@ fn bad_input_nan_cell_in_curve() {
         &[("curve.csv", curve)],
     );
     assert!(!ok && !wrote);
-    assert_one_line_error(&err, &["curve.csv", "row 3", "force_n", "`NaN` is not a finite number"]);
+    assert_one_line_error(
+        &err,
+        &[
+            "curve.csv",
+            "row 3",
+            "force_n",
+            "`NaN` is not a finite number",
+        ],
+    );
 }
 
 #[test]

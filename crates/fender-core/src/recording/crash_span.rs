@@ -6,7 +6,7 @@
 
 use crate::error::{InputError, Result};
 use crate::recording::quantities::{
-    energy_available_for_crush, PaperQuantities, TestInputs, CONTACT_END_FRACTION,
+    energy_available_for_crush, PaperQuantities, TestInputs, CONTACT_END_FRACTION, IF_LC_SOURCE,
 };
 use crate::recording::RecordingSpec;
 use crate::trace::Trace;
@@ -37,8 +37,10 @@ pub struct CrashSpan {
 /// # Errors
 ///
 /// An input error naming the case file when the stated contact time lies outside the record,
-/// when the record ends before separation (the force is still above `CONTACT_END_FRACTION`
-/// of its peak at the last sample), or when the channels carry no pulse (their impulse is below
+/// when the record ends before separation (a load-cell force is still above
+/// `CONTACT_END_FRACTION` of its peak at the last sample; a force inferred from accelerometers
+/// is not judged so, because an accelerometer's zero offset holds it above that level after
+/// separation too), or when the channels carry no pulse (their impulse is below
 /// [`MIN_IMPULSE_FRACTION`] of the least a collision at the stated masses and speed transfers).
 pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> Result<CrashSpan> {
     let file = spec.case_file.as_path();
@@ -61,7 +63,8 @@ pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> R
     if let Some(force) = &q.impact_force_n {
         let peak = force[q.contact_index..].iter().copied().fold(0.0, f64::max);
         let last = force.len() - 1;
-        if q.end_index == last && force[last] >= CONTACT_END_FRACTION * peak {
+        let measured_force = q.impact_force_source == IF_LC_SOURCE;
+        if measured_force && q.end_index == last && force[last] >= CONTACT_END_FRACTION * peak {
             return Err(InputError::at(
                 file,
                 "recording",
