@@ -6,7 +6,8 @@
 
 use crate::error::{InputError, Result};
 use crate::recording::quantities::{
-    energy_available_for_crush, PaperQuantities, TestInputs, CONTACT_END_FRACTION, IF_LC_SOURCE,
+    energy_available_for_crush, PaperQuantities, TestInputs, CONTACT_END_FRACTION, IF_B_SOURCE,
+    IF_T_SOURCE,
 };
 use crate::recording::RecordingSpec;
 use crate::trace::Trace;
@@ -14,7 +15,7 @@ use crate::trace::Trace;
 /// The least impulse a recording's impact force must carry over the record, as a fraction of
 /// the least impulse any collision at the stated masses and speed transfers (μ·V, a perfectly
 /// plastic one; every restitution above zero transfers more). Set from the physics, with room
-/// for mass and speed errors of tens of percent, before any recording was looked at.
+/// for mass and speed errors of tens of percent.
 pub const MIN_IMPULSE_FRACTION: f64 = 0.5;
 
 /// Where the crash lies in a recording (indices into its trace).
@@ -37,7 +38,7 @@ pub struct CrashSpan {
 /// # Errors
 ///
 /// An input error naming the case file when the stated contact time lies outside the record,
-/// when the record ends before separation (a load-cell force is still above
+/// when the record ends before separation (a measured force is still above
 /// `CONTACT_END_FRACTION` of its peak at the last sample; a force inferred from accelerometers
 /// is not judged so, because an accelerometer's zero offset holds it above that level after
 /// separation too), or when the channels carry no pulse (their impulse is below
@@ -63,7 +64,7 @@ pub fn crash_span(trace: &Trace, inputs: &TestInputs, spec: &RecordingSpec) -> R
     if let Some(force) = &q.impact_force_n {
         let peak = force[q.contact_index..].iter().copied().fold(0.0, f64::max);
         let last = force.len() - 1;
-        let measured_force = q.impact_force_source == IF_LC_SOURCE;
+        let measured_force = ![IF_T_SOURCE, IF_B_SOURCE].contains(&q.impact_force_source);
         if measured_force && q.end_index == last && force[last] >= CONTACT_END_FRACTION * peak {
             return Err(InputError::at(
                 file,
