@@ -21,8 +21,8 @@ pub struct Args {
     /// The case file (TOML) with an `[uncertainty]` table.
     pub case: PathBuf,
     /// Largest number of samples (default 10000 for 1d, 200 for 3d); fewer when --precision is
-    /// reached first.
-    #[arg(long, allow_hyphen_values = true)]
+    /// reached first. A count may be written with an exponent (1e4).
+    #[arg(long, allow_hyphen_values = true, value_parser = fender_core::limits::parse_count)]
     pub samples: Option<usize>,
     /// Seed of the sampling design; the same seed gives the same output.
     #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
@@ -46,16 +46,17 @@ pub struct Args {
     pub percentiles: Vec<f64>,
     /// Rows of each Sobol' sensitivity matrix; costs rows × (inputs + 2) extra runs; 0 turns the
     /// sensitivity analysis off (default 1024 for 1d, 32 for 3d).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = fender_core::limits::parse_count)]
     pub sensitivity_samples: Option<usize>,
     /// Samples per batch: the precision is checked after each batch.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1024)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1024, value_parser = fender_core::limits::parse_count)]
     pub batch: usize,
     /// 3-D only: wheel attachment.
     #[arg(long, value_enum, default_value_t = SuspensionArg::Sprung)]
     pub suspension: SuspensionArg,
     /// Run even when the work is estimated at more than an hour (the estimate is the runs
-    /// times the measured time of one run of the case).
+    /// times the measured time of one run of the case). The memory limit holds even then: at
+    /// most 10⁷ samples and 10⁷ sensitivity runs.
     #[arg(long)]
     pub force: bool,
     /// Write the JSON result here.
@@ -118,7 +119,11 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     }
     let started = std::time::Instant::now();
     let analysis = analyse(&case, &runner, &settings)?;
-    super::say_unused(&case.unused_inputs(args.model == Model::ThreeD));
+    let mut unused = case.unused_inputs(args.model == Model::ThreeD);
+    // The samples' summaries are not printed: the curve's rebound rows left out are said here.
+    let law = case.law_with(inputs, fallback)?;
+    unused.extend(law.rebound_rows_note().map(str::to_string));
+    super::say_unused(&unused);
     crate::console::print(format_args!("{}", text_table(&analysis)));
     crate::console::print(format_args!(
         "({:.2} s wall)\n",

@@ -161,6 +161,20 @@ fn uncertainty_work_beyond_its_limits_is_refused_before_it_starts() {
         "--force",
     ]);
     assert_one_line(&forced, "at most 10000000 of each are run");
+    // A count written with an exponent is the same count.
+    let written = run(&["--samples", "1e10", "--batch", "1e10"]);
+    assert_one_line(&written, "10000000000 runs");
+    assert_one_line(&written, "more than the 60 min fender starts without --force");
+    let forced = run(&["--samples", "1e10", "--batch", "1e10", "--force"]);
+    assert_one_line(&forced, "10000000000 samples and 0 sensitivity runs asked");
+    for (count, needle) in [
+        ("1.5", "`1.5` is not a whole number of at least 0"),
+        ("-1e3", "`-1e3` is not a whole number of at least 0"),
+        ("1e400", "`1e400` is not a whole number of at least 0"),
+        ("ten", "`ten` is not a whole number"),
+    ] {
+        assert_one_line(&run(&["--samples", count]), needle);
+    }
 }
 
 /// Rewrites the sampling of channel file `file` (EV5 `time<TAB>value` lines) to 1 Hz.
@@ -435,4 +449,59 @@ fn inputs_a_run_does_not_use_are_said_on_stderr_and_in_the_json() {
         stderr.contains("bumper_system.restitution = 0.54 is not used"),
         "{stderr}"
     );
+}
+
+#[test]
+fn a_rebound_row_above_the_loading_curve_is_refused_and_rows_left_out_are_said() {
+    let dir = a2_dir();
+    let qs = std::fs::read_to_string(dir.path().join("qs.csv")).unwrap();
+    let qs_case = edited_a2(dir.path(), "qs-rule.toml", |t| {
+        t.replace("restitution = 0.54", "rebound = \"qs\"")
+    });
+    // Data row 11 (0.104 m) at 90 kN: the loading curve carries 74 kN there.
+    std::fs::write(
+        dir.path().join("qs.csv"),
+        qs.replace("0.1040,58000", "0.1040,90000"),
+    )
+    .unwrap();
+    for case in [dir.path().join("a2.toml"), qs_case.clone()] {
+        let out = simulate_args(&case, &[]);
+        assert_one_line(&out, "qs.csv, data row 11: the rebound force 90000 N at 0.104 m");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("above the loading curve"),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    // A row out of order but below the loading curve is left out of the QS rebound branch and
+    // said, in the JSON too; the restitution line uses no rebound rows and says nothing.
+    std::fs::write(
+        dir.path().join("qs.csv"),
+        qs.replace("0.1040,58000\n", "0.1040,58000\n0.1042,50000\n"),
+    )
+    .unwrap();
+    let json = dir.path().join("qs.json");
+    let out = crate::common::run_ok(fender().arg("simulate").arg(&qs_case).arg("--json").arg(&json));
+    let needle = "1 of the rebound rows are left out of the QS rebound branch (data rows 12)";
+    let value: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(
+        value["warnings"].to_string().contains(needle),
+        "JSON lacks `{needle}`: {}",
+        value["warnings"]
+    );
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains(needle)
+            || String::from_utf8_lossy(&out.stderr).contains(needle),
+        "not said: {}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line = crate::common::run_ok(fender().arg("simulate").arg(dir.path().join("a2.toml")));
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&line.stdout),
+        String::from_utf8_lossy(&line.stderr)
+    );
+    assert!(!said.contains("rebound rows are left out"), "{said}");
 }

@@ -5,9 +5,12 @@
 //!   equally and oppositely on the two vehicles, so their momentum changes only by what the
 //!   modelled external forces (brakes, rolling resistance, tyres) can give over the pulse.
 //! - **Restitution.** A restitution between 0 and 1 puts each ΔV between the perfectly plastic
-//!   and the perfectly elastic collision's: ΔV_bullet in [−2·m_T/(m_B + m_T)·v, 0] and ΔV_target
-//!   in [0, 2·m_B/(m_B + m_T)·v] (a barrier: ΔV_bullet in [−2v, 0]), each widened by what the
-//!   external forces can give that vehicle.
+//!   and the perfectly elastic collision's: ΔV_bullet in [−2·m_T/(m_B + m_T)·v,
+//!   −m_T/(m_B + m_T)·v] and ΔV_target in [m_B/(m_B + m_T)·v, 2·m_B/(m_B + m_T)·v] (a barrier:
+//!   ΔV_bullet in [−2v, −v]), widened by what the external forces can give the vehicles. The
+//!   lower bound of the change in relative speed (restitution 0: the vehicles no longer close
+//!   when the contact ends) holds where the vehicles part as wholes
+//!   ([`AnswerBounds::vehicles_part`]).
 //! - **Energy.** The energy ledger closes within the model's tolerance, and the vehicles never
 //!   leave with more kinetic energy than they brought.
 //! - **Interpenetration.** In 3-D the bodies interpenetrate at most by the body contact's
@@ -44,8 +47,8 @@ const STEPS_PER_CONTACT: f64 = 20.0;
 /// model's tolerances.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnswerBounds {
-    /// The model's name for messages (`1-D`, `3-D`).
-    pub model: &'static str,
+    /// The model's name for messages (`1-D`, `3-D`, a diagnosis's model).
+    pub model: String,
     /// Bullet mass, kg.
     pub bullet_mass_kg: f64,
     /// Target mass, kg; `None` for a rigid barrier.
@@ -71,6 +74,12 @@ pub struct AnswerBounds {
     pub law_max_deformation_m: f64,
     /// Causes the model itself knows of (e.g. a 3-D chassis lighter than its wheels).
     pub known_causes: Vec<String>,
+    /// True when the answer's end is a separation of the vehicles as wholes, so that they no
+    /// longer close then (restitution ≥ 0 bounds the ΔVs). False for a model whose vehicle
+    /// may still move against its own part when the bumpers part (a diagnosis's two-mass
+    /// vehicle, whose second part goes on loading the body through its mount), or whose
+    /// contact had not ended; the upper bounds, which the energy alone implies, hold for both.
+    pub vehicles_part: bool,
 }
 
 impl AnswerBounds {
@@ -88,7 +97,7 @@ impl AnswerBounds {
             coefficient * mass * STANDARD_GRAVITY_MPS2 * pulse_s.max(0.0)
         };
         AnswerBounds {
-            model: "1-D",
+            model: "1-D".into(),
             bullet_mass_kg: collision.bullet_mass_kg,
             target_mass_kg: collision.target_mass_kg,
             impact_speed_mps: collision.impact_speed_mps,
@@ -109,6 +118,7 @@ impl AnswerBounds {
             time_step_s: None,
             law_max_deformation_m: summary.max_deformation_m,
             known_causes: Vec::new(),
+            vehicles_part: true,
         }
     }
 }
@@ -151,16 +161,7 @@ pub fn check_answer(
     law: &BumperLaw,
     summary: &mut Summary,
 ) -> Result<()> {
-    let broken = broken_bounds(bounds, summary);
-    if !broken.is_empty() {
-        return Err(Error::Solver(format!(
-            "{}: the {} answer breaks physics: {}; likely cause: {}; nothing written",
-            case.display(),
-            bounds.model,
-            broken.join("; "),
-            likely_cause(bounds, law)
-        )));
-    }
+    check_physics(case, bounds, law, summary)?;
     check_extent(case, law, bounds.law_max_deformation_m)?;
     for warning in envelope::warnings(
         bounds.bullet_mass_kg,
@@ -173,6 +174,31 @@ pub fn check_answer(
         }
     }
     Ok(())
+}
+
+/// Checks `summary`, the answer of a run of the case `case` with `law`, against the physics
+/// bounds `bounds` (momentum, restitution, energy, interpenetration) alone.
+///
+/// # Errors
+///
+/// A solver error naming the broken bounds with their figures and the likely cause.
+pub fn check_physics(
+    case: &Path,
+    bounds: &AnswerBounds,
+    law: &BumperLaw,
+    summary: &Summary,
+) -> Result<()> {
+    let broken = broken_bounds(bounds, summary);
+    if broken.is_empty() {
+        return Ok(());
+    }
+    Err(Error::Solver(format!(
+        "{}: the {} answer breaks physics: {}; likely cause: {}; nothing written",
+        case.display(),
+        bounds.model,
+        broken.join("; "),
+        likely_cause(bounds, law)
+    )))
 }
 
 /// Refuses a maximum deformation whose energy comes by more than [`MAX_EXTRAPOLATED_SHARE`] from
@@ -234,16 +260,20 @@ fn broken_bounds(b: &AnswerBounds, s: &Summary) -> Vec<String> {
             ));
         }
     };
-    // The external impulses change the relative speed S = ΔV_T − ΔV_B by at most x; the bumper
-    // force only pushes the vehicles apart (S ≥ −x), by at most twice the closing speed
-    // (restitution 1: S ≤ 2v + x). Momentum gives the rest: m_B·ΔV_B + m_T·ΔV_T = P, with
-    // |P| ≤ J. A braked target thus hands its brakes' impulse to the bullet through the bumpers.
+    // The external impulses change the relative speed S = ΔV_T − ΔV_B by at most x. At the end
+    // of the contact the vehicles no longer close (restitution 0: S ≥ v − x), and the bumper
+    // force pushes them apart by at most the closing speed again (restitution 1: S ≤ 2v + x).
+    // Where the vehicles need not part as wholes when the contact ends, only the upper bound,
+    // which the energy alone implies, applies: S ≥ −x (the contact only pushes apart).
+    // Momentum gives the rest: m_B·ΔV_B + m_T·ΔV_T = P, with |P| ≤ J. A braked target thus
+    // hands its brakes' impulse to the bullet through the bumpers.
     let (j, x_b) = (j_b + j_t + slack, (j_b + slack) / m_b);
+    let parted = if b.vehicles_part { v } else { 0.0 };
     match b.target_mass_kg {
         Some(m_t) => {
             let total = m_b + m_t;
             let x = x_b + (j_t + slack) / m_t;
-            let (s_min, s_max) = (-x, 2.0 * v + x);
+            let (s_min, s_max) = (parted - x, 2.0 * v + x);
             within(
                 "bullet",
                 dv_b,
@@ -266,7 +296,7 @@ fn broken_bounds(b: &AnswerBounds, s: &Summary) -> Vec<String> {
                 ));
             }
         }
-        None => within("bullet", dv_b, -2.0 * v - x_b, x_b),
+        None => within("bullet", dv_b, -2.0 * v - x_b, x_b - parted),
     }
     if let Some(e) = s.energy_balance_error {
         if !(e.abs() <= b.energy_tolerance) {
@@ -387,6 +417,43 @@ mod tests {
             "{e}"
         );
         assert!(!e.contains("ΔV of the bullet"), "{e}");
+    }
+
+    #[test]
+    fn vehicles_that_still_close_when_the_contact_ends_break_the_restitution_0_bound() {
+        // Both ΔVs halved keep the momentum, but the vehicles would still close at the end:
+        // restitution −0.25, below the perfectly plastic collision.
+        let (c, law) = (collision(), law());
+        let exact = simulate(&c, &law, &SimOptions::default()).unwrap().summary;
+        let mut s = exact.clone();
+        s.delta_v_bullet_mps *= 0.5;
+        s.delta_v_target_mps *= 0.5;
+        let case = Path::new("c.toml");
+        let e = check_1d(case, &c, &Resistance::default(), &law, &mut s.clone())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("ΔV of the bullet") && e.contains("ΔV of the target"),
+            "{e}"
+        );
+        assert!(!e.contains("momentum"), "{e}");
+        let mut bounds = AnswerBounds::one_d(&c, &Resistance::default(), &law, &s);
+        bounds.vehicles_part = false;
+        check_answer(case, &bounds, &law, &mut s).unwrap();
+        // A barrier: the bullet must at least stop.
+        let barrier = Collision {
+            target_mass_kg: None,
+            ..collision()
+        };
+        let mut s = simulate(&barrier, &law, &SimOptions::default())
+            .unwrap()
+            .summary;
+        check_1d(case, &barrier, &Resistance::default(), &law, &mut s.clone()).unwrap();
+        s.delta_v_bullet_mps = -0.9 * barrier.impact_speed_mps;
+        let e = check_1d(case, &barrier, &Resistance::default(), &law, &mut s)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("ΔV of the bullet -1.8000 m/s"), "{e}");
     }
 
     #[test]

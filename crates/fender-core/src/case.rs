@@ -502,7 +502,9 @@ impl Case {
             )
             .into());
         }
+        let note = m.dropped_rows_note();
         BumperLaw::new(m.compression, m.rebound, rule)
+            .map(|law| law.with_rebound_rows_note(note))
             .map_err(|e| InputError::new(&self.path, e, "").into())
     }
 }

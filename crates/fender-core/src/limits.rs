@@ -162,3 +162,29 @@ pub fn parse_sample_dt(text: &str) -> Result<f64, String> {
 pub fn parse_max_deformation(text: &str) -> Result<f64, String> {
     parse_within(text, MAX_DEFORMATION_M)
 }
+
+/// Parses a count on the command line (a clap value parser for `uncertainty --samples`,
+/// `--sensitivity-samples` and `--batch`): a whole number, written out or with an exponent
+/// (`10000`, `1e4`, `2.5e3`). How many runs a count may ask for is the command's to judge.
+///
+/// # Errors
+///
+/// The problem in words when `text` is not a whole number of at least 0 that fits a count.
+pub fn parse_count(text: &str) -> Result<usize, String> {
+    let t = text.trim();
+    if let Ok(n) = t.parse::<usize>() {
+        return Ok(n);
+    }
+    let value: f64 = t
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number (e.g. 10000 or 1e4)"))?;
+    if !(value >= 0.0 && value.is_finite() && value.fract() == 0.0) {
+        return Err(format!(
+            "`{text}` is not a whole number of at least 0 (e.g. 10000 or 1e4)"
+        ));
+    }
+    if value >= usize::MAX as f64 {
+        return Err(format!("`{text}` is more than a count can hold"));
+    }
+    Ok(value as usize)
+}

@@ -217,6 +217,42 @@ pub struct Prediction {
     /// The lag of each recorded channel the prediction was aligned by (`super::sensor_lag`), s;
     /// empty before alignment.
     pub sensor_lags_s: Vec<(&'static str, f64)>,
+    /// What the model did over its first contact, unfiltered, for the answer check.
+    pub contact: ContactFigures,
+}
+
+/// The model's first contact as it integrated it (no filter, no sensor): the vehicles' motion
+/// at its end and where their kinetic energy went, for the answer check (`super::answer_check`).
+/// Vectors are `[bullet, target]`; a vehicle's velocity is its centre of mass's (both parts).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactFigures {
+    /// The end of the first contact, s from first contact: the sample where the bumpers parted,
+    /// or the record's last when they did not.
+    pub end_s: f64,
+    /// True when the bumpers parted within the record.
+    pub separated: bool,
+    /// The vehicles' velocities at the end, m/s.
+    pub velocity_mps: [f64; 2],
+    /// The largest deformation and its time, (m, s).
+    pub max_deformation: (f64, f64),
+    /// The peak contact force and its time, (N, s).
+    pub peak_force: (f64, f64),
+    /// The largest acceleration magnitude of each vehicle's loaded part, m/s².
+    pub peak_accel_mps2: [f64; 2],
+    /// The vehicles' kinetic energy at first contact, J.
+    pub initial_kinetic_j: f64,
+    /// Each vehicle's kinetic energy at the end (both parts), J.
+    pub final_kinetic_j: [f64; 2],
+    /// Work taken from the vehicles' motion by the contact (the bumper law and a stack) while it
+    /// loads, and given back while it unloads, J.
+    pub contact_work_j: (f64, f64),
+    /// Work taken by the couplings between a vehicle's parts (stored in a mount's spring, or
+    /// dissipated by its damper or its crush), J.
+    pub mounts_work_j: f64,
+    /// Work taken by the tyre or brake forces, J.
+    pub tyres_work_j: f64,
+    /// The integration step, s.
+    pub step_s: f64,
 }
 
 impl Prediction {
@@ -366,28 +402,55 @@ impl Body {
         }
     }
 
-    /// Accelerations (loaded part, other part) for state (x, v, y, w) under contact force `f`
-    /// along +x on the loaded part and `f_other` on the other part; `largest` as in
-    /// [`Body::coupling`].
-    fn accelerations(
-        &self,
-        s: &[f64],
-        f: f64,
-        f_other: f64,
-        largest: f64,
-        time: f64,
-    ) -> (f64, f64) {
-        let v = s[1];
+    /// The forces on the parts for state (x, v, y, w) under contact force `f` along +x on the
+    /// loaded part and `f_other` on the other part; `largest` as in [`Body::coupling`].
+    fn loads(&self, s: &[f64], f: f64, f_other: f64, largest: f64, time: f64) -> Loads {
         let tire = self
             .tire
-            .map_or(0.0, |t| friction(t.at(time), v, f + f_other));
-        if self.other_kg <= 0.0 {
-            return ((f + f_other + tire) / self.loaded_kg, 0.0);
+            .map_or(0.0, |t| friction(t.at(time), s[1], f + f_other));
+        let coupling = if self.other_kg > 0.0 {
+            self.coupling(s, largest)
+        } else {
+            0.0
+        };
+        Loads {
+            contact: [f, f_other],
+            tire,
+            coupling,
         }
-        let coupling = self.coupling(s, largest);
+    }
+
+    /// Accelerations (loaded part, other part) under `loads`.
+    fn accelerations(&self, l: &Loads) -> (f64, f64) {
+        if self.other_kg <= 0.0 {
+            return ((l.contact[0] + l.contact[1] + l.tire) / self.loaded_kg, 0.0);
+        }
         (
-            (f + tire + coupling) / self.loaded_kg,
-            (f_other - coupling) / self.other_kg,
+            (l.contact[0] + l.tire + l.coupling) / self.loaded_kg,
+            (l.contact[1] - l.coupling) / self.other_kg,
+        )
+    }
+
+    /// The power `loads` give the parts at state (x, v, y, w), by route: [contact, coupling,
+    /// tyres], W.
+    fn powers(&self, s: &[f64], l: &Loads) -> [f64; 3] {
+        let v = s[1];
+        let w = if self.other_kg > 0.0 { s[3] } else { v };
+        [
+            l.contact[0] * v + l.contact[1] * w,
+            l.coupling * (v - w),
+            l.tire * v,
+        ]
+    }
+
+    /// The velocity of the vehicle's centre of mass and its kinetic energy at state
+    /// (x, v, y, w).
+    fn motion(&self, s: &[f64]) -> (f64, f64) {
+        let (m, m_o) = (self.loaded_kg, self.other_kg);
+        let w = if m_o > 0.0 { s[3] } else { 0.0 };
+        (
+            (m * s[1] + m_o * w) / (m + m_o),
+            0.5 * (m * s[1] * s[1] + m_o * w * w),
         )
     }
 
@@ -422,6 +485,17 @@ impl Body {
         };
         a + self.offset
     }
+}
+
+/// The forces along +x on a vehicle's two parts at one state, N.
+#[derive(Debug, Clone, Copy)]
+struct Loads {
+    /// Contact forces (the bumpers, a stack) on the loaded part and on the other part.
+    contact: [f64; 2],
+    /// The tyre or brake force on the loaded part.
+    tire: f64,
+    /// The coupling's force on the loaded part (its reaction acts on the other part).
+    coupling: f64,
 }
 
 /// A crushing element of stiffness `k` at compression `d` (≥ 0), `largest` the largest so far:
@@ -487,6 +561,11 @@ impl AugmentedModel {
         let mut peak_force = 0.0f64;
         let mut contact_end_s = start_s + (n.saturating_sub(1)) as f64 * dt_s;
         let mut separated = false;
+        let mut watch = ContactFigures {
+            step_s: h,
+            ..ContactFigures::default()
+        };
+        let mut contact = None;
         for i in 0..n {
             let t = start_s + i as f64 * dt_s;
             let (f, r, d) = if t < -0.5 * dt_s {
@@ -500,12 +579,16 @@ impl AugmentedModel {
                 run.advance_to(t, h);
                 let (f, r) = run.sample();
                 peak_force = peak_force.max(f);
+                if contact.is_none() {
+                    run.watch(&mut watch, t, f);
+                }
                 // Separation is the force's return to zero while the bumpers part, not a zero
                 // of a curve's toe or dip during compression.
                 let parting = run.s[1] - run.s[5] < 0.0;
                 if !separated && peak_force > 0.0 && f <= 0.0 && parting {
                     separated = true;
                     contact_end_s = t;
+                    contact = Some(run.figures(&watch, t, true));
                 }
                 (f, r, run.s[0] - run.s[4])
             };
@@ -521,6 +604,7 @@ impl AugmentedModel {
             bullet_other: has_other(Some(&run.bullet)),
             target_other: has_other(run.target.as_ref()),
         };
+        let contact = contact.unwrap_or_else(|| run.figures(&watch, contact_end_s.max(0.0), false));
         let channels = filtered(force, readings, chi, moving, dt_s, filters);
         let zero = contact_index(start_s, dt_s, n);
         let velocity = |a: &[f64], initial: f64| {
@@ -548,6 +632,7 @@ impl AugmentedModel {
             bullet_other_accel_mps2: channels.bullet_other_accel_mps2,
             target_other_accel_mps2: channels.target_other_accel_mps2,
             sensor_lags_s: Vec::new(),
+            contact,
         }
     }
 }
@@ -625,8 +710,9 @@ struct Integration<'m> {
     model: &'m AugmentedModel,
     bullet: Body,
     target: Option<Body>,
-    /// State: bullet (x, v, y, w), target (x, v, y, w); x, v of the loaded part.
-    s: [f64; 8],
+    /// State: bullet (x, v, y, w), target (x, v, y, w) (x, v of the loaded part), then the work
+    /// taken from the motion ([`WORK`]: contact loading, contact unloading, couplings, tyres).
+    s: [f64; STATE],
     state: LawState,
     failed: bool,
     /// Largest coupling compression of (bullet, target) so far, then the largest stack
@@ -634,8 +720,13 @@ struct Integration<'m> {
     crushed: [f64; 4],
     stepped_to: f64,
     /// The derivative at the current state, when the last sample evaluated it there.
-    at_sample: Option<[f64; 8]>,
+    at_sample: Option<[f64; STATE]>,
 }
+
+/// Length of the integrated state: eight of motion, four of work.
+const STATE: usize = 12;
+/// Where the work terms start in the state.
+const WORK: usize = 8;
 
 impl<'m> Integration<'m> {
     fn new(model: &'m AugmentedModel) -> Integration<'m> {
@@ -644,7 +735,7 @@ impl<'m> Integration<'m> {
             model,
             bullet: Body::new(&model.bullet, 1.0),
             target: model.target.as_ref().map(|t| Body::new(t, -1.0)),
-            s: [0.0, v0, 0.0, v0, 0.0, 0.0, 0.0, 0.0],
+            s: [0.0, v0, 0.0, v0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             state: LawState::new(),
             failed: false,
             crushed: [0.0; 4],
@@ -655,7 +746,12 @@ impl<'m> Integration<'m> {
 
     /// The state's derivative, the total contact force and the readings (bullet, target, each
     /// vehicle's other part) at state `s` and `time`.
-    fn derivative(&self, s: &[f64; 8], crushed: &[f64; 4], time: f64) -> ([f64; 8], f64, [f64; 4]) {
+    fn derivative(
+        &self,
+        s: &[f64; STATE],
+        crushed: &[f64; 4],
+        time: f64,
+    ) -> ([f64; STATE], f64, [f64; 4]) {
         let (bullet, target) = (&self.bullet, &self.target);
         let chi = s[0] - s[4];
         let rate = s[1] - s[5];
@@ -668,12 +764,35 @@ impl<'m> Integration<'m> {
             t.stack_force(t.stack_penetration(&s[4..8], s[0]), crushed[3])
         });
         let f = (law - stack_b - stack_t).max(0.0);
-        let (ab, ab2) = bullet.accelerations(&s[0..4], -f - stack_t, -stack_b, crushed[0], time);
+        let on_bullet = bullet.loads(&s[0..4], -f - stack_t, -stack_b, crushed[0], time);
+        let (ab, ab2) = bullet.accelerations(&on_bullet);
+        let mut power = bullet.powers(&s[0..4], &on_bullet);
         let (at, at2) = match target {
-            Some(t) => t.accelerations(&s[4..8], f + stack_b, stack_t, crushed[1], time),
+            Some(t) => {
+                let on_target = t.loads(&s[4..8], f + stack_b, stack_t, crushed[1], time);
+                for (p, q) in power.iter_mut().zip(t.powers(&s[4..8], &on_target)) {
+                    *p += q;
+                }
+                t.accelerations(&on_target)
+            }
             None => (0.0, 0.0),
         };
-        let ds = [s[1], ab, s[3], ab2, s[5], at, s[7], at2];
+        // The work each route takes from the vehicles' motion.
+        let [contact, mounts, tyres] = power.map(|p| -p);
+        let ds = [
+            s[1],
+            ab,
+            s[3],
+            ab2,
+            s[5],
+            at,
+            s[7],
+            at2,
+            contact.max(0.0),
+            (-contact).max(0.0),
+            mounts,
+            tyres,
+        ];
         let rb = bullet.reading(ab, ab2);
         let rt = target.as_ref().map_or(0.0, |t| t.reading(at, at2));
         let other_b = bullet.other_reading(ab, ab2);
@@ -710,6 +829,44 @@ impl<'m> Integration<'m> {
                 self.failed |= self.state.max_deformation() > f.deformation_m;
             }
             self.stepped_to += h;
+        }
+    }
+
+    /// Notes the peaks of the first contact at sample time `t`, the contact force being `f`.
+    fn watch(&self, w: &mut ContactFigures, t: f64, f: f64) {
+        let chi = self.s[0] - self.s[4];
+        if chi > w.max_deformation.0 {
+            w.max_deformation = (chi, t);
+        }
+        if f > w.peak_force.0 {
+            w.peak_force = (f, t);
+        }
+        if let Some(ds) = &self.at_sample {
+            w.peak_accel_mps2[0] = w.peak_accel_mps2[0].max(ds[1].abs());
+            w.peak_accel_mps2[1] = w.peak_accel_mps2[1].max(ds[5].abs());
+        }
+    }
+
+    /// The first contact's figures, its peaks from `watch`, ending now at `t`.
+    fn figures(&self, watch: &ContactFigures, t: f64, separated: bool) -> ContactFigures {
+        let (v_b, ke_b) = self.bullet.motion(&self.s[0..4]);
+        let (v_t, ke_t) = self
+            .target
+            .as_ref()
+            .map_or((0.0, 0.0), |b| b.motion(&self.s[4..8]));
+        let m_b = self.bullet.loaded_kg + self.bullet.other_kg;
+        let v0 = self.model.impact_speed_mps;
+        let work = &self.s[WORK..];
+        ContactFigures {
+            end_s: t,
+            separated,
+            velocity_mps: [v_b, v_t],
+            initial_kinetic_j: 0.5 * m_b * v0 * v0,
+            final_kinetic_j: [ke_b, ke_t],
+            contact_work_j: (work[0], work[1]),
+            mounts_work_j: work[2],
+            tyres_work_j: work[3],
+            ..*watch
         }
     }
 

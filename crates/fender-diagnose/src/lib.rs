@@ -14,6 +14,7 @@
 //! collinear), `sensor_lag` (each channel's lag) and `diagnosis` (the result, its JSON and the
 //! explanation).
 
+mod answer_check;
 mod augmented_model;
 mod circularity;
 mod collinearity;
@@ -33,8 +34,9 @@ mod residual;
 mod select;
 mod sensor_lag;
 
+pub use answer_check::ENERGY_TOLERANCE;
 pub use augmented_model::{
-    AugmentedModel, Prediction, SecondMass, Stack, TireForce, VehicleBlocks,
+    AugmentedModel, ContactFigures, Prediction, SecondMass, Stack, TireForce, VehicleBlocks,
 };
 pub use circularity::{circularity, Circularity};
 pub use collinearity::{
@@ -171,6 +173,7 @@ impl Prepared {
                 case.name
             )));
         }
+        answer_check::check_reported(&case.path, "paper's model", &baseline, &baseline_prediction)?;
         // The QS curve's own scatter is noise to every gate, not physics left out.
         let floors = curve_floor::channel_floors(&observation, &baseline, &baseline_prediction);
         observation.add_curve_floor(&floors, curve_floor::scatter_n(baseline.law.compression()));
@@ -202,6 +205,39 @@ impl Prepared {
     }
 }
 
+/// The answer check of the models the diagnosis reports: the refined paper's model and the
+/// chosen (or best partial) model ([`answer_check`]).
+fn check_reported_models(
+    ctx: &Context,
+    case: &Case,
+    library: &[Box<dyn effect::Effect>],
+    selection: &select::Selection,
+) -> Result<()> {
+    let model_of = |effect: &dyn effect::Effect, f: &fit::Fit| {
+        let x: Vec<f64> = f.values.iter().copied().chain(f.restitution).collect();
+        fit::augmented(ctx, effect, &x)
+    };
+    let none = &selection.none;
+    if let Some(paper) = library.iter().find(|e| e.id() == EffectId::None) {
+        answer_check::check_reported(
+            &case.path,
+            "refined paper's model",
+            &model_of(paper.as_ref(), none),
+            &none.prediction,
+        )?;
+    }
+    if let Some(s) = &selection.chosen {
+        let chosen = select::effect_of(ctx, library, s);
+        let effect = chosen.effect();
+        let label = match effect.vehicle() {
+            Some(v) => format!("fitted {} ({}) model", effect.name(), v.name()),
+            None => format!("fitted {} model", effect.name()),
+        };
+        answer_check::check_reported(&case.path, &label, &model_of(effect, &s.fit), &s.fit.prediction)?;
+    }
+    Ok(())
+}
+
 /// Diagnoses `case` against `recording`, the case's, and predicts the recording's channels that
 /// no fit uses (the `prediction_test` module); the case's files are read through `inputs`.
 ///
@@ -218,6 +254,7 @@ pub fn diagnose(inputs: &Inputs, case: &Case, recording: &Recording) -> Result<D
         .map(|e| fit::fit_effect(&ctx, e.as_ref()))
         .collect();
     let selection = select::select(&ctx, &library, fits);
+    check_reported_models(&ctx, case, &library, &selection)?;
     let mut d = diagnosis::build(&ctx, &library, selection);
     d.prediction_test =
         prediction_test::test(&prepared.unfitted, &d.baseline, &d.validated, d.time_base_s);

@@ -112,7 +112,7 @@ pub fn bounds_3d(
         stiffest_slope(law)
     };
     AnswerBounds {
-        model: "3-D",
+        model: "3-D".into(),
         bullet_mass_kg: m_b,
         target_mass_kg: m_t,
         impact_speed_mps: crash.impact_speed_mps,
@@ -130,6 +130,8 @@ pub fn bounds_3d(
         .into_iter()
         .filter_map(|(name, v)| chassis_note(name, v?))
         .collect(),
+        // The wheels are held to the chassis along the travel; the bodies part at separation.
+        vehicles_part: true,
     }
 }
 

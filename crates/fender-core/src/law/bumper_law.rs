@@ -10,6 +10,8 @@ pub struct BumperLaw {
     compression: PiecewiseLinear,
     qs_rebound: Option<PiecewiseLinear>,
     rule: ReboundRule,
+    /// The curve's rebound rows that the QS rebound branch leaves out, in words.
+    rebound_rows_note: Option<String>,
 }
 
 /// Hysteresis state: the largest deformation reached so far and its cached rebound branch.
@@ -55,7 +57,24 @@ impl BumperLaw {
             compression,
             qs_rebound,
             rule,
+            rebound_rows_note: None,
         })
+    }
+
+    /// The same law, saying `note` (the curve's rebound rows its QS rebound branch leaves out,
+    /// [`super::QsMeasurement::dropped_rows_note`]) whenever it follows that branch.
+    pub fn with_rebound_rows_note(mut self, note: Option<String>) -> Self {
+        self.rebound_rows_note = note;
+        self
+    }
+
+    /// The rebound rows of the curve that this law leaves out, in words: only while the rebound
+    /// follows the QS curve's rebound branch (the restitution line uses no rebound rows).
+    pub fn rebound_rows_note(&self) -> Option<&str> {
+        match self.rule {
+            ReboundRule::QsBranch => self.rebound_rows_note.as_deref(),
+            ReboundRule::RestitutionLine { .. } => None,
+        }
     }
 
     /// The compression curve.
@@ -80,6 +99,7 @@ impl BumperLaw {
     /// As [`BumperLaw::new`].
     pub fn with_rule(&self, rule: ReboundRule) -> Result<Self, String> {
         BumperLaw::new(self.compression.clone(), self.qs_rebound.clone(), rule)
+            .map(|law| law.with_rebound_rows_note(self.rebound_rows_note.clone()))
     }
 
     /// Energy absorbed by compression up to `max_deformation_m`, J (E_afc when that is D_max).

@@ -24,6 +24,10 @@ pub struct QsMeasurement {
     pub raw_rows: usize,
     /// True when the compression rows were not monotonic and were regularised by binning.
     pub regularised: bool,
+    /// The data rows (1 for the first row after the header) after the maximum deformation that
+    /// the rebound branch leaves out because they do not lower both the deformation and the
+    /// force (the scatter of a raw record, or rows out of order).
+    pub dropped_rebound_rows: Vec<usize>,
     /// The file it came from.
     pub source: PathBuf,
 }
@@ -108,7 +112,11 @@ impl QsMeasurement {
         let compression = PiecewiseLinear::new(&compression_points)
             .map_err(|e| Error::Input(InputError::new(path, e, "check the compression rows")))?;
         check_resolution(path, "compression", &compression)?;
-        let rebound = rebound_branch(&rows[peak..]);
+        let (rebound, dropped) = rebound_branch(&rows[peak..]);
+        let dropped_rebound_rows: Vec<usize> = dropped.into_iter().map(|j| peak + j + 1).collect();
+        if !regularised {
+            check_below_loading(path, rows, &compression, &dropped_rebound_rows)?;
+        }
         if let Some(r) = &rebound {
             check_resolution(path, "rebound", r)?;
             check_rebound(path, &compression, r)?;
@@ -118,7 +126,25 @@ impl QsMeasurement {
             rebound,
             raw_rows: rows.len(),
             regularised,
+            dropped_rebound_rows,
             source: path.to_path_buf(),
+        })
+    }
+
+    /// The rebound rows the rebound branch leaves out, in words (`None` when it keeps them all):
+    /// said as a warning where the rebound follows the QS branch.
+    pub fn dropped_rows_note(&self) -> Option<String> {
+        let rows = &self.dropped_rebound_rows;
+        let shown: Vec<String> = rows.iter().take(5).map(usize::to_string).collect();
+        let more = if rows.len() > shown.len() { ", ..." } else { "" };
+        (!rows.is_empty()).then(|| {
+            format!(
+                "{}: {} of the rebound rows are left out of the QS rebound branch (data rows {}{more}): \
+                 the branch keeps only rows that lower both the deformation and the force",
+                self.source.display(),
+                rows.len(),
+                shown.join(", ")
+            )
         })
     }
 
@@ -266,20 +292,65 @@ fn bin_by_deformation(rows: &[(f64, f64)]) -> Vec<(f64, f64)> {
     points
 }
 
-/// The rebound branch from the rows after maximum deformation: deformation and force both fall.
-/// Noise is removed by keeping only rows that lower both; if the record stops before the force
-/// reaches zero, the last segment is extended to zero force.
-fn rebound_branch(rows: &[(f64, f64)]) -> Option<PiecewiseLinear> {
+/// How far a rebound row of a tabulated curve may lie above the loading curve, as a share of the
+/// peak force: a force sensor's scatter. A passive bumper system unloads below its loading
+/// curve; a row further above it is a typing, ordering or sign error.
+const REBOUND_ABOVE_LOADING: f64 = 0.05;
+
+/// Refuses a rebound row of a tabulated curve (`rows`, `dropped` among them as data rows) that
+/// lies above the loading curve by more than [`REBOUND_ABOVE_LOADING`] of the peak force.
+fn check_below_loading(
+    path: &Path,
+    rows: &[(f64, f64)],
+    compression: &PiecewiseLinear,
+    dropped: &[usize],
+) -> Result<()> {
+    let allowance = REBOUND_ABOVE_LOADING * compression.max_force();
+    let Some((row, d, f)) = dropped
+        .iter()
+        .map(|&row| (row, rows[row - 1].0, rows[row - 1].1))
+        .find(|&(_, d, f)| f > compression.force(d) + allowance)
+    else {
+        return Ok(());
+    };
+    Err(InputError::at(
+        path,
+        format!("data row {row}"),
+        format!(
+            "the rebound force {f} N at {d} m lies above the loading curve there ({:.0} N): a \
+             passive bumper system unloads below its loading curve",
+            compression.force(d)
+        ),
+        "check the row's order and sign, and that the rebound rows follow the maximum \
+         deformation",
+    )
+    .into())
+}
+
+/// The rebound branch from the rows after maximum deformation (`rows[0]` is that row):
+/// deformation and force both fall. Noise is removed by keeping only rows that lower both; if the
+/// record stops before the force reaches zero, the last segment is extended to zero force.
+/// Returns the branch and the indices in `rows` of the rows left out.
+fn rebound_branch(rows: &[(f64, f64)]) -> (Option<PiecewiseLinear>, Vec<usize>) {
     let mut kept: Vec<(f64, f64)> = vec![rows[0]];
-    for &(d, f) in &rows[1..] {
+    let mut dropped = Vec::new();
+    for (i, &(d, f)) in rows.iter().enumerate().skip(1) {
         let last = *kept.last().unwrap();
         if d < last.0 && f <= last.1 {
             kept.push((d, f.max(0.0)));
+        } else {
+            dropped.push(i);
         }
         if f <= 0.0 {
             break;
         }
     }
+    (branch_to_zero(kept), dropped)
+}
+
+/// The kept rebound rows (deformation falling) as a branch from zero force; `None` with fewer
+/// than two rows.
+fn branch_to_zero(mut kept: Vec<(f64, f64)>) -> Option<PiecewiseLinear> {
     if kept.len() < 2 {
         return None;
     }

@@ -126,11 +126,22 @@ fn mean_accel_g(delta_v_mps: f64, pulse_duration_s: f64) -> f64 {
     }
 }
 
+/// `warnings` and the law's note of the curve's rebound rows it leaves out, once.
+fn with_law_note(mut warnings: Vec<String>, law: &BumperLaw) -> Vec<String> {
+    if let Some(note) = law.rebound_rows_note() {
+        if !warnings.iter().any(|w| w == note) {
+            warnings.push(note.to_string());
+        }
+    }
+    warnings
+}
+
 impl Summary {
     /// The headline figures of a first contact under `law`: ΔV and the mean accelerations
     /// from the velocities at first contact and separation, the restitution of Eq. 8, the energy
     /// absorbed to D_max and returned on the rebound branch (scaled like the law), the permanent
-    /// set, and the ledger with its balance error. The 3-D-only fields are left empty.
+    /// set, and the ledger with its balance error; the law's note of rebound rows it leaves out
+    /// joins the warnings. The 3-D-only fields are left empty.
     pub fn of_first_contact(law: &BumperLaw, c: FirstContact) -> Summary {
         let [v0_b, v0_t] = c.initial_velocity_mps;
         let [v_b, v_t] = c.separation_velocity_mps;
@@ -160,7 +171,7 @@ impl Summary {
                 ReboundRule::RestitutionLine { .. } => "line".into(),
                 ReboundRule::QsBranch => "qs".into(),
             },
-            warnings: c.warnings,
+            warnings: with_law_note(c.warnings, law),
             mean_accel_bullet_g: mean_accel_g(delta_v_bullet, pulse),
             mean_accel_target_g: target_g(mean_accel_g(delta_v_target, pulse)),
             time_to_peak_force_s: c.time_to_peak_force_s,

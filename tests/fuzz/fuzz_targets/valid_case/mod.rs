@@ -134,15 +134,16 @@ pub fn assert_physical(
             fail("a result is not finite");
         }
     }
-    // S = ΔV_T − ΔV_B lies in [−x, 2v + x] (the contact only pushes apart, restitution at
-    // most 1, x what the wheels change the relative speed by); m_B·ΔV_B + m_T·ΔV_T within ±tol.
+    // S = ΔV_T − ΔV_B lies in [v − x, 2v + x] (restitution 0 to 1: the vehicles no longer close
+    // when the contact ends, and part at most at the closing speed; x what the wheels change
+    // the relative speed by); m_B·ΔV_B + m_T·ΔV_T within ±tol.
     let dv_b = s.delta_v_bullet_mps;
     match m_t {
         Some(m_t) => {
             let dv_t = s.delta_v_target_mps;
             let x = tol / m_b + tol / m_t;
             let relative = dv_t - dv_b;
-            if relative < -x || relative > 2.0 * v + x {
+            if relative < v - x || relative > 2.0 * v + x {
                 fail("the relative ΔV lies outside what restitution 0..1 and the wheels allow");
             }
             if (m_b * dv_b + m_t * dv_t).abs() > tol {
@@ -150,7 +151,7 @@ pub fn assert_physical(
             }
         }
         None => {
-            if dv_b < -2.0 * v - tol / m_b || dv_b > tol / m_b {
+            if dv_b < -2.0 * v - tol / m_b || dv_b > -v + tol / m_b {
                 fail("the bullet's ΔV lies outside what restitution 0..1 allows");
             }
         }
