@@ -7,7 +7,7 @@
 
 use super::collision::Collision;
 use super::energy::EnergyLedger;
-use super::piecewise::{solve, Bodies, Piece, Solution};
+use super::piecewise::{solve, Bodies, Piece, Solution, MAX_PIECES_AFTER_CONTACT};
 use super::resistance::Resistance;
 use super::summary::{FirstContact, Summary};
 use crate::error::Result;
@@ -102,7 +102,8 @@ pub fn simulate_with_resistance(
         trace_duration(options, t_end)
     })?;
     let summary = summarise(collision, law, &solution);
-    let duration = trace_duration(options, solution.contact_end_s);
+    let duration = trace_duration(options, solution.contact_end_s)
+        .min(solution.followed_to_s.unwrap_or(f64::INFINITY));
     let trace = sample(collision, &solution.pieces, options.sample_dt_s, duration);
     Ok(Simulation {
         summary,
@@ -183,6 +184,13 @@ fn summarise(collision: &Collision, law: &BumperLaw, solution: &Solution) -> Sum
     if let Some(t) = solution.second_contact_s {
         warnings.push(format!(
             "the bullet strikes the target again at {t:.4} s (the target is braked harder); the summary describes the first contact"
+        ));
+    }
+    if let Some(t) = solution.followed_to_s {
+        warnings.push(format!(
+            "the motion after the first contact is followed to {t:.4} s only: the bullet strikes \
+             the target again and again, ever more softly, and after {MAX_PIECES_AFTER_CONTACT} \
+             pieces of exact motion the trace ends there"
         ));
     }
     Summary::of_first_contact(

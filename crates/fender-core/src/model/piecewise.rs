@@ -120,6 +120,23 @@ impl Piece {
         }
     }
 
+    /// The velocity of `vehicle` (0 bullet, 1 target) at time `t_s` within the piece, from its
+    /// velocity at the start and the change of the closing rate: a heavy target that has just
+    /// broken away moves far slower than the closing rate, and formed as the bullet's velocity
+    /// less that rate (as [`Piece::state_at`] does) its velocity would be lost in the rate's
+    /// rounding, so that the solver would find it stopping again at once, piece after piece.
+    fn velocity_at(&self, vehicle: usize, t_s: f64) -> f64 {
+        let (_, rate) = self.motion.state_at(t_s);
+        let tau = t_s - self.motion.t0_s;
+        let rate_change = self.motion.v0_mps - rate;
+        let drift = self.reference_accel_mps2 * tau;
+        if vehicle == 0 {
+            self.start.v_bullet_mps - self.bullet_share * rate_change + drift
+        } else {
+            self.start.v_target_mps + (1.0 - self.bullet_share) * rate_change + drift
+        }
+    }
+
     /// Accelerations (bullet, target) at deformation `chi`, m/s², given the masses.
     pub fn accelerations(
         &self,
@@ -172,10 +189,19 @@ pub struct Solution {
     pub rest_in_contact: bool,
     /// Time of a second contact after separation, s, if the bullet catches the target again.
     pub second_contact_s: Option<f64>,
+    /// When the motion after the first contact took more than [`MAX_PIECES_AFTER_CONTACT`]
+    /// pieces, the time it was followed to, s (the pieces end there).
+    pub followed_to_s: Option<f64>,
 }
 
-/// Guard against a law that never stops the bodies.
-const MAX_PIECES: usize = 1_000_000;
+/// The most pieces the first contact may take (about a second of CPU): a contact that needs more
+/// has its vehicles stick and slip against each other without end, and is refused.
+const MAX_CONTACT_PIECES: usize = 100_000;
+/// The most pieces the motion after the first contact is followed for. A bullet braked less than
+/// the target strikes it again and again, each time more softly, and the strikes come ever
+/// closer together (they converge in time, as a ball's bounces do): the exact solution has no
+/// end, and is followed only this far.
+pub const MAX_PIECES_AFTER_CONTACT: usize = 10_000;
 /// The longest first contact the solver follows, s.
 const MAX_CONTACT_S: f64 = 10.0;
 /// Sub-intervals searched for a sign change of a sliding vehicle's velocity on a piece.
@@ -339,6 +365,7 @@ struct Run {
     contact_end: Option<(usize, f64, bool)>,
     second_contact_s: Option<f64>,
     t_horizon: f64,
+    followed_to_s: Option<f64>,
 }
 
 /// The relative motion's frame on a piece, μ_eff·χ̈ = −(F + c).
@@ -417,6 +444,7 @@ impl Run {
             contact_end: None,
             second_contact_s: None,
             t_horizon: MAX_CONTACT_S,
+            followed_to_s: None,
         }
     }
 
@@ -533,12 +561,19 @@ impl Run {
             }
             return Ok(true);
         }
-        if self.pieces.len() > MAX_PIECES {
-            return Err(Error::Solver(
-                "the motion did not end within a million pieces".into(),
-            ));
+        match self.contact_end {
+            None if self.pieces.len() > MAX_CONTACT_PIECES => Err(Error::Solver(format!(
+                "the first contact did not end within {MAX_CONTACT_PIECES} pieces of exact motion \
+                 ({:.6} s after first contact): the vehicles stick and slip against each other \
+                 without end; check the brakes, the rolling resistance and the curve",
+                self.t
+            ))),
+            Some((first, _, _)) if self.pieces.len() - first > MAX_PIECES_AFTER_CONTACT => {
+                self.followed_to_s = Some(self.t);
+                Ok(true)
+            }
+            _ => Ok(false),
         }
-        Ok(false)
     }
 
     fn into_solution(self) -> Solution {
@@ -551,6 +586,7 @@ impl Run {
             contact_end_s,
             rest_in_contact,
             second_contact_s: self.second_contact_s,
+            followed_to_s: self.followed_to_s,
         }
     }
 }
@@ -661,11 +697,7 @@ fn first_event(
             continue;
         }
         let sign = -mode.resistance().signum();
-        let velocity = |time: f64| {
-            let (c1, r1) = piece.motion.state_at(time);
-            let k = piece.kinematics(time, c1, r1);
-            sign * [k.v_bullet_mps, k.v_target_mps][vehicle]
-        };
+        let velocity = |time: f64| sign * piece.velocity_at(vehicle, time);
         if let Some(stop) = first_root(velocity, t, t1) {
             if stop < t1 {
                 (t1, event) = (stop, Event::Stopped(vehicle));
