@@ -3,11 +3,15 @@
 //! [`MAX_WALL_S`] is refused unless `--force`; the estimate is printed above the progress bar.
 
 use fender_core::{InputError, Result};
+use std::io::IsTerminal;
 use std::path::Path;
 use std::time::Instant;
 
 /// The longest estimated wall time a command starts without `--force`: one hour.
 pub const MAX_WALL_S: f64 = 3600.0;
+/// Work estimated beyond this is announced on stderr even where no progress bar is drawn
+/// (stderr not a terminal), so that a long run in a script does not start without a word.
+pub const ANNOUNCE_WALL_S: f64 = 10.0;
 
 /// How long some work will take: its runs and the measured time of one.
 #[derive(Debug, Clone, Copy)]
@@ -47,6 +51,14 @@ impl Estimate {
             self.threads,
             duration(self.wall_s())
         )
+    }
+
+    /// Says the estimate on stderr as `WHAT: estimate` where no progress bar shows it (stderr is
+    /// not a terminal) and the work is estimated beyond [`ANNOUNCE_WALL_S`].
+    pub fn announce_without_bar(&self, what: &str) {
+        if !std::io::stderr().is_terminal() && self.wall_s() > ANNOUNCE_WALL_S {
+            eprintln!("{what}: {}", self.describe());
+        }
     }
 
     /// Refuses work estimated beyond [`MAX_WALL_S`] unless `force`; `what` names the flags that

@@ -106,6 +106,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         "--vertical-offset × --lateral-offset",
         args.force,
     )?;
+    estimate.announce_without_bar(&format!("sweep {}", case.name));
     super::warn_envelope(&case);
     for note in &crash.notes {
         eprintln!("note: {note}");

@@ -116,10 +116,22 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     estimate.check(&args.case, "--samples, --sensitivity-samples", args.force)?;
     if settings.progress {
         eprintln!("uncertainty {}: {}", case.name, estimate.describe());
+    } else {
+        estimate.announce_without_bar(&format!("uncertainty {}", case.name));
     }
     let started = std::time::Instant::now();
     let analysis = analyse(&case, &runner, &settings)?;
-    let mut unused = case.unused_inputs(args.model == Model::ThreeD);
+    let three_d = args.model == Model::ThreeD;
+    let mut unused = case.unused_inputs(three_d);
+    for input in runner.inputs() {
+        if let Some(why) = case.unused_key(&input.key, three_d) {
+            unused.push(format!(
+                "[uncertainty] {} is sampled, but {why}: its sensitivity indices are 0 by \
+                 construction",
+                input.key
+            ));
+        }
+    }
     // The samples' summaries are not printed: the curve's rebound rows left out are said here.
     let law = case.law_with(inputs, fallback)?;
     unused.extend(law.rebound_rows_note().map(str::to_string));

@@ -310,13 +310,14 @@ impl Case {
                 .check(value)
                 .map_err(|problem| bad(key, problem, fix))?;
         }
-        if !self.bullet.brake_onset_s.is_finite() {
-            return Err(bad(
-                "bullet.brake_onset_s",
-                format!("must be a finite time, got {}", self.bullet.brake_onset_s),
-                "give the braking onset in s relative to first contact (negative: before it)",
-            ));
-        }
+        self.check_brake_onset()
+            .map_err(|problem| {
+                bad(
+                    "bullet.brake_onset_s",
+                    problem,
+                    "give the braking onset in s relative to first contact (negative: before it)",
+                )
+            })?;
         if self.target.rigid_barrier {
             for (key, value) in [
                 ("target.brake_mu", self.target.brake_mu),
@@ -331,6 +332,26 @@ impl Case {
                     ));
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// The bullet's braking onset: within [`limits::BRAKE_ONSET_S`], and, when the bullet brakes
+    /// before first contact, from a speed (the impact speed plus what the brakes and rolling
+    /// resistance took since the onset) within the impact speed's range.
+    fn check_brake_onset(&self) -> std::result::Result<(), String> {
+        let onset = self.bullet.brake_onset_s;
+        limits::BRAKE_ONSET_S.check(onset)?;
+        let decel = (self.bullet.brake_mu + self.bullet.rolling_resistance)
+            * crate::STANDARD_GRAVITY_MPS2;
+        let from = self.bullet.impact_speed_mps + decel * (-onset).max(0.0);
+        if from > limits::IMPACT_SPEED_MPS.max {
+            return Err(format!(
+                "braking from {onset} s before contact at {:.1} m/s² means the bullet was at \
+                 {from:.1} m/s when it began, more than the {} m/s any road vehicle reaches",
+                decel,
+                limits::IMPACT_SPEED_MPS.max
+            ));
         }
         Ok(())
     }
@@ -405,8 +426,7 @@ impl Case {
     /// QS curve's rebound branch, so a given restitution is not used by either model.
     pub fn unused_inputs(&self, three_d: bool) -> Vec<String> {
         let mut unused = Vec::new();
-        let by_1d =
-            "is not used by the 1-D model, which has no geometry (run --model 3d to use it)";
+        let by_1d = format!("is {NOT_USED_BY_1D}");
         if !three_d {
             for (key, value) in [
                 ("bullet.vertical_offset_m", self.bullet.vertical_offset_m),
@@ -442,6 +462,18 @@ impl Case {
             ));
         }
         unused
+    }
+
+    /// Why a run does not use the case key `key` (dotted, e.g. `bullet.vertical_offset_m`), or
+    /// `None` when it does: the 1-D model (`three_d` false) has no geometry, and
+    /// `rebound = "qs"` uses no restitution ([`Case::unused_inputs`] says the same of the
+    /// values the case gives).
+    pub fn unused_key(&self, key: &str, three_d: bool) -> Option<&'static str> {
+        if !three_d && GEOMETRY_KEYS.contains(&key) {
+            return Some(NOT_USED_BY_1D);
+        }
+        (key == "bumper_system.restitution" && self.bumper_system.rebound.as_deref() == Some("qs"))
+            .then_some("not used: rebound = \"qs\" follows the QS curve's rebound branch")
     }
 
     /// The bumper law with the rebound rule the case asks for, given the restitution to use when
@@ -508,6 +540,20 @@ impl Case {
             .map_err(|e| InputError::new(&self.path, e, "").into())
     }
 }
+
+/// The case keys only the 3-D model uses.
+const GEOMETRY_KEYS: [&str; 6] = [
+    "bullet.vertical_offset_m",
+    "bullet.lateral_offset_m",
+    "bumper_system.face_friction",
+    "bumper_system.orientations",
+    "bullet.urdf",
+    "target.urdf",
+];
+
+/// Why the 1-D model does not use a key of [`GEOMETRY_KEYS`].
+const NOT_USED_BY_1D: &str =
+    "not used by the 1-D model, which has no geometry (run --model 3d to use it)";
 
 /// Turns a TOML parse error into one line with the file, line number and key.
 fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> Error {

@@ -120,6 +120,10 @@ pub const MAX_DEFORMATION_M: Range = range(1e-4, 10.0, "m");
 /// the tyre's friction allows, below 1.2 for road tyres on dry asphalt and about 2 for racing
 /// slicks; "in gear" is an equivalent coefficient below it.
 pub const BRAKE_MU: Range = range(0.0, 2.0, "");
+/// The bullet's braking onset relative to first contact: a car braking at 1 g stops from
+/// 100 m/s within about 10 s, so no braking that the crash interrupts began longer before it;
+/// the 3-D model steps the approach from the onset at its crash step.
+pub const BRAKE_ONSET_S: Range = range(-10.0, 10.0, "s");
 /// A rolling-resistance coefficient: 0.01–0.02 for car tyres on asphalt, about 0.3 in loose
 /// sand; 0.5 is a flat tyre in soft ground.
 pub const ROLLING_RESISTANCE: Range = range(0.0, 0.5, "");

@@ -203,8 +203,8 @@ impl Spec {
             None => 1.0,
         };
         let (target, center, range) = match key {
-            FORCE_SCALE => (Target::ForceScale, Some(1.0), Range::Positive),
-            DEFORMATION_SCALE => (Target::DeformationScale, Some(1.0), Range::Positive),
+            FORCE_SCALE => (Target::ForceScale, Some(1.0), Range::CurveScale),
+            DEFORMATION_SCALE => (Target::DeformationScale, Some(1.0), Range::CurveScale),
             MAX_DEFORMATION => {
                 let Some(m) = max_deformation_m else {
                     return Err(key_error(
@@ -245,11 +245,19 @@ impl Spec {
     }
 }
 
+/// The range of a factor on the measured curve's force or deformation. A curve off by more than
+/// a factor of 100 is another bumper system's (or the wrong unit), and a factor far below it
+/// brings the curve's rows closer than the solver resolves (a deformation scale of 10⁻³⁰⁶ made
+/// the rebound line's force not a number).
+const CURVE_SCALE: [f64; 2] = [0.01, 100.0];
+
 /// The physical range a pseudo-key's values must stay in.
 #[derive(Debug, Clone, Copy)]
 enum Range {
     /// > 0.
     Positive,
+    /// Within [`CURVE_SCALE`].
+    CurveScale,
     /// [0, 1].
     UnitInterval,
     /// Whatever the case file accepts (checked by loading the case).
@@ -297,6 +305,12 @@ fn check_support(case: &Case, raw: &toml::Table, input: &Input, range: Range) ->
     for x in ends {
         let bad = match range {
             Range::Positive => (x <= 0.0).then(|| format!("reaches {x:.6}, but must stay > 0")),
+            Range::CurveScale => (!(CURVE_SCALE[0]..=CURVE_SCALE[1]).contains(&x)).then(|| {
+                format!(
+                    "reaches {x:e}, but a factor on the measured curve must stay within [{}, {}]",
+                    CURVE_SCALE[0], CURVE_SCALE[1]
+                )
+            }),
             Range::UnitInterval => (!(0.0..=1.0).contains(&x))
                 .then(|| format!("reaches {x:.6}, but must stay within [0, 1]")),
             Range::CaseRules => None,
