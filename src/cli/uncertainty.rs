@@ -9,7 +9,9 @@ use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
 use fender_uncertainty::percentile_key;
-use fender_uncertainty::{analyse, Analysis, ModelRun, Runner, Sampler, Settings};
+use fender_uncertainty::{
+    analyse, check_settings, Analysis, ModelRun, Runner, Sampler, Settings,
+};
 use fender_viz::{render_uncertainty_report, RunView};
 use fender_world::OrientationRule;
 use std::io::IsTerminal;
@@ -114,6 +116,8 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         let _ = runner.run(&runner.values(&vec![0.5; k]));
     });
     estimate.check(&args.case, "--samples, --sensitivity-samples", args.force)?;
+    // The limits --force does not lift, before the estimate is announced.
+    check_settings(&case, &settings, k)?;
     if settings.progress {
         eprintln!("uncertainty {}: {}", case.name, estimate.describe());
     } else {
@@ -220,10 +224,11 @@ fn text_table(a: &Analysis) -> String {
         let cells: Vec<String> = o
             .percentiles
             .iter()
-            .map(|(_, v, _)| format!("{v:>11.4}"))
+            .map(|(_, v, _)| format!(" {v:>10.4}"))
             .collect();
+        // Every number keeps a space before it, however wide it grows.
         s += &format!(
-            "{:<24}{:>11.4}{:>11.4}{}\n",
+            "{:<24} {:>10.4} {:>10.4}{}\n",
             o.name,
             o.sorted.mean,
             o.sorted.sd,

@@ -505,3 +505,88 @@ fn a_rebound_row_above_the_loading_curve_is_refused_and_rows_left_out_are_said()
     );
     assert!(!said.contains("rebound rows are left out"), "{said}");
 }
+
+#[test]
+fn an_uncertainty_table_and_a_braking_onset_beyond_physics_are_refused_or_said() {
+    let dir = a2_dir();
+    let with_table = |name: &str, table: &str| {
+        edited_a2(dir.path(), name, |t| format!("{t}\n[uncertainty]\n{table}\n"))
+    };
+    let uncertainty = |case: &Path, extra: &[&str]| {
+        output_within_a_minute(
+            fender()
+                .arg("uncertainty")
+                .arg(case)
+                .args(["--samples", "16", "--sensitivity-samples", "4"])
+                .args(extra),
+        )
+    };
+    // A deformation scale of 1e-306 made the rebound line's force not a number (a panic).
+    let tiny = with_table(
+        "tiny-scale.toml",
+        "\"bumper_system.deformation_scale\" = { dist = \"uniform\", low = 1e-306, high = 1e-305 }",
+    );
+    assert_one_line(
+        &uncertainty(&tiny, &[]),
+        "[uncertainty] bumper_system.deformation_scale: reaches 1.0000009e-306, but a factor on \
+         the measured curve must stay within [0.01, 100]",
+    );
+    // A 1-D analysis that samples a key only the 3-D model uses says so.
+    let geometry = with_table(
+        "geometry.toml",
+        "\"bullet.vertical_offset_m\" = { dist = \"uniform\", low = -0.05, high = 0.05 }",
+    );
+    let out = uncertainty(&geometry, &[]);
+    assert_eq!(out.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains(
+            "[uncertainty] bullet.vertical_offset_m is sampled, but not used by the 1-D model"
+        ),
+        "{stderr}"
+    );
+    // Braking 1000 s before contact: 2.5 million 3-D steps of approach, from 4900 m/s.
+    let onset = |name: &str, brakes: &str| {
+        edited_a2(dir.path(), name, |t| {
+            t.replace("impact_speed_mps = 1.7", &format!("impact_speed_mps = 1.7\n{brakes}"))
+        })
+    };
+    let long = onset("long-onset.toml", "brake_mu = 0.5\nbrake_onset_s = -1000.0");
+    assert_one_line(
+        &simulate_args(&long, &["--model", "3d"]),
+        "bullet.brake_onset_s: must be in [-10, 10] s, got -1000",
+    );
+    let fast = onset("fast-onset.toml", "brake_mu = 2.0\nbrake_onset_s = -9.0");
+    assert_one_line(
+        &simulate_args(&fast, &[]),
+        "the bullet was at 178.2 m/s when it began, more than the 100 m/s",
+    );
+    // 1.7 m/s + 9 s at 1 g: 90 m/s when the braking began, which a road vehicle can reach.
+    let within = onset("within-onset.toml", "brake_mu = 1.0\nbrake_onset_s = -9.0");
+    crate::common::run_ok(fender().arg("simulate").arg(&within));
+}
+
+#[test]
+fn long_work_is_announced_on_a_stderr_that_is_not_a_terminal() {
+    let dir = a2_dir();
+    let case = edited_a2(dir.path(), "long.toml", |t| {
+        format!("{t}\n[uncertainty]\n\"bullet.mass_kg\" = {{ dist = \"normal\", rel_sd = 0.02 }}\n")
+    });
+    let mut child = fender()
+        .arg("uncertainty")
+        .arg(&case)
+        .args(["--model", "3d", "--samples", "8192", "--sensitivity-samples", "0"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = std::io::BufReader::new(child.stderr.take().unwrap());
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut stderr, &mut first).unwrap();
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        first.starts_with("uncertainty A2: 8192 runs × ") && first.contains("about"),
+        "{first}"
+    );
+}

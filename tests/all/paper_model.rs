@@ -1024,3 +1024,45 @@ fn the_printed_table_shows_the_version_2_figures() {
         assert!(line.contains(&value), "`{line}` lacks {value}");
     }
 }
+
+/// A heavy braked target broken away by a light, fast bullet moves far slower than the closing
+/// rate; its velocity, formed as the bullet's less that rate, was lost in the rate's rounding and
+/// the solver found it stopping again at once, piece after piece, without time advancing (a
+/// `bounds_1d` input that took 48 s, then was refused after a million pieces).
+#[test]
+fn a_heavy_braked_target_that_breaks_away_is_solved_in_a_few_pieces() {
+    use fender_core::law::{BumperLaw, PiecewiseLinear};
+    let c = Collision {
+        bullet_mass_kg: 99.14288207036023,
+        target_mass_kg: Some(24843.264723875833),
+        impact_speed_mps: 36.57720347155013,
+    };
+    let r = Resistance {
+        bullet_brake_mu: 1.2585641260395208,
+        bullet_brake_onset_s: 0.0,
+        bullet_rolling: 0.07579919127183947,
+        target_brake_mu: 0.7267566948958571,
+        target_rolling: 0.4757305256733043,
+    };
+    let curve = PiecewiseLinear::new(&[
+        (0.0, 0.0),
+        (5.107372743780075e-6, 293971.1604486152),
+        (0.3, 300000.0),
+    ])
+    .unwrap();
+    let rule = ReboundRule::RestitutionLine {
+        restitution: 0.9506828412298771,
+    };
+    let law = BumperLaw::new(curve, None, rule).unwrap();
+    let sim = simulate_with_resistance(&c, &r, &law, &SimOptions::default()).unwrap();
+    assert!(sim.pieces.len() < 100, "{} pieces", sim.pieces.len());
+    let s = sim.summary;
+    let momentum = c.bullet_mass_kg * s.delta_v_bullet_mps
+        + c.target_mass_kg.unwrap() * s.delta_v_target_mps;
+    let brakes = (r.target_brake_mu + r.target_rolling + r.bullet_brake_mu + r.bullet_rolling)
+        * 24942.4
+        * fender_core::STANDARD_GRAVITY_MPS2
+        * s.pulse_duration_s;
+    assert!(momentum.abs() <= brakes, "{momentum} N·s of {brakes}");
+    assert!(s.energy_balance_error.unwrap().abs() < 1e-9);
+}

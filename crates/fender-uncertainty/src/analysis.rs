@@ -278,7 +278,14 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
 /// outputs are kept (about 0.3 kB), so 10⁷ of them take about 3 GB.
 pub const MAX_RUNS: usize = 10_000_000;
 
-fn check_settings(case: &Case, settings: &Settings, k: usize) -> Result<()> {
+/// Checks `settings` for `case`'s analysis of `k` inputs before anything runs: at least two
+/// samples, at most [`MAX_RUNS`] samples and sensitivity runs, a batch of at least one, the
+/// percentiles within (0, 100) and a positive precision; [`analyse`] checks them too.
+///
+/// # Errors
+///
+/// An input error naming the case and the setting.
+pub fn check_settings(case: &Case, settings: &Settings, k: usize) -> Result<()> {
     let bad =
         |problem: String, fix: &str| -> Error { InputError::new(&case.path, problem, fix).into() };
     if settings.samples < 2 {

@@ -14,7 +14,9 @@ mod stats;
 mod uncertainty_table;
 mod unit;
 
-pub use analysis::{analyse, percentile_key, Analysis, OutputSummary, Settings, MAX_RUNS};
+pub use analysis::{
+    analyse, check_settings, percentile_key, Analysis, OutputSummary, Settings, MAX_RUNS,
+};
 pub use design::Sampler;
 pub use distribution::Distribution;
 pub use runner::{ModelRun, Runner, OUTPUTS};
