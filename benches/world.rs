@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender_core::Case;
 use fender_core::Inputs;
-use fender_world::run_sweep;
+use fender_world::{run_sweep, sweep_grid};
 use fender_world::{simulate_3d, Crash3d, Options3d, OrientationRule, Suspension};
 use std::path::Path;
 use std::time::Duration;
@@ -78,8 +78,7 @@ fn sweep(c: &mut Criterion) {
             &law,
             &OrientationRule::AreaScaling,
             &options,
-            &vertical,
-            &[0.0],
+            &sweep_grid(&vertical, &[0.0]),
             false,
             &|| {},
         )

@@ -5,6 +5,8 @@ mod check;
 mod derive_curve;
 mod diagnose;
 mod diagnose_many;
+mod merge;
+mod partial;
 mod reconstruct;
 mod simulate;
 mod sweep;
@@ -45,6 +47,9 @@ enum Command {
     Diagnose(diagnose::Args),
     /// Sample the case's uncertain inputs: percentiles, precision and sensitivity of the results.
     Uncertainty(uncertainty::Args),
+    /// Combine the partial results of a sharded `uncertainty` or `sweep` (`--shard K/N`) into
+    /// the outputs of the one-process run.
+    Merge(merge::Args),
 }
 
 /// The built-in default case (the paper's crash test A2), run when no command is given.
@@ -128,11 +133,12 @@ where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    let cli = Cli::try_parse_from(args).map_err(Failure::Usage)?;
+    let argv: Vec<OsString> = args.into_iter().map(Into::into).collect();
+    let cli = Cli::try_parse_from(&argv).map_err(Failure::Usage)?;
     let inputs = Inputs::with_shipped(crate::builtin::FILES);
     let mut outputs = Outputs::begin(&inputs);
     let mut failed = 0;
-    let outcome = run_command(cli.command, &inputs, &mut outputs).map(|n| failed = n);
+    let outcome = run_command(cli.command, &argv, &inputs, &mut outputs).map(|n| failed = n);
     outputs.finish(outcome).map_err(Failure::Command)?;
     match failed {
         0 => Ok(()),
@@ -140,17 +146,23 @@ where
     }
 }
 
-/// Runs one command (the built-in default case when none is given); returns how many of its
-/// cases failed (only a `diagnose` of several cases has more than one).
-fn run_command(command: Option<Command>, inputs: &Inputs, outputs: &mut Outputs) -> Result<usize> {
+/// Runs one command (the built-in default case when none is given) of the command line `argv`;
+/// returns how many of its cases failed (only a `diagnose` of several cases has more than one).
+fn run_command(
+    command: Option<Command>,
+    argv: &[OsString],
+    inputs: &Inputs,
+    outputs: &mut Outputs,
+) -> Result<usize> {
     let done = match command {
         Some(Command::Simulate(args)) => simulate::run(args, inputs, outputs),
         Some(Command::Reconstruct(args)) => reconstruct::run(args, inputs, outputs),
-        Some(Command::Sweep(args)) => sweep::run(args, inputs, outputs),
+        Some(Command::Sweep(args)) => sweep::run(args, argv, inputs, outputs),
         Some(Command::Check(args)) => check::run(args, inputs, outputs),
         Some(Command::DeriveCurve(args)) => derive_curve::run(args, inputs, outputs),
         Some(Command::Diagnose(args)) => return diagnose::run(args, inputs, outputs),
-        Some(Command::Uncertainty(args)) => uncertainty::run(args, inputs, outputs),
+        Some(Command::Uncertainty(args)) => uncertainty::run(args, argv, inputs, outputs),
+        Some(Command::Merge(args)) => merge::run(args, inputs, outputs),
         None => {
             crate::console::print(format_args!(
                 "No command given: simulating the built-in default, the paper's crash test A2.\n"

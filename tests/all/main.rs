@@ -15,5 +15,7 @@ mod product_text;
 mod real_tests;
 mod recordings;
 mod replay;
+mod shard_refusals;
+mod shards;
 mod uncertainty;
 mod world3d;

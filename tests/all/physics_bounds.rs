@@ -132,8 +132,7 @@ fn a_one_kg_bullet_into_a_truck_is_refused_in_3d_and_its_sweep_points_fail() {
         &law,
         &fender_world::OrientationRule::AreaScaling,
         &fender_world::Options3d::default(),
-        &[0.0],
-        &[0.0],
+        &[(0.0, 0.0)],
         false,
         &|| {},
     );

@@ -444,8 +444,7 @@ fn a_sweep_runs_on_every_rayon_thread_and_keeps_grid_order() {
         &law,
         &OrientationRule::AreaScaling,
         &Options3d::one_d_equivalent(),
-        &vertical,
-        &[0.0, 0.1],
+        &fender_world::sweep_grid(&vertical, &[0.0, 0.1]),
         false,
         &|| {
             threads

@@ -247,4 +247,40 @@ impl Inputs {
             .unwrap_or_else(PoisonError::into_inner)
             .clone()
     }
+
+    /// SHA-256 (lower-case hex) of the contents of every file read from disk so far, whatever
+    /// the order they were read in and whatever paths led to them: each file's own digest,
+    /// sorted, hashed together. Two pieces of work that read the same bytes get the same digest.
+    ///
+    /// # Errors
+    ///
+    /// An I/O error when a file read before can no longer be read.
+    pub fn content_sha256(&self) -> Result<String> {
+        use sha2::{Digest, Sha256};
+        let mut each = self
+            .identities()
+            .iter()
+            .map(|id| {
+                std::fs::read(id.resolved())
+                    .map(|bytes| <[u8; 32]>::from(Sha256::digest(bytes)))
+                    .map_err(|e| Error::io(id.resolved(), "reading", e))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        each.sort_unstable();
+        each.dedup();
+        let mut all = Sha256::new();
+        each.iter().for_each(|d| all.update(d));
+        Ok(hex(&all.finalize()))
+    }
+}
+
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    hex(&Sha256::digest(bytes))
+}
+
+/// Bytes as lower-case hex.
+pub(crate) fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }

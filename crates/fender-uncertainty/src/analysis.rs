@@ -3,44 +3,23 @@
 //!
 //! Reproducibility: the design depends only on the seed; samples are evaluated in parallel but
 //! collected in index order, and every sum runs over that order, so the same seed gives the same
-//! bits whatever the thread count.
+//! bits whatever the thread count. The runs are numbered by a [`Plan`]; their outcomes may also
+//! come from shards that ran ranges of them ([`Source::Recorded`]), which gives the same bits.
 
-use super::copula::Copula;
-use super::design::{Design, Sampler, SOBOL_MAX_DIMENSIONS, SOBOL_MAX_POINTS};
+use super::plan::{Plan, Settings};
 use super::runner::{in_sample, Outputs, Runner, DELTA_V_BULLET, DELTA_V_TARGET, OUTPUTS};
 use super::sensitivity::{self, Indices};
 use super::stats::Sorted;
-use super::uncertainty_table::{self, Correlation, Input};
+use super::uncertainty_table::{Correlation, Input};
 use fender_core::Case;
-use fender_core::{Error, InputError, Result};
+use fender_core::{Error, Result};
+use std::ops::Range;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
 
 /// The percentiles always reported.
 pub const STANDARD_PERCENTILES: [f64; 3] = [5.0, 50.0, 95.0];
-
-/// How to run the analysis.
-#[derive(Debug, Clone)]
-pub struct Settings {
-    /// Largest number of samples (fewer when the precision is reached first).
-    pub samples: usize,
-    /// The seed of the design.
-    pub seed: u64,
-    /// The design.
-    pub sampler: Sampler,
-    /// Percentiles reported besides 5, 50 and 95.
-    pub extra_percentiles: Vec<f64>,
-    /// Stop once every reported percentile of the target output has a 95 % interval no wider
-    /// than ± this (in the output's unit).
-    pub precision: Option<f64>,
-    /// Rows of each sensitivity matrix (0: no sensitivity analysis).
-    pub sensitivity_base: usize,
-    /// Samples per batch (the precision is checked after each).
-    pub batch: usize,
-    /// Draw a progress bar on stderr.
-    pub progress: bool,
-}
 
 /// One output's sampled values and summary.
 #[derive(Debug, Clone)]
@@ -90,21 +69,82 @@ pub fn percentile_key(percent: f64) -> String {
     }
 }
 
-fn run_all(
-    runner: &Runner,
-    points: &[Vec<f64>],
-    first_index: usize,
-    bar: &ProgressBar,
-) -> Result<(Vec<Vec<f64>>, Vec<Outputs>)> {
-    let values: Vec<Vec<f64>> = points.iter().map(|p| runner.values(p)).collect();
-    let results: Vec<Result<Outputs>> = values
+/// One run's outputs, or why it failed, in words (the error's one-line message).
+pub type Outcome = std::result::Result<Outputs, String>;
+
+/// Where the outputs of an analysis's runs come from.
+#[derive(Debug, Clone, Copy)]
+pub enum Source<'a> {
+    /// Run each sample now, in parallel.
+    Run,
+    /// The outcome of every run of the [`Plan`], in its numbering, computed before (by shards
+    /// that each ran a range of the runs with [`run_planned`]).
+    Recorded(&'a [Outcome]),
+}
+
+/// Runs each of `values` in parallel, in order, ticking `bar` once per run.
+fn evaluate(runner: &Runner, values: &[Vec<f64>], bar: &ProgressBar) -> Vec<Result<Outputs>> {
+    values
         .par_iter()
         .map(|v| {
             let r = runner.run(v);
             bar.inc(1);
             r
         })
+        .collect()
+}
+
+/// Runs the runs `runs` of `plan` (a shard's share), in parallel, with a progress bar on stderr
+/// when `progress`; the outcomes are in run order.
+pub fn run_planned(
+    runner: &Runner,
+    plan: &Plan,
+    runs: Range<usize>,
+    progress: bool,
+) -> Vec<Outcome> {
+    let values: Vec<Vec<f64>> = plan
+        .points(runs)
+        .iter()
+        .map(|p| runner.values(p))
         .collect();
+    let bar = progress_bar(progress, values.len());
+    let outcomes = evaluate(runner, &values, &bar)
+        .into_iter()
+        .map(|r| r.map_err(|e| e.to_string()))
+        .collect();
+    bar.finish_and_clear();
+    outcomes
+}
+
+fn progress_bar(shown: bool, runs: usize) -> ProgressBar {
+    let bar = match shown {
+        true => ProgressBar::with_draw_target(Some(runs as u64), ProgressDrawTarget::stderr()),
+        false => ProgressBar::hidden(),
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
+            .expect("a valid template"),
+    );
+    bar
+}
+
+/// The runs of `points`, which are the plan's runs from number `first_run` on, and their
+/// outputs. A failure names the sample by `first_index` (its number in its own design).
+fn run_all(
+    runner: &Runner,
+    source: Source,
+    points: &[Vec<f64>],
+    (first_run, first_index): (usize, usize),
+    bar: &ProgressBar,
+) -> Result<(Vec<Vec<f64>>, Vec<Outputs>)> {
+    let values: Vec<Vec<f64>> = points.iter().map(|p| runner.values(p)).collect();
+    let results: Vec<Result<Outputs>> = match source {
+        Source::Run => evaluate(runner, &values, bar),
+        Source::Recorded(outcomes) => outcomes[first_run..first_run + values.len()]
+            .iter()
+            .map(|o| o.clone().map_err(Error::Solver))
+            .collect(),
+    };
     // A failed sample (an error, or an answer that breaks the physics bounds) is counted, never
     // dropped: percentiles of the samples that ran would be conditional on the model's failures.
     let failed = results.iter().filter(|r| r.is_err()).count();
@@ -176,18 +216,32 @@ fn column(outputs: &[Outputs], k: usize) -> Vec<f64> {
 /// contradict each other; a solver error naming the sample and its drawn values when a sample
 /// cannot be run.
 pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Analysis> {
-    let inputs = runner.inputs();
-    let correlations = runner.correlations();
-    let k = inputs.len();
-    let copula = Copula::new(inputs, correlations).map_err(|p| {
-        uncertainty_table::key_error(
-            case,
-            "correlations",
-            p,
-            "lower the |rho| of the pairs that contradict each other",
-        )
-    })?;
-    check_settings(case, settings, k)?;
+    analyse_from(case, runner, settings, Source::Run)
+}
+
+/// Runs the analysis as [`analyse`] does, with the runs' outputs from `source`: computed now,
+/// or recorded by shards. Both give the same bits: the loop, its early stop and every sum are
+/// the same, and so is the error of a failed sample.
+///
+/// # Errors
+///
+/// As [`analyse`]; a solver error when `source` does not hold one outcome per run of the plan.
+pub fn analyse_from(
+    case: &Case,
+    runner: &Runner,
+    settings: &Settings,
+    source: Source,
+) -> Result<Analysis> {
+    let plan = Plan::new(case, runner, settings)?;
+    if let Source::Recorded(outcomes) = source {
+        if outcomes.len() != plan.runs() {
+            return Err(Error::Solver(format!(
+                "{} recorded runs for an analysis of {} runs",
+                outcomes.len(),
+                plan.runs()
+            )));
+        }
+    }
     let mut percentiles: Vec<f64> = STANDARD_PERCENTILES
         .iter()
         .chain(&settings.extra_percentiles)
@@ -199,32 +253,13 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
         Some(_) => DELTA_V_TARGET,
         None => DELTA_V_BULLET,
     };
-    let sensitivity_runs = settings.sensitivity_base * (k + 2);
-    let bar = match settings.progress {
-        true => ProgressBar::with_draw_target(
-            Some((settings.samples + sensitivity_runs) as u64),
-            ProgressDrawTarget::stderr(),
-        ),
-        false => ProgressBar::hidden(),
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}")
-            .expect("a valid template"),
-    );
-    let main = Design {
-        sampler: settings.sampler,
-        seed: settings.seed,
-        dimensions: k,
-        stream: 0,
-    };
+    let bar = progress_bar(settings.progress, plan.runs());
     let (mut values, mut outputs) = (Vec::new(), Vec::new());
     let mut precision_reached = settings.precision.is_none();
     while values.len() < settings.samples {
         let start = values.len();
-        let count = settings.batch.min(settings.samples - start);
-        let mut points = main.points(start, count);
-        points.iter_mut().for_each(|p| copula.apply(p));
-        let (v, o) = run_all(runner, &points, start, &bar)?;
+        let points = plan.main_batch(start);
+        let (v, o) = run_all(runner, source, &points, (start, start), &bar)?;
         values.extend(v);
         outputs.extend(o);
         if let Some(precision) = settings.precision {
@@ -239,7 +274,7 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
     }
     let sensitivity = match settings.sensitivity_base {
         0 => Vec::new(),
-        base => sensitivity_indices(runner, &copula, settings, base, &bar)?,
+        base => sensitivity_indices(runner, source, &plan, base, &bar)?,
     };
     bar.finish_and_clear();
     let summaries = OUTPUTS
@@ -263,8 +298,8 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
         model: runner.model_name(),
         reconstruct: runner.reconstructs(),
         settings: settings.clone(),
-        inputs: inputs.to_vec(),
-        correlations: correlations.to_vec(),
+        inputs: runner.inputs().to_vec(),
+        correlations: runner.correlations().to_vec(),
         values,
         by_sample: outputs,
         outputs: summaries,
@@ -274,102 +309,17 @@ pub fn analyse(case: &Case, runner: &Runner, settings: &Settings) -> Result<Anal
     })
 }
 
-/// The most samples, and the most sensitivity runs, of one analysis: each sample's inputs and
-/// outputs are kept (about 0.3 kB), so 10⁷ of them take about 3 GB.
-pub const MAX_RUNS: usize = 10_000_000;
-
-fn check_settings(case: &Case, settings: &Settings, k: usize) -> Result<()> {
-    let bad =
-        |problem: String, fix: &str| -> Error { InputError::new(&case.path, problem, fix).into() };
-    if settings.samples < 2 {
-        return Err(bad(
-            format!("--samples must be ≥ 2, got {}", settings.samples),
-            "ask for more samples",
-        ));
-    }
-    let sensitivity_runs = settings.sensitivity_base.saturating_mul(k + 2);
-    if settings.samples > MAX_RUNS || sensitivity_runs > MAX_RUNS {
-        return Err(bad(
-            format!(
-                "{} samples and {sensitivity_runs} sensitivity runs asked; at most {MAX_RUNS} of \
-                 each are run (every sample's inputs and outputs are kept in memory, about 0.3 kB \
-                 each)",
-                settings.samples
-            ),
-            "lower --samples / --sensitivity-samples, or ask for --precision",
-        ));
-    }
-    if settings.batch == 0 {
-        return Err(bad(
-            "the batch size must be ≥ 1".into(),
-            "give a positive batch size",
-        ));
-    }
-    if let Some(p) = settings
-        .extra_percentiles
-        .iter()
-        .find(|p| !(**p > 0.0 && **p < 100.0))
-    {
-        return Err(bad(
-            format!("--percentile {p} is outside (0, 100)"),
-            "give a percentile such as 2.5 or 99",
-        ));
-    }
-    if let Some(p) = settings.precision {
-        if !(p > 0.0 && p.is_finite()) {
-            return Err(bad(
-                format!("--precision must be > 0, got {p}"),
-                "give the half-width wanted, e.g. 0.01 (m/s)",
-            ));
-        }
-    }
-    if settings.sampler == Sampler::Sobol {
-        if settings.samples > SOBOL_MAX_POINTS || settings.sensitivity_base > SOBOL_MAX_POINTS {
-            return Err(bad(
-                format!("the Sobol sequence holds at most {SOBOL_MAX_POINTS} points"),
-                "lower --samples / --sensitivity-samples, or use --sampler lhs or mc",
-            ));
-        }
-        let dims = if settings.sensitivity_base > 0 {
-            2 * k
-        } else {
-            k
-        };
-        if dims > SOBOL_MAX_DIMENSIONS {
-            return Err(bad(
-                format!("{k} inputs need {dims} Sobol dimensions; the sequence holds {SOBOL_MAX_DIMENSIONS}"),
-                "use fewer inputs, or --sampler lhs or mc",
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// First-order and total indices of every output, from the pick-freeze design on stream 1.
+/// First-order and total indices of every output, from the plan's pick-freeze runs.
 fn sensitivity_indices(
     runner: &Runner,
-    copula: &Copula,
-    settings: &Settings,
+    source: Source,
+    plan: &Plan,
     base: usize,
     bar: &ProgressBar,
 ) -> Result<Vec<Indices>> {
     let k = runner.inputs().len();
-    let design = Design {
-        sampler: settings.sampler,
-        seed: settings.seed,
-        dimensions: 2 * k,
-        stream: 1,
-    };
-    let rows = design.points(0, base);
-    let a: Vec<Vec<f64>> = rows.iter().map(|r| r[..k].to_vec()).collect();
-    let b: Vec<Vec<f64>> = rows.iter().map(|r| r[k..].to_vec()).collect();
-    // All matrices stacked: A, B, then A_B^(i) for each input i.
-    let mut points: Vec<Vec<f64>> = a.iter().chain(&b).cloned().collect();
-    for i in 0..k {
-        points.extend(a.iter().zip(&b).map(|(x, y)| sensitivity::picked(x, y, i)));
-    }
-    points.iter_mut().for_each(|p| copula.apply(p));
-    let (_, outputs) = run_all(runner, &points, 0, bar)?;
+    let points = plan.sensitivity_points();
+    let (_, outputs) = run_all(runner, source, &points, (plan.samples(), 0), bar)?;
     Ok((0..OUTPUTS.len())
         .map(|j| {
             let f = column(&outputs, j);

@@ -20,7 +20,7 @@ use fender_core::Inputs;
 use fender_core::Replay;
 use fender_core::Trace;
 use fender_core::{Error, Result};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// One crash for the 3-D model: the two vehicles, the impact speed and the orientation.
@@ -193,7 +193,7 @@ impl Options3d {
 }
 
 /// The 3-D results beyond the [`Summary`] (interchange version 2 fields and their details).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Results3d {
     /// Signed vertical component of the contact force on the target when its magnitude peaks,
     /// N (+: up).

@@ -12,7 +12,7 @@ use fender_core::law::{BumperLaw, LawState};
 use fender_core::model::EnergyLedger;
 use fender_core::{Error, Result};
 use rapier3d_f64::math::Vector;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Stiffness of the body-to-body contact, N/m: stiff enough that 5 kJ of closing energy is
 /// stopped within 2.2 cm (the bodies are not a crush model; they keep the vehicles from
@@ -33,14 +33,26 @@ const RIDE_OVER_NORMAL_Z: f64 = std::f64::consts::FRAC_1_SQRT_2;
 const MAX_TIME_S: f64 = 3.0;
 
 /// One bumper riding over the other.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Override {
     /// When engagement was lost (0: the bumpers missed each other at impact), s.
     pub time_s: f64,
     /// `"bullet"` or `"target"`: whose bumper is above.
+    #[serde(deserialize_with = "rider_from_name")]
     pub rider: &'static str,
     /// Height of the bullet's bumper parts above the target's at that time, m.
     pub offset_m: f64,
+}
+
+/// Reads the rider of an [`Override`]: `"bullet"` or `"target"`.
+fn rider_from_name<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+) -> std::result::Result<&'static str, D::Error> {
+    let name = String::deserialize(deserializer)?;
+    ["bullet", "target"]
+        .into_iter()
+        .find(|rider| *rider == name)
+        .ok_or_else(|| serde::de::Error::custom(format!("rider `{name}` is not bullet or target")))
 }
 
 /// What the step phase measured.

@@ -34,7 +34,8 @@ pub use crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions}
 pub use face_friction::{FaceFriction, DEFAULT_FACE_FRICTION};
 pub use orientation::{OrientationRule, OrientationSet};
 pub use sweep::{
-    describe_rule, require_axis, run_sweep, sweep_csv, OffsetRange, SweepReport, SweepRow,
+    describe_rule, require_axis, run_sweep, sweep_csv, sweep_grid, OffsetRange, SweepReport,
+    SweepRow,
 };
 pub use urdf_loader::{load_vehicle, parse_vehicle};
 pub use vehicle::{Bumper, BumperFace, BumperPart, PartShape, Vehicle, VehicleBox, Wheel};

@@ -11,7 +11,7 @@ use fender_core::Replay;
 use fender_core::Trace;
 use fender_core::{InputError, Result};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// An inclusive range of offsets `A..B:STEP`, m.
@@ -78,8 +78,9 @@ impl OffsetRange {
     }
 }
 
-/// One sweep point: its offsets and either the summary or why it could not be simulated.
-#[derive(Debug, Clone, Serialize)]
+/// One sweep point: its offsets and either the summary or why it could not be simulated. It
+/// reads back from its JSON (a partial result of a sharded sweep), all but `run`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SweepRow {
     /// The bullet's bumper raised (+) or lowered (−), m.
     pub vertical_offset_m: f64,
@@ -99,25 +100,29 @@ pub struct SweepRow {
     pub run: Option<(Trace, Replay)>,
 }
 
-/// Runs `crash` at every combination of `vertical` and `lateral` offsets, in parallel.
-/// `on_done` is called once per finished point (for progress display). Rows are in grid order
-/// (vertical outer, lateral inner), independent of scheduling. With `keep_runs` each row also
+/// The grid of every combination of `vertical` and `lateral` offsets (m), vertical outer,
+/// lateral inner: the order of a sweep's rows.
+pub fn sweep_grid(vertical: &[f64], lateral: &[f64]) -> Vec<(f64, f64)> {
+    vertical
+        .iter()
+        .flat_map(|&v| lateral.iter().map(move |&l| (v, l)))
+        .collect()
+}
+
+/// Runs `crash` at each point (vertical, lateral offset, m) of `grid`, in parallel.
+/// `on_done` is called once per finished point (for progress display). Rows are in the order of
+/// `grid`, independent of scheduling; each point's row does not depend on the others, so any
+/// part of a grid gives the rows the whole grid gives there. With `keep_runs` each row also
 /// keeps its trace and replay.
-#[allow(clippy::too_many_arguments)]
 pub fn run_sweep(
     crash: &Crash3d,
     law: &BumperLaw,
     rule: &OrientationRule,
     options: &Options3d,
-    vertical: &[f64],
-    lateral: &[f64],
+    grid: &[(f64, f64)],
     keep_runs: bool,
     on_done: &(dyn Fn() + Sync),
 ) -> Vec<SweepRow> {
-    let grid: Vec<(f64, f64)> = vertical
-        .iter()
-        .flat_map(|&v| lateral.iter().map(move |&l| (v, l)))
-        .collect();
     grid.par_iter()
         .map(|&(v, l)| {
             let offsets = Offsets {

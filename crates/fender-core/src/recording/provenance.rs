@@ -86,11 +86,7 @@ pub fn recording_sha256(inputs: &Inputs, spec: &RecordingSpec) -> Result<String>
     } else {
         hasher.update(inputs.read_text(&spec.file)?.as_bytes());
     }
-    Ok(hasher
-        .finalize()
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect())
+    Ok(crate::inputs::hex(&hasher.finalize()))
 }
 
 #[cfg(test)]
