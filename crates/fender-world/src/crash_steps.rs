@@ -33,26 +33,39 @@ const RIDE_OVER_NORMAL_Z: f64 = std::f64::consts::FRAC_1_SQRT_2;
 const MAX_TIME_S: f64 = 3.0;
 
 /// One bumper riding over the other.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Override {
     /// When engagement was lost (0: the bumpers missed each other at impact), s.
     pub time_s: f64,
     /// `"bullet"` or `"target"`: whose bumper is above.
-    #[serde(deserialize_with = "rider_from_name")]
     pub rider: &'static str,
     /// Height of the bullet's bumper parts above the target's at that time, m.
     pub offset_m: f64,
 }
 
-/// Reads the rider of an [`Override`]: `"bullet"` or `"target"`.
-fn rider_from_name<'de, D: serde::Deserializer<'de>>(
-    deserializer: D,
-) -> std::result::Result<&'static str, D::Error> {
-    let name = String::deserialize(deserializer)?;
-    ["bullet", "target"]
-        .into_iter()
-        .find(|rider| *rider == name)
-        .ok_or_else(|| serde::de::Error::custom(format!("rider `{name}` is not bullet or target")))
+/// An [`Override`] as its JSON reads back, before its rider is known to be one of the two.
+#[derive(Deserialize)]
+struct OverrideRecord {
+    time_s: f64,
+    rider: String,
+    offset_m: f64,
+}
+
+impl<'de> Deserialize<'de> for Override {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let r = OverrideRecord::deserialize(d)?;
+        let rider = ["bullet", "target"]
+            .into_iter()
+            .find(|rider| *rider == r.rider)
+            .ok_or_else(|| {
+                serde::de::Error::custom(format!("rider `{}` is not bullet or target", r.rider))
+            })?;
+        Ok(Override {
+            time_s: r.time_s,
+            rider,
+            offset_m: r.offset_m,
+        })
+    }
 }
 
 /// What the step phase measured.
