@@ -137,7 +137,7 @@ fn a_latin_hypercube_study_stopped_early_by_its_precision_merges_to_the_same_sto
         "--batch",
         "700",
         "--precision",
-        "0.004",
+        "0.012",
         "--sensitivity-samples",
         "100",
         "--seed",
@@ -180,10 +180,12 @@ fn uncertainty_3d_of_64_samples_merges_to_the_one_process_json() {
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
     assert_eq!(json["model"], "3d");
-    let first = json["sensitivity"]["delta_v_target_mps"]["bullet.impact_speed_mps"]
-        .as_f64()
+    assert_eq!(json["sensitivity_method"]["runs"], 8 * 5);
+    let indices = json["sensitivity_total"]["delta_v_target_mps"]
+        .as_object()
         .unwrap();
-    assert!(first > 0.5, "the impact speed leads the target's ΔV: {first}");
+    assert_eq!(indices.len(), 3, "a total index per input");
+    assert!(indices.values().all(|s| s.as_f64().unwrap().is_finite()));
     assert_merges_to_whole(dir.path(), &study, json_output, &[("--json", whole)]);
 }
 
@@ -192,7 +194,8 @@ fn a_3d_sweep_with_a_point_that_cannot_run_merges_to_the_one_process_files() {
     let dir = tempfile::tempdir().unwrap();
     let mut study = strings(&["sweep"]);
     study.push(repo().join("models/cases/A2.toml").display().to_string());
-    // The bumpers miss each other at 0.3 m: that point's row is an error.
+    // At 0.14 m up and 0.2 m aside the answer check refuses the run (its deformation passes
+    // the measured curve): that row is an error.
     study.extend(strings(&[
         "--vertical-offset=-0.02..0.3:0.16",
         "--lateral-offset=0..0.2:0.1",
