@@ -55,7 +55,9 @@ impl Shard {
     fn check(&self) -> std::result::Result<(), String> {
         let Shard { index, count } = *self;
         if count == 0 {
-            return Err(format!("shard {index}/0: the number of shards N must be ≥ 1"));
+            return Err(format!(
+                "shard {index}/0: the number of shards N must be ≥ 1"
+            ));
         }
         if index == 0 || index > count {
             return Err(format!("shard {index}/{count}: K must be in 1..={count}"));
@@ -375,7 +377,9 @@ impl Part {
                 let written = number.as_f64().expect("a float");
                 // The decimal text is the shortest that reads back as the exact value; a
                 // parser may miss it by an ulp, never by more.
-                if !((written - exact).abs() <= 4.0 * f64::EPSILON * exact.abs() + f64::MIN_POSITIVE) {
+                if !((written - exact).abs()
+                    <= 4.0 * f64::EPSILON * exact.abs() + f64::MIN_POSITIVE)
+                {
                     return Err(bad(
                         i,
                         format!("the number {written} disagrees with its exact value {exact}"),

@@ -15,8 +15,8 @@ use fender_core::Result;
 use fender_viz::RunView;
 use fender_viz::{render_sweep_png, SweepAxis};
 use fender_world::{describe_rule, require_axis, run_sweep, sweep_csv, sweep_grid};
-use fender_world::{OffsetRange, SweepReport};
 use fender_world::{simulate_3d, Crash3d, Offsets, OrientationRule, SweepRow};
+use fender_world::{OffsetRange, SweepReport};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -238,7 +238,11 @@ impl Study {
             .expect("valid template")
             .progress_chars("=> "),
         );
-        bar.set_prefix(format!("sweep {} ({})", self.case.name, estimate.describe()));
+        bar.set_prefix(format!(
+            "sweep {} ({})",
+            self.case.name,
+            estimate.describe()
+        ));
         let rows = run_sweep(
             &self.crash,
             &self.law,

@@ -258,7 +258,10 @@ fn run_shard(
     };
     let names = Some(OUTPUTS.iter().map(|s| s.to_string()).collect());
     let json = partial_json(&identity, argv, shard, held, names, &results)?;
-    let path = args.json.as_deref().expect("clap requires --json with --shard");
+    let path = args
+        .json
+        .as_deref()
+        .expect("clap requires --json with --shard");
     super::write_json(outputs, path, &json)?;
     crate::console::print(format_args!(
         "uncertainty {} shard {}/{}: runs {}..{} of {} ({failed} failed); wrote {}\n",

@@ -12,7 +12,10 @@ use std::process::Command;
 fn study_case(dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(repo().join("models/cases/A2_uncertainty.toml"))
         .unwrap()
-        .replace("../systems/", &format!("{}/", repo().join("models/systems").display()));
+        .replace(
+            "../systems/",
+            &format!("{}/", repo().join("models/systems").display()),
+        );
     let path = dir.join("A2_uncertainty.toml");
     std::fs::write(&path, text).unwrap();
     path
@@ -85,10 +88,12 @@ fn a_shard_outside_one_to_n_is_refused_on_the_command_line() {
     }
     // A shard's partial goes to --json; the pictures and recordings are the merge's.
     assert_refused(
-        fender()
-            .arg("uncertainty")
-            .arg(&case)
-            .args(["--max-deformation", "0.069", "--shard", "1/2"]),
+        fender().arg("uncertainty").arg(&case).args([
+            "--max-deformation",
+            "0.069",
+            "--shard",
+            "1/2",
+        ]),
         &part,
         &["--json"],
     );
@@ -156,7 +161,11 @@ fn merge_refuses_a_file_that_is_not_a_partial_of_this_fender() {
             &["fender_version", "0.0.1"][..],
         ),
         (
-            edited("format.json", "\"partial_version\":1", "\"partial_version\":2"),
+            edited(
+                "format.json",
+                "\"partial_version\":1",
+                "\"partial_version\":2",
+            ),
             &["partial_version", "version 2"],
         ),
         (
@@ -164,11 +173,19 @@ fn merge_refuses_a_file_that_is_not_a_partial_of_this_fender() {
             &["not a fender partial result"],
         ),
         (
-            edited("k.json", "\"shard\":{\"index\":1,\"count\":1}", "\"shard\":{\"index\":2,\"count\":1}"),
+            edited(
+                "k.json",
+                "\"shard\":{\"index\":1,\"count\":1}",
+                "\"shard\":{\"index\":2,\"count\":1}",
+            ),
             &["2/1", "1..=1"],
         ),
         (
-            edited("n.json", "\"shard\":{\"index\":1,\"count\":1}", "\"shard\":{\"index\":1,\"count\":0}"),
+            edited(
+                "n.json",
+                "\"shard\":{\"index\":1,\"count\":1}",
+                "\"shard\":{\"index\":1,\"count\":0}",
+            ),
             &["1/0", "N must be ≥ 1"],
         ),
     ] {
@@ -184,7 +201,11 @@ fn merge_refuses_a_file_that_is_not_a_partial_of_this_fender() {
             .arg(&whole),
     );
     for path in [&whole, &case] {
-        assert_refused(&mut merge(&[path], &out), &out, &["not a fender partial result"]);
+        assert_refused(
+            &mut merge(&[path], &out),
+            &out,
+            &["not a fender partial result"],
+        );
     }
 }
 
@@ -204,7 +225,9 @@ fn merge_refuses_parts_whose_case_changed_since_they_ran() {
     );
     // The merge writes neither onto a part.
     std::fs::write(&case, text).unwrap();
-    assert_refused(&mut merge(&[&parts[0], &parts[1]], &parts[0]), &d.join("none"), &[
-        "p1.json",
-    ]);
+    assert_refused(
+        &mut merge(&[&parts[0], &parts[1]], &parts[0]),
+        &d.join("none"),
+        &["p1.json"],
+    );
 }

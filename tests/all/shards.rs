@@ -98,7 +98,12 @@ fn uncertainty_1d_of_4096_samples_merges_to_the_one_process_json() {
     let case = repo().join("models/cases/A2_uncertainty.toml");
     let mut study = strings(&["uncertainty"]);
     study.push(case.display().to_string());
-    study.extend(strings(&["--max-deformation", "0.069", "--samples", "4096"]));
+    study.extend(strings(&[
+        "--max-deformation",
+        "0.069",
+        "--samples",
+        "4096",
+    ]));
     let whole = dir.path().join("whole.json");
     let png = dir.path().join("whole.png");
     run_ok(
@@ -109,8 +114,7 @@ fn uncertainty_1d_of_4096_samples_merges_to_the_one_process_json() {
             .arg("--report")
             .arg(&png),
     );
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
     assert_eq!(json["samples"], 4096);
     assert_eq!(json["sensitivity_method"]["runs"], 1024 * 6);
     assert_merges_to_whole(
@@ -145,11 +149,10 @@ fn a_latin_hypercube_study_stopped_early_by_its_precision_merges_to_the_same_sto
     ]));
     let whole = dir.path().join("whole.json");
     run_ok(fender().args(&study).arg("--json").arg(&whole));
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
     let samples = json["samples"].as_u64().unwrap();
     assert!(
-        samples < 6000 && samples % 700 == 0,
+        samples < 6000 && samples.is_multiple_of(700),
         "the whole run stops early, after a batch: {samples} samples"
     );
     assert_eq!(json["precision"]["reached"], true);
@@ -177,8 +180,7 @@ fn uncertainty_3d_of_64_samples_merges_to_the_one_process_json() {
         "one-process 3-D uncertainty (64 + 8·5 runs): {:.1} s wall",
         started.elapsed().as_secs_f64()
     );
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
     assert_eq!(json["model"], "3d");
     assert_eq!(json["sensitivity_method"]["runs"], 8 * 5);
     let indices = json["sensitivity_total"]["delta_v_target_mps"]
@@ -246,7 +248,12 @@ fn a_failed_sample_gives_the_one_process_error_after_the_merge() {
         "0",
     ]));
     let whole = dir.path().join("whole.json");
-    let out = fender().args(&study).arg("--json").arg(&whole).output().unwrap();
+    let out = fender()
+        .args(&study)
+        .arg("--json")
+        .arg(&whole)
+        .output()
+        .unwrap();
     let error = String::from_utf8_lossy(&out.stderr).to_string();
     assert_eq!(out.status.code(), Some(2), "{error}");
     assert!(error.contains("failed"), "{error}");

@@ -13,10 +13,10 @@ use super::stats::Sorted;
 use super::uncertainty_table::{Correlation, Input};
 use fender_core::Case;
 use fender_core::{Error, Result};
-use std::ops::Range;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{json, Map, Value};
+use std::ops::Range;
 
 /// The percentiles always reported.
 pub const STANDARD_PERCENTILES: [f64; 3] = [5.0, 50.0, 95.0];
@@ -102,11 +102,7 @@ pub fn run_planned(
     runs: Range<usize>,
     progress: bool,
 ) -> Vec<Outcome> {
-    let values: Vec<Vec<f64>> = plan
-        .points(runs)
-        .iter()
-        .map(|p| runner.values(p))
-        .collect();
+    let values: Vec<Vec<f64>> = plan.points(runs).iter().map(|p| runner.values(p)).collect();
     let bar = progress_bar(progress, values.len());
     let outcomes = evaluate(runner, &values, &bar)
         .into_iter()

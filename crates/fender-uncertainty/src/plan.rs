@@ -239,14 +239,19 @@ mod tests {
                 base: 3,
                 inputs: 2,
             };
-            let mut whole: Vec<Vec<f64>> = (0..23).step_by(7).flat_map(|s| plan.main_batch(s)).collect();
+            let mut whole: Vec<Vec<f64>> = (0..23)
+                .step_by(7)
+                .flat_map(|s| plan.main_batch(s))
+                .collect();
             whole.extend(plan.sensitivity_points());
             assert_eq!(whole.len(), plan.runs());
             assert_eq!(plan.points(0..plan.runs()), whole);
             for n in [2, 5, 13] {
                 let cuts: Vec<usize> = (0..=n).map(|k| k * plan.runs() / n).collect();
-                let joined: Vec<Vec<f64>> =
-                    cuts.windows(2).flat_map(|w| plan.points(w[0]..w[1])).collect();
+                let joined: Vec<Vec<f64>> = cuts
+                    .windows(2)
+                    .flat_map(|w| plan.points(w[0]..w[1]))
+                    .collect();
                 assert_eq!(joined, whole, "{sampler:?} in {n} ranges");
             }
         }
