@@ -45,9 +45,12 @@ fn prefix_output(part: &Path) -> Vec<String> {
     vec!["--out".into(), part.display().to_string()]
 }
 
-/// A command's arguments as owned strings.
-fn strings(args: &[&str]) -> Vec<String> {
-    args.iter().map(|s| s.to_string()).collect()
+/// The command line of a study: `command`, the case, then `options`.
+fn study_line(command: &str, case: &Path, options: &[&str]) -> Vec<String> {
+    [command.to_string(), case.display().to_string()]
+        .into_iter()
+        .chain(options.iter().map(|s| s.to_string()))
+        .collect()
 }
 
 /// Asserts that the merge of `study`'s parts gives `whole`'s bytes for every shard count,
@@ -96,14 +99,11 @@ fn uncertain_a2(dir: &Path) -> PathBuf {
 fn uncertainty_1d_of_4096_samples_merges_to_the_one_process_json() {
     let dir = tempfile::tempdir().unwrap();
     let case = repo().join("models/cases/A2_uncertainty.toml");
-    let mut study = strings(&["uncertainty"]);
-    study.push(case.display().to_string());
-    study.extend(strings(&[
-        "--max-deformation",
-        "0.069",
-        "--samples",
-        "4096",
-    ]));
+    let study = study_line(
+        "uncertainty",
+        &case,
+        &["--max-deformation", "0.069", "--samples", "4096"],
+    );
     let whole = dir.path().join("whole.json");
     let png = dir.path().join("whole.png");
     run_ok(
@@ -131,22 +131,24 @@ fn a_latin_hypercube_study_stopped_early_by_its_precision_merges_to_the_same_sto
     // shards' blocks cut across batches, and the merge must stop where the whole run stops.
     let dir = tempfile::tempdir().unwrap();
     let case = uncertain_a2(dir.path());
-    let mut study = strings(&["uncertainty"]);
-    study.push(case.display().to_string());
-    study.extend(strings(&[
-        "--sampler",
-        "lhs",
-        "--samples",
-        "6000",
-        "--batch",
-        "700",
-        "--precision",
-        "0.012",
-        "--sensitivity-samples",
-        "100",
-        "--seed",
-        "3",
-    ]));
+    let study = study_line(
+        "uncertainty",
+        &case,
+        &[
+            "--sampler",
+            "lhs",
+            "--samples",
+            "6000",
+            "--batch",
+            "700",
+            "--precision",
+            "0.012",
+            "--sensitivity-samples",
+            "100",
+            "--seed",
+            "3",
+        ],
+    );
     let whole = dir.path().join("whole.json");
     run_ok(fender().args(&study).arg("--json").arg(&whole));
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
@@ -163,16 +165,18 @@ fn a_latin_hypercube_study_stopped_early_by_its_precision_merges_to_the_same_sto
 fn uncertainty_3d_of_64_samples_merges_to_the_one_process_json() {
     let dir = tempfile::tempdir().unwrap();
     let case = uncertain_a2(dir.path());
-    let mut study = strings(&["uncertainty"]);
-    study.push(case.display().to_string());
-    study.extend(strings(&[
-        "--model",
-        "3d",
-        "--samples",
-        "64",
-        "--sensitivity-samples",
-        "8",
-    ]));
+    let study = study_line(
+        "uncertainty",
+        &case,
+        &[
+            "--model",
+            "3d",
+            "--samples",
+            "64",
+            "--sensitivity-samples",
+            "8",
+        ],
+    );
     let whole = dir.path().join("whole.json");
     let started = std::time::Instant::now();
     run_ok(fender().args(&study).arg("--json").arg(&whole));
@@ -194,14 +198,16 @@ fn uncertainty_3d_of_64_samples_merges_to_the_one_process_json() {
 #[test]
 fn a_3d_sweep_with_a_point_that_cannot_run_merges_to_the_one_process_files() {
     let dir = tempfile::tempdir().unwrap();
-    let mut study = strings(&["sweep"]);
-    study.push(repo().join("models/cases/A2.toml").display().to_string());
     // At 0.14 m up and 0.2 m aside the answer check refuses the run (its deformation passes
     // the measured curve): that row is an error.
-    study.extend(strings(&[
-        "--vertical-offset=-0.02..0.3:0.16",
-        "--lateral-offset=0..0.2:0.1",
-    ]));
+    let study = study_line(
+        "sweep",
+        &repo().join("models/cases/A2.toml"),
+        &[
+            "--vertical-offset=-0.02..0.3:0.16",
+            "--lateral-offset=0..0.2:0.1",
+        ],
+    );
     let prefix = dir.path().join("whole");
     run_ok(fender().args(&study).arg("--out").arg(&prefix));
     let json: serde_json::Value =
@@ -237,16 +243,18 @@ fn a_failed_sample_gives_the_one_process_error_after_the_merge() {
     let text = std::fs::read_to_string(&case).unwrap()
         + "max_deformation_m = { dist = \"uniform\", low = 0.05, high = 0.2 }\n";
     std::fs::write(&case, text).unwrap();
-    let mut study = strings(&["uncertainty"]);
-    study.push(case.display().to_string());
-    study.extend(strings(&[
-        "--max-deformation",
-        "0.07",
-        "--samples",
-        "256",
-        "--sensitivity-samples",
-        "0",
-    ]));
+    let study = study_line(
+        "uncertainty",
+        &case,
+        &[
+            "--max-deformation",
+            "0.07",
+            "--samples",
+            "256",
+            "--sensitivity-samples",
+            "0",
+        ],
+    );
     let whole = dir.path().join("whole.json");
     let out = fender()
         .args(&study)
