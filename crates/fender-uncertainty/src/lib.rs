@@ -8,17 +8,18 @@ mod copula;
 mod design;
 mod distribution;
 mod normal;
+mod plan;
 mod runner;
 mod sensitivity;
 mod stats;
 mod uncertainty_table;
 mod unit;
 
-pub use analysis::{
-    analyse, check_settings, percentile_key, Analysis, OutputSummary, Settings, MAX_RUNS,
-};
+pub use analysis::{analyse, analyse_from, percentile_key, run_planned};
+pub use analysis::{Analysis, Outcome, OutputSummary, Source};
 pub use design::Sampler;
 pub use distribution::Distribution;
+pub use plan::{Plan, Settings, MAX_RUNS};
 pub use runner::{ModelRun, Runner, OUTPUTS};
 pub use sensitivity::Indices;
 pub use stats::Sorted;
