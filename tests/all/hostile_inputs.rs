@@ -164,7 +164,10 @@ fn uncertainty_work_beyond_its_limits_is_refused_before_it_starts() {
     // A count written with an exponent is the same count.
     let written = run(&["--samples", "1e10", "--batch", "1e10"]);
     assert_one_line(&written, "10000000000 runs");
-    assert_one_line(&written, "more than the 60 min fender starts without --force");
+    assert_one_line(
+        &written,
+        "more than the 60 min fender starts without --force",
+    );
     let forced = run(&["--samples", "1e10", "--batch", "1e10", "--force"]);
     assert_one_line(&forced, "10000000000 samples and 0 sensitivity runs asked");
     for (count, needle) in [
@@ -466,7 +469,10 @@ fn a_rebound_row_above_the_loading_curve_is_refused_and_rows_left_out_are_said()
     .unwrap();
     for case in [dir.path().join("a2.toml"), qs_case.clone()] {
         let out = simulate_args(&case, &[]);
-        assert_one_line(&out, "qs.csv, data row 11: the rebound force 90000 N at 0.104 m");
+        assert_one_line(
+            &out,
+            "qs.csv, data row 11: the rebound force 90000 N at 0.104 m",
+        );
         assert!(
             String::from_utf8_lossy(&out.stderr).contains("above the loading curve"),
             "{}",
@@ -481,7 +487,13 @@ fn a_rebound_row_above_the_loading_curve_is_refused_and_rows_left_out_are_said()
     )
     .unwrap();
     let json = dir.path().join("qs.json");
-    let out = crate::common::run_ok(fender().arg("simulate").arg(&qs_case).arg("--json").arg(&json));
+    let out = crate::common::run_ok(
+        fender()
+            .arg("simulate")
+            .arg(&qs_case)
+            .arg("--json")
+            .arg(&json),
+    );
     let needle = "1 of the rebound rows are left out of the QS rebound branch (data rows 12)";
     let value: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
@@ -510,7 +522,9 @@ fn a_rebound_row_above_the_loading_curve_is_refused_and_rows_left_out_are_said()
 fn an_uncertainty_table_and_a_braking_onset_beyond_physics_are_refused_or_said() {
     let dir = a2_dir();
     let with_table = |name: &str, table: &str| {
-        edited_a2(dir.path(), name, |t| format!("{t}\n[uncertainty]\n{table}\n"))
+        edited_a2(dir.path(), name, |t| {
+            format!("{t}\n[uncertainty]\n{table}\n")
+        })
     };
     let uncertainty = |case: &Path, extra: &[&str]| {
         output_within_a_minute(
@@ -548,7 +562,10 @@ fn an_uncertainty_table_and_a_braking_onset_beyond_physics_are_refused_or_said()
     // Braking 1000 s before contact: 2.5 million 3-D steps of approach, from 4900 m/s.
     let onset = |name: &str, brakes: &str| {
         edited_a2(dir.path(), name, |t| {
-            t.replace("impact_speed_mps = 1.7", &format!("impact_speed_mps = 1.7\n{brakes}"))
+            t.replace(
+                "impact_speed_mps = 1.7",
+                &format!("impact_speed_mps = 1.7\n{brakes}"),
+            )
         })
     };
     let long = onset("long-onset.toml", "brake_mu = 0.5\nbrake_onset_s = -1000.0");
@@ -575,7 +592,14 @@ fn long_work_is_announced_on_a_stderr_that_is_not_a_terminal() {
     let mut child = fender()
         .arg("uncertainty")
         .arg(&case)
-        .args(["--model", "3d", "--samples", "8192", "--sensitivity-samples", "0"])
+        .args([
+            "--model",
+            "3d",
+            "--samples",
+            "8192",
+            "--sensitivity-samples",
+            "0",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
         .spawn()

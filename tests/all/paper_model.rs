@@ -1057,8 +1057,8 @@ fn a_heavy_braked_target_that_breaks_away_is_solved_in_a_few_pieces() {
     let sim = simulate_with_resistance(&c, &r, &law, &SimOptions::default()).unwrap();
     assert!(sim.pieces.len() < 100, "{} pieces", sim.pieces.len());
     let s = sim.summary;
-    let momentum = c.bullet_mass_kg * s.delta_v_bullet_mps
-        + c.target_mass_kg.unwrap() * s.delta_v_target_mps;
+    let momentum =
+        c.bullet_mass_kg * s.delta_v_bullet_mps + c.target_mass_kg.unwrap() * s.delta_v_target_mps;
     let brakes = (r.target_brake_mu + r.target_rolling + r.bullet_brake_mu + r.bullet_rolling)
         * 24942.4
         * fender_core::STANDARD_GRAVITY_MPS2

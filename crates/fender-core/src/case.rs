@@ -310,14 +310,13 @@ impl Case {
                 .check(value)
                 .map_err(|problem| bad(key, problem, fix))?;
         }
-        self.check_brake_onset()
-            .map_err(|problem| {
-                bad(
-                    "bullet.brake_onset_s",
-                    problem,
-                    "give the braking onset in s relative to first contact (negative: before it)",
-                )
-            })?;
+        self.check_brake_onset().map_err(|problem| {
+            bad(
+                "bullet.brake_onset_s",
+                problem,
+                "give the braking onset in s relative to first contact (negative: before it)",
+            )
+        })?;
         if self.target.rigid_barrier {
             for (key, value) in [
                 ("target.brake_mu", self.target.brake_mu),
@@ -342,8 +341,8 @@ impl Case {
     fn check_brake_onset(&self) -> std::result::Result<(), String> {
         let onset = self.bullet.brake_onset_s;
         limits::BRAKE_ONSET_S.check(onset)?;
-        let decel = (self.bullet.brake_mu + self.bullet.rolling_resistance)
-            * crate::STANDARD_GRAVITY_MPS2;
+        let decel =
+            (self.bullet.brake_mu + self.bullet.rolling_resistance) * crate::STANDARD_GRAVITY_MPS2;
         let from = self.bullet.impact_speed_mps + decel * (-onset).max(0.0);
         if from > limits::IMPACT_SPEED_MPS.max {
             return Err(format!(

@@ -102,8 +102,8 @@ fn bounds(label: &str, model: &AugmentedModel, c: &ContactFigures) -> AnswerBoun
             t.static_force_n.max(t.kinetic_force_n) * c.end_s.max(0.0)
         })
     };
-    let two_part = model.bullet.second_mass.is_some()
-        || model.target.is_some_and(|t| t.second_mass.is_some());
+    let two_part =
+        model.bullet.second_mass.is_some() || model.target.is_some_and(|t| t.second_mass.is_some());
     AnswerBounds {
         model: label.to_string(),
         bullet_mass_kg: model.bullet.mass_kg,

@@ -233,7 +233,12 @@ fn check_reported_models(
             Some(v) => format!("fitted {} ({}) model", effect.name(), v.name()),
             None => format!("fitted {} model", effect.name()),
         };
-        answer_check::check_reported(&case.path, &label, &model_of(effect, &s.fit), &s.fit.prediction)?;
+        answer_check::check_reported(
+            &case.path,
+            &label,
+            &model_of(effect, &s.fit),
+            &s.fit.prediction,
+        )?;
     }
     Ok(())
 }

@@ -136,7 +136,11 @@ impl QsMeasurement {
     pub fn dropped_rows_note(&self) -> Option<String> {
         let rows = &self.dropped_rebound_rows;
         let shown: Vec<String> = rows.iter().take(5).map(usize::to_string).collect();
-        let more = if rows.len() > shown.len() { ", ..." } else { "" };
+        let more = if rows.len() > shown.len() {
+            ", ..."
+        } else {
+            ""
+        };
         (!rows.is_empty()).then(|| {
             format!(
                 "{}: {} of the rebound rows are left out of the QS rebound branch (data rows {}{more}): \
