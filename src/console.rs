@@ -1,15 +1,40 @@
 //! Standard output for the printed results. A closed pipe (`fender simulate c.toml --json o.json
 //! | head -1`) is not an error of the command: what was asked is still computed and its files
 //! are written; printing simply stops. Any other failure to print is said once on stderr.
+//! A command run in memory prints nothing ([`silenced`]): its host has the results.
 
+use std::cell::Cell;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Set once standard output has failed: nothing more is printed.
 static STDOUT_GONE: AtomicBool = AtomicBool::new(false);
 
-/// Prints `args` on standard output (see the module doc for a closed pipe).
+thread_local! {
+    /// Set on a thread while it runs a command in memory.
+    static SILENT: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Runs `work` with [`print`] silenced on this thread (the command runs on the calling thread;
+/// its worker threads print nothing).
+pub fn silenced<R>(work: impl FnOnce() -> R) -> R {
+    /// Restores the thread's setting, also when `work` panics.
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            SILENT.with(|s| s.set(self.0));
+        }
+    }
+    let _restore = Restore(SILENT.with(|s| s.replace(true)));
+    work()
+}
+
+/// Prints `args` on standard output (see the module doc for a closed pipe), unless this thread
+/// runs a command in memory.
 pub fn print(args: std::fmt::Arguments<'_>) {
+    if SILENT.with(Cell::get) {
+        return;
+    }
     let mut stdout = std::io::stdout().lock();
     // A failure is reported by `write_stdout` itself; there is nothing more to do here.
     let _ = write_stdout(&mut stdout, |out| out.write_fmt(args));

@@ -12,6 +12,10 @@
 //!   written directly and are never replaced.
 //! - SIGINT and SIGTERM remove any temporary and exit with status 130; in the rename phase the
 //!   renames are finished first.
+//! - A command run in memory ([`Outputs::in_memory`], for a host program such as the Python
+//!   package) keeps the outputs below the virtual folder [`MEMORY_ROOT`] and hands them back
+//!   instead of writing them; its other outputs are written as above, and the host keeps its
+//!   own signal handling.
 
 use fender_core::{Error, InputError, Result};
 use fender_core::{FileIdentity, Inputs};
@@ -23,6 +27,14 @@ use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// The exit status after SIGINT or SIGTERM (128 + SIGINT, as shells report it).
 pub const INTERRUPTED_EXIT_STATUS: i32 = 130;
+
+/// The virtual folder of the outputs that a command run in memory hands back, e.g.
+/// `<memory>/run.json`.
+pub const MEMORY_ROOT: &str = "<memory>";
+
+/// The outputs a command run in memory handed back: each path below [`MEMORY_ROOT`] it was asked
+/// to write, with the bytes it would have written there.
+pub type MemoryFiles = std::collections::BTreeMap<PathBuf, Vec<u8>>;
 
 /// One file that a command will write.
 #[derive(Debug)]
@@ -45,6 +57,10 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 pub struct Outputs<'a> {
     inputs: &'a Inputs,
     staged: Vec<Staged>,
+    /// Whether paths below [`MEMORY_ROOT`] are kept in memory (a command run in memory).
+    keeps_memory: bool,
+    /// The outputs kept in memory, by path.
+    kept: MemoryFiles,
 }
 
 impl<'a> Outputs<'a> {
@@ -55,19 +71,40 @@ impl<'a> Outputs<'a> {
         Outputs {
             inputs,
             staged: Vec::new(),
+            keeps_memory: false,
+            kept: MemoryFiles::new(),
         }
     }
 
-    /// Ends the command: on success writes every staged output together (see the module doc),
-    /// on failure drops them, leaving the file system as it was.
-    pub fn finish(self, outcome: Result<()>) -> Result<()> {
+    /// Starts a command run in memory: outputs below [`MEMORY_ROOT`] are handed back by
+    /// [`Outputs::finish`], the others staged and written as by [`Outputs::begin`]. Installs no
+    /// signal handler (the host program keeps its own).
+    pub fn in_memory(inputs: &'a Inputs) -> Self {
+        Outputs {
+            inputs,
+            staged: Vec::new(),
+            keeps_memory: true,
+            kept: MemoryFiles::new(),
+        }
+    }
+
+    /// Ends the command: on success writes every staged output together (see the module doc)
+    /// and hands back those kept in memory; on failure drops them all, leaving the file system
+    /// as it was.
+    pub fn finish(self, outcome: Result<()>) -> Result<MemoryFiles> {
         outcome?;
-        commit(&self.staged, &self.inputs.identities())
+        commit(&self.staged, &self.inputs.identities())?;
+        Ok(self.kept)
     }
 
     /// Stages `bytes` for `path`, checked at once against the inputs read so far and the other
     /// outputs; they are written, whole or not at all, when the command succeeds.
     pub fn write(&mut self, path: &Path, bytes: &[u8]) -> Result<()> {
+        if self.kept_in_memory(path) {
+            self.require_new_in_memory(path)?;
+            self.kept.insert(path.to_path_buf(), bytes.to_vec());
+            return Ok(());
+        }
         self.staged.push(Staged {
             path: path.to_path_buf(),
             bytes: bytes.to_vec(),
@@ -79,12 +116,30 @@ impl<'a> Outputs<'a> {
         Ok(())
     }
 
+    /// Whether an output at `path` is kept in memory rather than written.
+    fn kept_in_memory(&self, path: &Path) -> bool {
+        self.keeps_memory && path.starts_with(MEMORY_ROOT)
+    }
+
+    /// Refuses a second output onto a path already kept in memory.
+    fn require_new_in_memory(&self, path: &Path) -> Result<()> {
+        if self.kept.contains_key(path) {
+            return Err(refuse(
+                path,
+                "is already an output of this command",
+                "give each output its own path",
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks, before a command computes, that its outputs can be written: each resolves to a
     /// place a file can go, none is a file the command has read so far, and no two are the same
     /// file. Staging the bytes repeats the check against every input read by then.
     pub fn check<'p>(&self, paths: impl IntoIterator<Item = &'p Path>) -> Result<()> {
         let planned: Vec<Staged> = paths
             .into_iter()
+            .filter(|path| !self.kept_in_memory(path))
             .map(|path| Staged {
                 path: path.to_path_buf(),
                 bytes: Vec::new(),

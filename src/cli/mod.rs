@@ -12,7 +12,7 @@ mod tables;
 mod uncertainty;
 mod visual_args;
 
-use crate::output::Outputs;
+use crate::output::{MemoryFiles, Outputs};
 use clap::{Parser, Subcommand};
 use fender_core::recording::{crash_span, load_recording, CrashSpan, Recording};
 use fender_core::Result;
@@ -76,19 +76,26 @@ impl Failure {
                 let _ = e.print();
                 e.exit_code()
             }
-            Failure::Usage(e) => {
-                eprintln!("fender: error: {}", usage_line(&e.render().to_string()));
+            Failure::Usage(_) | Failure::Command(_) => {
+                eprintln!("fender: error: {}", self.message());
                 2
             }
-            Failure::Command(e) => {
-                eprintln!("fender: error: {e}");
-                2
-            }
-            Failure::CasesFailed(n) => {
-                eprintln!(
-                    "fender: {n} case(s) failed; each is a row of the summary with its error"
-                );
+            Failure::CasesFailed(_) => {
+                eprintln!("fender: {}", self.message());
                 1
+            }
+        }
+    }
+
+    /// What went wrong, in the one line the command prints after `fender: ` (and `error: `, for
+    /// a refused command line or a failed command); for `--help` and `--version`, clap's text.
+    pub fn message(&self) -> String {
+        match self {
+            Failure::Usage(e) if !e.use_stderr() => e.render().to_string(),
+            Failure::Usage(e) => usage_line(&e.render().to_string()),
+            Failure::Command(e) => e.to_string(),
+            Failure::CasesFailed(n) => {
+                format!("{n} case(s) failed; each is a row of the summary with its error")
             }
         }
     }
@@ -130,12 +137,57 @@ where
 {
     let cli = Cli::try_parse_from(args).map_err(Failure::Usage)?;
     let inputs = Inputs::with_shipped(crate::builtin::FILES);
-    let mut outputs = Outputs::begin(&inputs);
+    run_parsed(cli, &inputs, Outputs::begin(&inputs)).map(|_| ())
+}
+
+/// Runs the command line `args` as [`run_args`] does, in memory: `served` files (each a path
+/// and its text, such as a case a program holds) are read from memory instead of disk, every
+/// output below the virtual folder `<memory>` (e.g. `--json <memory>/run.json`) is handed back
+/// instead of written, other outputs are written as the command writes them, nothing is
+/// printed on stdout (warnings still go to stderr), and no signal handler is installed. The
+/// bytes handed back are those the command would have written.
+///
+/// ```
+/// let text = std::fs::read_to_string("models/cases/A2.toml").unwrap();
+/// // A case held in memory; its relative curve path resolves beside the path it is served at.
+/// let served = vec![("models/cases/A2-copy.toml".into(), text)];
+/// let args = ["fender", "simulate", "models/cases/A2-copy.toml", "--json", "<memory>/a.json"];
+/// let outputs = fender::run_in_memory(args, served).unwrap();
+/// let json = String::from_utf8(outputs[std::path::Path::new("<memory>/a.json")].clone()).unwrap();
+/// assert!(json.contains("\"delta_v_target_mps\": 1.87"));
+/// ```
+///
+/// # Errors
+///
+/// As [`run_args`]; nothing is written then.
+pub fn run_in_memory<I, T>(
+    args: I,
+    served: Vec<(PathBuf, String)>,
+) -> std::result::Result<MemoryFiles, Failure>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = Cli::try_parse_from(args).map_err(Failure::Usage)?;
+    let mut inputs = Inputs::with_shipped(crate::builtin::FILES);
+    for (path, text) in served {
+        inputs.serve(path, text);
+    }
+    crate::console::silenced(|| run_parsed(cli, &inputs, Outputs::in_memory(&inputs)))
+}
+
+/// Runs a parsed command line with its outputs, then writes them (handing back those kept in
+/// memory).
+fn run_parsed(
+    cli: Cli,
+    inputs: &Inputs,
+    mut outputs: Outputs,
+) -> std::result::Result<MemoryFiles, Failure> {
     let mut failed = 0;
-    let outcome = run_command(cli.command, &inputs, &mut outputs).map(|n| failed = n);
-    outputs.finish(outcome).map_err(Failure::Command)?;
+    let outcome = run_command(cli.command, inputs, &mut outputs).map(|n| failed = n);
+    let kept = outputs.finish(outcome).map_err(Failure::Command)?;
     match failed {
-        0 => Ok(()),
+        0 => Ok(kept),
         n => Err(Failure::CasesFailed(n)),
     }
 }

@@ -5,7 +5,7 @@ use crate::output::Outputs;
 use fender_core::bounds::check_1d;
 use fender_core::model::replay_1d;
 use fender_core::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
-use fender_core::recording::{self, PaperQuantities};
+use fender_core::recording::{self, trace_csv_text, PaperQuantities};
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
@@ -22,6 +22,11 @@ pub struct Args {
     /// Write the JSON summary here.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Write the run's trace here as CSV: `time_s`, then every channel of the run (the
+    /// recording CSV's channels and the vehicles' velocities and positions), one row per
+    /// sampling interval.
+    #[arg(long, value_name = "OUT.csv")]
+    pub trace: Option<PathBuf>,
     /// Trace sampling interval, s (10 µs to 10 ms).
     #[arg(long, allow_hyphen_values = true, default_value_t = 2e-4, value_parser = fender_core::limits::parse_sample_dt)]
     pub dt: f64,
@@ -78,6 +83,7 @@ impl Args {
         Args {
             case,
             json: None,
+            trace: None,
             dt: 2e-4,
             model: Model::OneD,
             suspension: SuspensionArg::Sprung,
@@ -146,7 +152,12 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         .map(|spec| recording::load(inputs, spec))
         .transpose()?;
     let law = case.law_with(inputs, restitution_from(&case, recording.as_ref()))?;
-    outputs.check(args.json.as_deref().into_iter().chain(args.visuals.paths()))?;
+    outputs.check(
+        [&args.json, &args.trace]
+            .into_iter()
+            .filter_map(Option::as_deref)
+            .chain(args.visuals.paths()),
+    )?;
     // Warnings and the finiteness vetting go into the summary before any JSON is made of it.
     let rule_note = rebound_rule_note(&case, recording.as_ref());
     let unused = case.unused_inputs(args.model == Model::ThreeD);
@@ -186,6 +197,9 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     super::say_unused(&unused);
     if let Some(path) = &args.json {
         super::write_json(outputs, path, &json)?;
+    }
+    if let Some(path) = &args.trace {
+        outputs.write(path, trace_csv_text(&trace).as_bytes())?;
     }
     if args.visuals.any() {
         let mut run = RunView::new(&case.name, &trace)

@@ -8,6 +8,7 @@ mod diagnosis;
 mod function_length;
 mod hardening;
 mod hostile_inputs;
+mod in_memory;
 mod paper_model;
 mod paper_tables;
 mod physics_bounds;

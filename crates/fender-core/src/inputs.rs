@@ -174,11 +174,13 @@ fn inode(_meta: &std::fs::Metadata) -> Option<(u64, u64)> {
     None
 }
 
-/// The files one piece of work reads: the shipped files it may serve, and the identity of every
-/// file read from disk so far. Shared by reference between threads.
+/// The files one piece of work reads: the shipped files it may serve, the files given to it in
+/// memory, and the identity of every file read from disk so far. Shared by reference between
+/// threads.
 #[derive(Debug)]
 pub struct Inputs {
     shipped: ShippedFiles,
+    served: Vec<(PathBuf, String)>,
     read: Mutex<Vec<FileIdentity>>,
 }
 
@@ -199,12 +201,23 @@ impl Inputs {
     pub fn with_shipped(shipped: ShippedFiles) -> Inputs {
         Inputs {
             shipped,
+            served: Vec::new(),
             read: Mutex::new(Vec::new()),
         }
     }
 
+    /// Serves `text` as the file `path`, which need not exist on disk (a case that a caller
+    /// holds in memory): a read of exactly this path gets the text, later servings of the same
+    /// path replace earlier ones, and paths relative to it resolve as they would beside a file
+    /// there.
+    pub fn serve(&mut self, path: PathBuf, text: String) {
+        self.served.retain(|(p, _)| *p != path);
+        self.served.push((path, text));
+    }
+
     /// Reads a whole text file, turning a missing file into a clear input error. A shipped file
-    /// is served from the table; any other is noted as read (see [`Inputs::note`]). Only a
+    /// is served from the table and a served one from memory ([`Inputs::serve`]); any other is
+    /// noted as read (see [`Inputs::note`]). Only a
     /// regular file of at most [`MAX_INPUT_BYTES`] is read: a device, FIFO or socket is refused
     /// before it is opened (so `/dev/zero` is not read and a FIFO with no writer does not
     /// block), and so is a larger file (also one that grows past the limit while it is read).
@@ -216,6 +229,9 @@ impl Inputs {
     pub fn read_text(&self, path: &Path) -> Result<String> {
         if let Some(text) = self.shipped.text(path) {
             return Ok(text.to_string());
+        }
+        if let Some((_, text)) = self.served.iter().find(|(p, _)| p == path) {
+            return Ok(text.clone());
         }
         self.note(path);
         read_bounded(path)

@@ -94,16 +94,33 @@ pub fn recording_csv_text(trace: &Trace) -> String {
         .map(|c| c.0)
         .filter(|n| trace.channel(n).is_some())
         .collect();
+    csv_text(trace, &columns)
+}
+
+/// Writes every channel of the trace, in its order, as CSV after the `time_s` column (full
+/// precision, lossless). Its interchange channels read back as a recording; the reader ignores
+/// the others (a model's velocities and positions).
+pub fn trace_csv_text(trace: &Trace) -> String {
+    let columns: Vec<&str> = trace.channels.iter().map(|c| c.name.as_str()).collect();
+    csv_text(trace, &columns)
+}
+
+/// `time_s` and the named channels of `trace`, one row per sample, in `{:e}` notation.
+fn csv_text(trace: &Trace, columns: &[&str]) -> String {
     let mut out = String::from("time_s");
-    for c in &columns {
+    for c in columns {
         out.push(',');
         out.push_str(c);
     }
     out.push('\n');
+    let values: Vec<&[f64]> = columns
+        .iter()
+        .map(|c| trace.values(c).expect("a channel of the trace"))
+        .collect();
     for i in 0..trace.len() {
         out.push_str(&format!("{:e}", trace.time(i)));
-        for c in &columns {
-            out.push_str(&format!(",{:e}", trace.values(c).unwrap()[i]));
+        for v in &values {
+            out.push_str(&format!(",{:e}", v[i]));
         }
         out.push('\n');
     }

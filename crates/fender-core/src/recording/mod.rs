@@ -22,7 +22,7 @@ use crate::trace::Trace;
 pub use cfc::{cfc_filter, cfc_filter_many, j211_corridor_db, Cfc};
 pub use checks::{run_checks, Check, Status};
 pub use crash_span::{crash_span, CrashSpan, MIN_IMPULSE_FRACTION};
-pub use csv_reader::{parse_recording_csv, read_recording_csv, recording_csv_text};
+pub use csv_reader::{parse_recording_csv, read_recording_csv, recording_csv_text, trace_csv_text};
 pub use derive_curve::{derive_curve, DerivedCurve};
 pub use provenance::{recording_sha256, CurveProvenance, PROVENANCE_PREFIX};
 pub use quantities::TestInputs;
