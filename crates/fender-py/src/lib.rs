@@ -1,9 +1,9 @@
 //! The extension module `fender._fender` of the Python package `fender`: the command line run in
 //! process ([`fender::run_in_memory`]), with the GIL released while it runs, a case given as a
-//! Python dict written as case-file TOML, and the CSV outputs read into numpy arrays. The
-//! package's public functions (`fender.simulate`, ...) are Python, in `python/fender/`.
+//! Python dict written as case-file TOML, and the numeric CSV outputs read into columns of
+//! native float64 bytes, which `numpy.frombuffer` takes as they are. The package's public
+//! functions (`fender.simulate`, ...) are Python, in `python/fender/`.
 
-use numpy::PyArray1;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyList, PyString, PyTuple};
@@ -124,13 +124,14 @@ fn refused(path: &Path, key: &str, problem: &str, fix: &str) -> PyErr {
 }
 
 /// The columns of a numeric CSV output of a command (a trace, a curve): its `#` comment lines
-/// (without `# `) and a dict of column name to a float64 numpy array, in the header's order.
+/// (without `# `) and, in the header's order, each column's name with its values as native
+/// float64 bytes.
 #[pyfunction]
 fn csv_columns<'py>(
     py: Python<'py>,
     text: &[u8],
     name: PathBuf,
-) -> PyResult<(Vec<String>, Bound<'py, PyDict>)> {
+) -> PyResult<(Vec<String>, Vec<(String, Bound<'py, PyBytes>)>)> {
     let bad = |what: String| FenderError::new_err(format!("{}: {what}", name.display()));
     let text = std::str::from_utf8(text).map_err(|e| bad(e.to_string()))?;
     let comments: Vec<String> = text
@@ -147,21 +148,22 @@ fn csv_columns<'py>(
         .iter()
         .map(str::to_string)
         .collect();
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
+    let mut columns: Vec<Vec<u8>> = vec![Vec::new(); header.len()];
     for (row, record) in reader.records().enumerate() {
         let record = record.map_err(|e| bad(e.to_string()))?;
         for (column, cell) in columns.iter_mut().zip(record.iter()) {
             let value = cell
                 .parse::<f64>()
                 .map_err(|_| bad(format!("row {}: `{cell}` is not a number", row + 2)))?;
-            column.push(value);
+            column.extend_from_slice(&value.to_ne_bytes());
         }
     }
-    let result = PyDict::new(py);
-    for (name, values) in header.into_iter().zip(columns) {
-        result.set_item(name, PyArray1::from_vec(py, values))?;
-    }
-    Ok((comments, result))
+    let columns = header
+        .into_iter()
+        .zip(columns)
+        .map(|(name, bytes)| (name, PyBytes::new(py, &bytes)))
+        .collect();
+    Ok((comments, columns))
 }
 
 /// The extension module: `run`, `case_toml`, `csv_columns`, `FenderError`, and the version of

@@ -22,7 +22,7 @@ def same(python: object, cli: object, where: str = "") -> None:
     element, floats bit for bit)."""
     if isinstance(python, np.ndarray):
         assert python.dtype == np.float64, where
-        assert python.tolist() == cli, where
+        assert python.tolist() == (cli.tolist() if isinstance(cli, np.ndarray) else cli), where
     elif isinstance(python, dict):
         assert isinstance(cli, dict) and python.keys() == cli.keys(), f"{where}: {python.keys()} != {cli}"
         for k in python:
@@ -59,8 +59,9 @@ def test_simulate_is_the_commands_json_and_trace(tmp_path, model):
     for k, name in enumerate(trace):
         assert np.array_equal(trace[name], table[:, k]), name
     assert trace["time_s"][0] == 0.0 and np.all(np.diff(trace["time_s"]) > 0)
+    # The trace samples every 0.2 ms; the summary's peak is the exact one, between samples.
     peak = trace["contact_force_n"].max()
-    assert peak == pytest.approx(result["peak_force_n"], rel=1e-9)
+    assert peak <= result["peak_force_n"] * (1 + 1e-12) and peak == pytest.approx(result["peak_force_n"], rel=1e-3)
 
 
 def test_simulate_writes_the_files_it_is_asked_for(tmp_path):
@@ -101,9 +102,16 @@ def test_uncertainty(tmp_path):
 
 def test_uncertainty_options_reach_the_command(tmp_path):
     result = fender.uncertainty(
-        A2_UNCERTAINTY, samples=128, seed=7, sampler="lhs", percentiles=(2.5, 97.5), sensitivity_samples=0, batch=64
+        A2_UNCERTAINTY,
+        max_deformation=0.069,
+        samples=128,
+        seed=7,
+        sampler="lhs",
+        percentiles=(2.5, 97.5),
+        sensitivity_samples=0,
+        batch=64,
     )
-    args = ["--samples", "128", "--seed", "7", "--sampler", "lhs", "--percentile", "2.5"]
+    args = ["--max-deformation", "0.069", "--samples", "128", "--seed", "7", "--sampler", "lhs", "--percentile", "2.5"]
     args += ["--percentile", "97.5", "--sensitivity-samples", "0", "--batch", "64"]
     cli, _ = cli_json(tmp_path, "uncertainty", A2_UNCERTAINTY, *args)
     same(result, cli)

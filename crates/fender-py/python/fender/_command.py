@@ -132,5 +132,7 @@ def _is_number(x: Any) -> bool:
 
 
 def csv_columns(text: bytes, name: str) -> tuple[list[str], dict[str, np.ndarray]]:
-    """A numeric CSV output's ``#`` comment lines and its columns as float64 numpy arrays."""
-    return _fender.csv_columns(text, name)
+    """A numeric CSV output's ``#`` comment lines and its columns as float64 numpy arrays
+    (parsed in Rust, exactly as the command wrote them)."""
+    comments, columns = _fender.csv_columns(text, name)
+    return comments, {column: np.frombuffer(values, dtype=np.float64).copy() for column, values in columns}

@@ -4,9 +4,6 @@ from collections.abc import Sequence
 from os import PathLike
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
-
 __version__: str
 
 class FenderError(Exception):
@@ -20,5 +17,6 @@ def run(args: Sequence[str], served: Sequence[tuple[str | PathLike[str], str]] =
 def case_toml(case: dict[str, Any], path: str | PathLike[str]) -> str:
     """The case-file TOML of a case dict; ``path`` names it in messages."""
 
-def csv_columns(text: bytes, name: str | PathLike[str]) -> tuple[list[str], dict[str, npt.NDArray[np.float64]]]:
-    """A numeric CSV's ``#`` comment lines and its columns as float64 arrays."""
+def csv_columns(text: bytes, name: str | PathLike[str]) -> tuple[list[str], list[tuple[str, bytes]]]:
+    """A numeric CSV's ``#`` comment lines and its columns, each a name and native float64
+    bytes (``numpy.frombuffer``)."""
