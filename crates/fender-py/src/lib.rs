@@ -123,6 +123,9 @@ fn refused(path: &Path, key: &str, problem: &str, fix: &str) -> PyErr {
     FenderError::new_err(fender_core::InputError::at(path, key, problem, fix).to_string())
 }
 
+/// A CSV's comment lines and its columns, each a name and native float64 bytes.
+type CsvColumns<'py> = (Vec<String>, Vec<(String, Bound<'py, PyBytes>)>);
+
 /// The columns of a numeric CSV output of a command (a trace, a curve): its `#` comment lines
 /// (without `# `) and, in the header's order, each column's name with its values as native
 /// float64 bytes.
@@ -131,7 +134,7 @@ fn csv_columns<'py>(
     py: Python<'py>,
     text: &[u8],
     name: PathBuf,
-) -> PyResult<(Vec<String>, Vec<(String, Bound<'py, PyBytes>)>)> {
+) -> PyResult<CsvColumns<'py>> {
     let bad = |what: String| FenderError::new_err(format!("{}: {what}", name.display()));
     let text = std::str::from_utf8(text).map_err(|e| bad(e.to_string()))?;
     let comments: Vec<String> = text
