@@ -107,6 +107,7 @@ pub fn trace_csv_text(trace: &Trace) -> String {
 
 /// `time_s` and the named channels of `trace`, one row per sample, in `{:e}` notation.
 fn csv_text(trace: &Trace, columns: &[&str]) -> String {
+    use std::fmt::Write;
     let mut out = String::from("time_s");
     for c in columns {
         out.push(',');
@@ -118,9 +119,10 @@ fn csv_text(trace: &Trace, columns: &[&str]) -> String {
         .map(|c| trace.values(c).expect("a channel of the trace"))
         .collect();
     for i in 0..trace.len() {
-        out.push_str(&format!("{:e}", trace.time(i)));
+        // Writing into a String cannot fail.
+        let _ = write!(out, "{:e}", trace.time(i));
         for v in &values {
-            out.push_str(&format!(",{:e}", v[i]));
+            let _ = write!(out, ",{:e}", v[i]);
         }
         out.push('\n');
     }
