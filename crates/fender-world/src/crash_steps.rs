@@ -12,7 +12,7 @@ use fender_core::law::{BumperLaw, LawState};
 use fender_core::model::EnergyLedger;
 use fender_core::{Error, Result};
 use rapier3d_f64::math::Vector;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Stiffness of the body-to-body contact, N/m: stiff enough that 5 kJ of closing energy is
 /// stopped within 2.2 cm (the bodies are not a crush model; they keep the vehicles from
@@ -41,6 +41,31 @@ pub struct Override {
     pub rider: &'static str,
     /// Height of the bullet's bumper parts above the target's at that time, m.
     pub offset_m: f64,
+}
+
+/// An [`Override`] as its JSON reads back, before its rider is known to be one of the two.
+#[derive(Deserialize)]
+struct OverrideRecord {
+    time_s: f64,
+    rider: String,
+    offset_m: f64,
+}
+
+impl<'de> Deserialize<'de> for Override {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let r = OverrideRecord::deserialize(d)?;
+        let rider = ["bullet", "target"]
+            .into_iter()
+            .find(|rider| *rider == r.rider)
+            .ok_or_else(|| {
+                serde::de::Error::custom(format!("rider `{}` is not bullet or target", r.rider))
+            })?;
+        Ok(Override {
+            time_s: r.time_s,
+            rider,
+            offset_m: r.offset_m,
+        })
+    }
 }
 
 /// What the step phase measured.
