@@ -39,7 +39,7 @@ pub struct Args {
 
 /// Runs `merge`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
-    let parts = Parts::read(&args.parts)?;
+    let parts = Parts::read(inputs, &args.parts)?;
     let header = parts.header();
     let stored = std::iter::once("fender".to_string()).chain(header.arguments.iter().cloned());
     let unreadable = |problem: String| {

@@ -406,10 +406,11 @@ impl Parts {
     ///
     /// An input error naming a file when it is not a partial result (see [`Part::read`]), is of
     /// another study or sharding than the first, repeats a shard, or when shards are missing.
-    pub fn read(paths: &[PathBuf]) -> Result<Parts> {
-        // The parts are read through their own registry, so that the study's digest covers
-        // only the study's files; `protect` then guards the parts against being overwritten.
-        let registry = Inputs::new();
+    pub fn read(inputs: &Inputs, paths: &[PathBuf]) -> Result<Parts> {
+        // The parts are read through their own registry (serving the files `inputs` serves), so
+        // that the study's digest covers only the study's files; `protect` then guards the
+        // parts against being overwritten.
+        let registry = inputs.with_same_files();
         let mut parts = paths
             .iter()
             .map(|p| Part::read(&registry, p))

@@ -198,3 +198,44 @@ fn outputs_outside_memory_are_written_as_the_command_writes_them() {
         "{message}"
     );
 }
+
+#[test]
+fn a_merge_in_memory_reads_its_parts_from_memory() {
+    let study = repo()
+        .join("models/cases/A2_uncertainty.toml")
+        .display()
+        .to_string();
+    let common = [
+        "uncertainty",
+        &study,
+        "--max-deformation",
+        "0.069",
+        "--samples",
+        "256",
+        "--sensitivity-samples",
+        "16",
+    ];
+    let one = in_memory(
+        &os(&[&common[..], &["--json", "<memory>/one.json"]].concat()),
+        vec![],
+    );
+    let mut served = Vec::new();
+    for k in [2, 1] {
+        let shard = format!("{k}/2");
+        let part = [
+            &common[..],
+            &["--shard", &shard, "--json", "<memory>/p.json"],
+        ]
+        .concat();
+        let files = in_memory(&os(&part), Vec::new());
+        let text = String::from_utf8(kept(&files, "<memory>/p.json").to_vec()).unwrap();
+        served.push((PathBuf::from(format!("<part {k}>.json")), text));
+    }
+    let mut merge = os(&["merge", "--json", "<memory>/merged.json"]);
+    merge.extend(served.iter().map(|(path, _)| path.clone().into_os_string()));
+    let merged = in_memory(&merge, served);
+    assert_eq!(
+        kept(&merged, "<memory>/merged.json"),
+        kept(&one, "<memory>/one.json")
+    );
+}

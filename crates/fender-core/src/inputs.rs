@@ -206,6 +206,16 @@ impl Inputs {
         }
     }
 
+    /// A registry that serves the same shipped and served files and has read nothing yet: for
+    /// files read apart from the work's own inputs (the parts a merge combines).
+    pub fn with_same_files(&self) -> Inputs {
+        Inputs {
+            shipped: self.shipped,
+            served: self.served.clone(),
+            read: Mutex::new(Vec::new()),
+        }
+    }
+
     /// Serves `text` as the file `path`, which need not exist on disk (a case that a caller
     /// holds in memory): a read of exactly this path gets the text, later servings of the same
     /// path replace earlier ones, and paths relative to it resolve as they would beside a file

@@ -130,11 +130,7 @@ type CsvColumns<'py> = (Vec<String>, Vec<(String, Bound<'py, PyBytes>)>);
 /// (without `# `) and, in the header's order, each column's name with its values as native
 /// float64 bytes.
 #[pyfunction]
-fn csv_columns<'py>(
-    py: Python<'py>,
-    text: &[u8],
-    name: PathBuf,
-) -> PyResult<CsvColumns<'py>> {
+fn csv_columns<'py>(py: Python<'py>, text: &[u8], name: PathBuf) -> PyResult<CsvColumns<'py>> {
     let bad = |what: String| FenderError::new_err(format!("{}: {what}", name.display()));
     let text = std::str::from_utf8(text).map_err(|e| bad(e.to_string()))?;
     let comments: Vec<String> = text

@@ -16,7 +16,9 @@ command runs, so threads run commands in parallel.
 
 from __future__ import annotations
 
+import json as _json
 import os
+from collections.abc import Mapping
 from typing import Any, Sequence
 
 from . import _command
@@ -34,6 +36,7 @@ __all__ = [
     "check",
     "derive_curve",
     "diagnose",
+    "merge",
     "__version__",
 ]
 
@@ -121,6 +124,7 @@ def sweep(
     lateral_offset: OffsetRange | None = None,
     suspension: str | None = None,
     force: bool = False,
+    shard: str | None = None,
     out: Path | None = None,
     rrd: Path | None = None,
     base: Path | None = None,
@@ -131,12 +135,15 @@ def sweep(
         vertical_offset, lateral_offset: ``"A..B:STEP"`` or ``(A, B, STEP)``, m (at least one).
         suspension: ``"sprung"`` (default) or ``"locked"``.
         force: run even when the sweep is estimated at more than an hour.
-        out: also write ``OUT.csv``, ``OUT.json`` and ``OUT.png`` (the command's ``--out``).
+        shard: ``"K/N"``: run only shard K of N of the grid and return its partial result
+            (for :func:`merge`; :mod:`fender.distributed` runs the shards on a cluster).
+        out: also write ``OUT.csv``, ``OUT.json`` and ``OUT.png`` (the command's ``--out``;
+            with ``shard``, only the partial ``OUT.json``).
         rrd: also write a rerun file with one recording per point.
 
     Returns:
         The sweep's JSON: ``case``, ``model``, ``suspension``, ``orientation_rule`` and
-        ``rows``, one per point.
+        ``rows``, one per point (with ``shard``, the partial result).
     """
     argument, served = _command.case_argument(case, base)
     options = {
@@ -144,6 +151,7 @@ def sweep(
         "lateral_offset": _command.offset_range(lateral_offset),
         "suspension": suspension,
         "force": force,
+        "shard": shard,
         "out": _command.destination("sweep", out),
         "rrd": rrd,
     }
@@ -166,6 +174,7 @@ def uncertainty(
     batch: int | None = None,
     suspension: str | None = None,
     force: bool = False,
+    shard: str | None = None,
     json: Path | None = None,
     report: Path | None = None,
     rrd: Path | None = None,
@@ -189,11 +198,13 @@ def uncertainty(
         batch: samples per batch (the precision is checked after each).
         suspension: 3-D only, as :func:`simulate`.
         force: run even when the work is estimated at more than an hour.
+        shard: ``"K/N"``: run only shard K of N of the runs and return its partial result (for
+            :func:`merge`; then ``report`` and ``rrd`` belong to the merge).
         json, report, rrd: also write the JSON, the PNG report or the rerun file there.
 
     Returns:
         The JSON result: ``inputs``, ``outputs`` (percentiles with their 95 % intervals, mean,
-        sd), ``sensitivity``, ...
+        sd), ``sensitivity``, ... (with ``shard``, the partial result).
     """
     options = {
         "samples": samples,
@@ -207,6 +218,7 @@ def uncertainty(
         "batch": batch,
         "suspension": suspension,
         "force": force,
+        "shard": shard,
         "report": report,
         "rrd": rrd,
     }
@@ -249,3 +261,42 @@ def diagnose(
     return _json_command("diagnose", case, base, json, {"report": report, "rrd": rrd})[0]
 
 
+
+#: A partial result for :func:`merge`: its bytes, its dict, or the path of its file.
+Part = bytes | Mapping[str, Any] | Path
+
+
+def merge(
+    parts: Sequence[Part],
+    *,
+    case: Case | None = None,
+    base: Path | None = None,
+    json: Path | None = None,
+    csv: Path | None = None,
+    png: Path | None = None,
+    rrd: Path | None = None,
+) -> dict[str, Any]:
+    """Combines the partial results of the N shards of one study (``shard="K/N"``), in any
+    order: ``fender merge``. Returns the JSON of the one-process run (byte for byte the same
+    file with ``json``).
+
+    The merge reads the study's case again and refuses it when it changed: give ``case`` (and
+    ``base``) when the shards ran on a dict case; a case file is found from the paths the
+    shards were given. ``csv`` (sweep), ``png`` (the sweep's plot or the uncertainty report)
+    and ``rrd`` also write those outputs there.
+    """
+    served: list[tuple[str, str]] = []
+    if isinstance(case, Mapping):
+        served = _command.case_argument(case, base)[1]
+    paths: list[str] = []
+    for k, part in enumerate(parts, start=1):
+        if isinstance(part, (bytes, Mapping)):
+            path = f"<part-{k}>.json"
+            text = part.decode() if isinstance(part, bytes) else _json.dumps(part)
+            served.append((path, text))
+            paths.append(path)
+        else:
+            paths.append(os.fspath(part))
+    options = {"json": _command.destination("merge.json", json), "csv": csv, "png": png, "rrd": rrd}
+    files = _command.run(["merge", *paths, *_command.flags(options)], served)
+    return _command.json_result(_command.output(files, "merge.json", json))
