@@ -10,7 +10,7 @@ import tomllib
 import pytest
 
 import fender
-from conftest import cli_json, run_cli
+from conftest import REPO, cli_json, run_cli
 
 try:
     from dask.distributed import Client, LocalCluster, get_task_stream
@@ -55,13 +55,18 @@ def test_uncertainty_1d_is_the_one_process_file(client, tmp_path, shards):
 
 
 def test_uncertainty_3d_is_the_one_process_file(client, tmp_path):
-    options = ["--model", "3d", "--samples", "64", "--sensitivity-samples", "8"]
-    _, one_process = cli_json(tmp_path, "uncertainty", STUDY, *options, "--max-deformation", "0.069")
+    # A2 simulated in 3-D with an uncertain impact speed and bullet mass.
+    case = tmp_path / "A2_3d.toml"
+    curve = REPO / "models" / "systems" / "A_qs.csv"
+    text = (REPO / A2).read_text().replace("../systems/A_qs.csv", str(curve))
+    text += '\n[uncertainty]\n"bullet.impact_speed_mps" = { dist = "normal", rel_sd = 0.05 }\n'
+    text += '"bullet.mass_kg" = { dist = "normal", rel_sd = 0.02 }\n'
+    case.write_text(text)
+    _, one_process = cli_json(tmp_path, "uncertainty", case, "--model", "3d", "--samples", "64", "--sensitivity-samples", "8")
     merged = tmp_path / "merged.json"
-    fender.distributed.uncertainty(
-        STUDY, client=client, shards=3, model="3d", samples=64, sensitivity_samples=8, max_deformation=0.069, json=merged
-    )
+    fender.distributed.uncertainty(case, client=client, shards=3, model="3d", samples=64, sensitivity_samples=8, json=merged)
     assert merged.read_bytes() == one_process
+    assert json.loads(one_process)["model"] == "3d"
 
 
 def test_sweep_3d_is_the_one_process_files(client, tmp_path):
