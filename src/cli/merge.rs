@@ -22,7 +22,7 @@ pub struct Args {
     pub parts: Vec<PathBuf>,
     /// Write the JSON of the whole study here (as `uncertainty --json`, or the sweep's
     /// PREFIX.json).
-    #[arg(long)]
+    #[arg(long, value_name = "OUT.json")]
     pub json: Option<PathBuf>,
     /// Sweep only: write the table of points here (the sweep's PREFIX.csv).
     #[arg(long, value_name = "OUT.csv")]
