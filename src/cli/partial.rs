@@ -9,7 +9,7 @@
 //! bits of its floating-point numbers; the merge restores them, and its output is byte for byte
 //! the one-process output.
 
-use fender_core::{sha256_hex, Error, InputError, Inputs, Result};
+use fender_core::{sha256_hex, Error, InputError, Inputs, Result, MAX_INPUT_BYTES};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -179,17 +179,18 @@ fn floats_mut<'v>(value: &'v mut Value, found: &mut Vec<&'v mut Value>) {
     }
 }
 
-/// The JSON of a partial holding `results` (runs `runs` of the study, shard `shard`), written by
-/// the command line `argv` (the program name first).
+/// The JSON of the partial for `path` holding `results` (runs `runs` of the study, shard
+/// `shard`), written by the command line `argv` (the program name first).
 ///
 /// # Errors
 ///
-/// An input error when an argument is not UTF-8 text (the merge re-reads the command line).
+/// An input error when an argument is not UTF-8 text (the merge re-reads the command line), or
+/// when the partial would be larger than the merge reads ([`MAX_INPUT_BYTES`]).
 pub fn partial_json<R: Serialize>(
+    path: &Path,
     study: &Study,
     argv: &[OsString],
-    shard: Shard,
-    runs: Runs,
+    (shard, runs): (Shard, Runs),
     outputs: Option<Vec<String>>,
     results: &[R],
 ) -> Result<String> {
@@ -237,7 +238,26 @@ pub fn partial_json<R: Serialize>(
         results,
         results_f64_bits,
     };
-    Ok(serde_json::to_string(&file).expect("a partial serialises"))
+    let text = serde_json::to_string(&file).expect("a partial serialises");
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        let per_run = text.len() / runs.count.max(1);
+        return Err(InputError::at(
+            path,
+            "--shard",
+            format!(
+                "the partial result would be {} MiB ({per_run} bytes a run), more than the {} MiB \
+                 fender reads back",
+                text.len() >> 20,
+                MAX_INPUT_BYTES >> 20
+            ),
+            format!(
+                "split the study into at least {} shards",
+                (text.len() as u64 * shard.count as u64).div_ceil(MAX_INPUT_BYTES)
+            ),
+        )
+        .into());
+    }
+    Ok(text)
 }
 
 /// One partial result read back.

@@ -274,7 +274,7 @@ fn write_shard(
         count: runs.len(),
         total,
     };
-    let text = partial_json(identity, argv, shard, held, None, rows)?;
+    let text = partial_json(json, identity, argv, (shard, held), None, rows)?;
     super::write_json(outputs, json, &text)?;
     let failed = rows.iter().filter(|r| r.error.is_some()).count();
     crate::console::print(format_args!(

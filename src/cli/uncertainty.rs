@@ -257,11 +257,11 @@ fn run_shard(
         total: plan.runs(),
     };
     let names = Some(OUTPUTS.iter().map(|s| s.to_string()).collect());
-    let json = partial_json(&identity, argv, shard, held, names, &results)?;
     let path = args
         .json
         .as_deref()
         .expect("clap requires --json with --shard");
+    let json = partial_json(path, &identity, argv, (shard, held), names, &results)?;
     super::write_json(outputs, path, &json)?;
     crate::console::print(format_args!(
         "uncertainty {} shard {}/{}: runs {}..{} of {} ({failed} failed); wrote {}\n",
