@@ -136,6 +136,14 @@ fn merge_refuses_what_is_not_every_shard_of_one_study_once() {
         &out,
         &["c2.json", "2 shards"],
     );
+    // A sweep's table is not an uncertainty study's output.
+    let csv = d.join("merged.csv");
+    assert_refused(
+        merge(&[&a1, &a2, &a3], &out).arg("--csv").arg(&csv),
+        &csv,
+        &["--csv", "uncertainty"],
+    );
+    assert!(!out.exists());
     // The three parts do merge.
     run_ok(&mut merge(&[&a3, &a1, &a2], &out));
 }

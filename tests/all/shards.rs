@@ -1,5 +1,6 @@
 //! Sharded studies (`--shard K/N`, `fender merge`): the merged outputs of 1, 2 and 7 shards are
-//! byte for byte those of the one-process run, for a 1-D uncertainty study of 4096 samples, a
+//! byte for byte those of the one-process run, for a 1-D uncertainty study of 4096 samples (its
+//! JSON, PNG report and band recording), a Latin hypercube study stopped early, a
 //! 3-D one of 64 samples (Sobol' indices included) and a 3-D sweep with a point that cannot be
 //! simulated; a failed sample gives the one-process error.
 
@@ -106,13 +107,16 @@ fn uncertainty_1d_of_4096_samples_merges_to_the_one_process_json() {
     );
     let whole = dir.path().join("whole.json");
     let png = dir.path().join("whole.png");
+    let rrd = dir.path().join("whole.rrd");
     run_ok(
         fender()
             .args(&study)
             .arg("--json")
             .arg(&whole)
             .arg("--report")
-            .arg(&png),
+            .arg(&png)
+            .arg("--rrd")
+            .arg(&rrd),
     );
     let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&whole).unwrap()).unwrap();
     assert_eq!(json["samples"], 4096);
@@ -121,7 +125,7 @@ fn uncertainty_1d_of_4096_samples_merges_to_the_one_process_json() {
         dir.path(),
         &study,
         json_output,
-        &[("--json", whole), ("--png", png)],
+        &[("--json", whole), ("--png", png), ("--rrd", rrd)],
     );
 }
 
