@@ -80,6 +80,20 @@ def test_sweep_3d_is_the_one_process_files(client, tmp_path):
     assert len(result["rows"]) == 5 and len(workers_used(stream)) == 2
 
 
+def test_the_progress_bar_and_a_refused_study(client, capsys):
+    fender.distributed.uncertainty(STUDY, client=client, shards=3, progress=True, max_deformation=0.069, samples=256)
+    err = capsys.readouterr().err
+    assert err.endswith("\n") and err.count("\n") == 1, "one bar, redrawn in place, ended once"
+    assert err.rstrip("\n").split("\r")[-1].startswith("fender uncertainty [" + "=" * 40 + "] 3/3 shards")
+    # A shard's refusal comes back from the worker as the command line's one line.
+    # (The driver gives the workers the case's absolute path.)
+    done = run_cli("uncertainty", REPO / STUDY, "--samples=256", "--shard=1/3", "--json", "-")
+    assert done.returncode == 2
+    with pytest.raises(fender.FenderError) as raised:
+        fender.distributed.uncertainty(STUDY, client=client, shards=3, samples=256)
+    assert f"fender: error: {raised.value}\n" == done.stderr
+
+
 def test_a_dict_case_travels_with_the_tasks(client):
     with open(STUDY, "rb") as f:
         case = tomllib.load(f)
