@@ -39,10 +39,8 @@ fn run_3d(case: &Case, law: &BumperLaw) -> Outcome {
     let crash = Crash3d::from_case(&Inputs::new(), case).unwrap();
     let rule = OrientationRule::for_case(&Inputs::new(), case).unwrap();
     let sim = simulate_3d(&crash, law, &rule, &Options3d::default()).unwrap();
-    Outcome {
-        trace: sim.trace,
-        replay: sim.replay,
-    }
+    let (trace, replay) = sim.trace.zip(sim.replay).expect("captured in full");
+    Outcome { trace, replay }
 }
 
 /// The models to compare.

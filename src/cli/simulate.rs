@@ -11,7 +11,7 @@ use fender_core::Inputs;
 use fender_core::Result;
 use fender_core::Trace;
 use fender_viz::RunView;
-use fender_world::{simulate_3d_checked, Crash3d, Options3d, OrientationRule, Suspension};
+use fender_world::{simulate_3d_checked, Capture, Crash3d, Options3d, OrientationRule, Suspension};
 use std::path::PathBuf;
 
 /// Arguments of `simulate`.
@@ -155,7 +155,9 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         summary.warnings.extend(unused.iter().cloned());
         super::vet_summary(&args.case, summary)
     };
-    let (trace, replay, json, table) = match args.model {
+    // The trace and the replay are built only for the views that draw them.
+    let visuals = args.visuals.any();
+    let (run, json, table) = match args.model {
         Model::OneD => {
             let options = SimOptions {
                 sample_dt_s: args.dt,
@@ -166,20 +168,30 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             let mut sim = simulate_with_resistance(&collision, &resistance, &law, &options)?;
             finish(&mut sim.summary)?;
             check_1d(&args.case, &collision, &resistance, &law, &mut sim.summary)?;
-            let replay = replay_1d(&sim, &collision);
             let json = sim.summary.to_json();
             let table = summary_table(&case.name, &sim.summary);
-            (sim.trace, replay, json, table)
+            let run = visuals.then(|| {
+                let replay = replay_1d(&sim, &collision);
+                (sim.trace, replay)
+            });
+            (run, json, table)
         }
         Model::ThreeD => {
             let crash = Crash3d::from_case(inputs, &case)?;
             let rule = OrientationRule::for_case(inputs, &case)?;
-            let mut sim =
-                simulate_3d_checked(&crash, &law, &rule, &args.suspension.options(args.dt))?;
+            let options = Options3d {
+                capture: if visuals {
+                    Capture::Full
+                } else {
+                    Capture::SummaryOnly
+                },
+                ..args.suspension.options(args.dt)
+            };
+            let mut sim = simulate_3d_checked(&crash, &law, &rule, &options)?;
             finish(&mut sim.summary)?;
             let json = sim.to_json();
             let table = summary_table_3d(&case.name, &sim.summary, &sim.results);
-            (sim.trace, sim.replay, json, table)
+            (sim.trace.zip(sim.replay), json, table)
         }
     };
     crate::console::print(format_args!("{table}"));
@@ -187,14 +199,14 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
     if let Some(path) = &args.json {
         super::write_json(outputs, path, &json)?;
     }
-    if args.visuals.any() {
-        let mut run = RunView::new(&case.name, &trace)
-            .with_replay(&replay)
+    if let Some((trace, replay)) = &run {
+        let mut view = RunView::new(&case.name, trace)
+            .with_replay(replay)
             .with_law(&law);
         if let Some(recording) = &recording {
-            run = run.with_recording(recording);
+            view = view.with_recording(recording);
         }
-        args.visuals.write(outputs, &run)?;
+        args.visuals.write(outputs, &view)?;
     }
     Ok(())
 }

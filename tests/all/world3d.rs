@@ -205,7 +205,7 @@ fn a_malformed_extension_is_a_one_line_error_naming_line_link_and_attribute() {
 
 /// Peak-force time index of a trace.
 fn peak_index(sim: &Simulation3d) -> usize {
-    let f = sim.trace.values("contact_force_n").unwrap();
+    let f = sim.trace.as_ref().unwrap().values("contact_force_n").unwrap();
     (0..f.len()).max_by(|&a, &b| f[a].total_cmp(&f[b])).unwrap()
 }
 
@@ -225,9 +225,9 @@ fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force
         &options,
         Some(0.0),
     );
-    let moment = |sim: &Simulation3d, name: &str| sim.trace.values(name).unwrap()[peak_index(sim)];
+    let moment = |sim: &Simulation3d, name: &str| sim.trace.as_ref().unwrap().values(name).unwrap()[peak_index(sim)];
     let per_newton = |sim: &Simulation3d, name: &str| {
-        moment(sim, name) / sim.trace.values("contact_force_n").unwrap()[peak_index(sim)]
+        moment(sim, name) / sim.trace.as_ref().unwrap().values("contact_force_n").unwrap()[peak_index(sim)]
     };
     // The contact moves up: about the target's centre of mass the push gains nose-down (+)
     // moment arm; about the bullet's the backward push gains nose-up (−) arm.
@@ -239,7 +239,7 @@ fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force
     assert!(dt > 0.015 && dt < 0.03, "target arm change {dt}");
     assert!(db < -0.015 && db > -0.03, "bullet arm change {db}");
     // And the bodies follow: the target's pitch at peak force moves nose-down.
-    let pitch = |sim: &Simulation3d| sim.trace.values("target_pitch_deg").unwrap()[peak_index(sim)];
+    let pitch = |sim: &Simulation3d| sim.trace.as_ref().unwrap().values("target_pitch_deg").unwrap()[peak_index(sim)];
     assert!(
         pitch(&raised) > pitch(&level),
         "{} vs {}",
@@ -274,7 +274,7 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
         &Options3d::one_d_equivalent(),
         Some(0.0),
     );
-    let last = |name: &str| *sim.trace.values(name).unwrap().last().unwrap();
+    let last = |name: &str| *sim.trace.as_ref().unwrap().values(name).unwrap().last().unwrap();
     // The contact lies left of the target's centre line and right of the bullet's: the push
     // on the target's left rear and the bullet's right front both turn the noses right (−z).
     println!(
@@ -296,6 +296,8 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
     );
     let yaw = *mirrored
         .trace
+        .as_ref()
+        .unwrap()
         .values("target_yaw_deg")
         .unwrap()
         .last()
@@ -521,17 +523,17 @@ fn a_rigid_barrier_in_the_locked_world_matches_the_1d_barrier_model() {
 #[test]
 fn the_replay_has_a_pose_per_frame_and_the_contact_during_the_pulse() {
     let sim = run_3d(&case("A2"), Offsets::default(), &Options3d::default());
-    let replay = &sim.replay;
-    assert_eq!(replay.times_s.len(), sim.trace.len());
-    assert_eq!(replay.contacts.len(), sim.trace.len());
+    let replay = sim.replay.as_ref().unwrap();
+    assert_eq!(replay.times_s.len(), sim.trace.as_ref().unwrap().len());
+    assert_eq!(replay.contacts.len(), sim.trace.as_ref().unwrap().len());
     // Bullet, target and four wheels each.
     assert_eq!(replay.bodies.len(), 10);
     for body in &replay.bodies {
         assert_eq!(body.poses.len(), replay.times_s.len(), "{}", body.name);
     }
     let pulse = sim.summary.pulse_duration_s;
-    let during = sim.trace.index_at(0.5 * pulse);
-    let after = sim.trace.index_at(pulse + 0.01);
+    let during = sim.trace.as_ref().unwrap().index_at(0.5 * pulse);
+    let after = sim.trace.as_ref().unwrap().index_at(pulse + 0.01);
     let contact = replay.contacts[during].expect("in contact mid-pulse");
     assert!(contact.force_n[0] > 1e3 && contact.normal[0] > 0.99);
     assert!(replay.contacts[after].is_none());
@@ -552,15 +554,15 @@ fn a_braked_target_gains_less_speed_and_then_slides_to_rest_at_mu_g() {
     );
     assert!(held.summary.delta_v_target_mps < free.summary.delta_v_target_mps - 0.1);
     // After separation only the sliding tyres act: deceleration μ·g with μ = 0.9.
-    let v = held.trace.values("target_velocity_mps").unwrap();
+    let v = held.trace.as_ref().unwrap().values("target_velocity_mps").unwrap();
     let t0 = held.summary.pulse_duration_s + 0.01;
-    let (i0, i1) = (held.trace.index_at(t0), held.trace.index_at(t0 + 0.1));
-    let decel = (v[i0] - v[i1]) / (held.trace.time(i1) - held.trace.time(i0));
+    let (i0, i1) = (held.trace.as_ref().unwrap().index_at(t0), held.trace.as_ref().unwrap().index_at(t0 + 0.1));
+    let decel = (v[i0] - v[i1]) / (held.trace.as_ref().unwrap().time(i1) - held.trace.as_ref().unwrap().time(i0));
     println!("post-crash deceleration {decel:.3} m/s²");
     assert!(rel(decel, 0.9 * 9.80665) < 0.05, "deceleration {decel}");
     // The free-rolling target keeps its speed.
-    let w = free.trace.values("target_velocity_mps").unwrap();
-    let f0 = free.trace.index_at(free.summary.pulse_duration_s + 0.01);
+    let w = free.trace.as_ref().unwrap().values("target_velocity_mps").unwrap();
+    let f0 = free.trace.as_ref().unwrap().index_at(free.summary.pulse_duration_s + 0.01);
     assert!((w[f0] - w[w.len() - 1]).abs() < 0.02);
 }
 

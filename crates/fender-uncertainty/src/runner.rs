@@ -14,7 +14,9 @@ use fender_core::Inputs;
 use fender_core::Replay;
 use fender_core::Trace;
 use fender_core::{Error, InputError, Result};
-use fender_world::{simulate_3d_checked, Crash3d, Options3d, OrientationRule, OrientationSet};
+use fender_world::{
+    simulate_3d_checked, Capture, Crash3d, Options3d, OrientationRule, OrientationSet,
+};
 
 /// The outputs every sample reports, by their interchange names.
 pub const OUTPUTS: [&str; 13] = [
@@ -141,12 +143,13 @@ impl Sampled {
         files: &Inputs,
         options: &Options3d,
         orientation: &OrientationRule,
+        capture: Capture,
     ) -> Result<fender_world::Simulation3d> {
         simulate_3d_checked(
             &Crash3d::from_case(files, &self.case)?,
             &self.law,
             orientation,
-            options,
+            &Options3d { capture, ..*options },
         )
     }
 }
@@ -429,7 +432,7 @@ impl<'a> Runner<'a> {
                 options,
                 orientation,
             } => {
-                let sim = s.run_3d(self.files, options, orientation)?;
+                let sim = s.run_3d(self.files, options, orientation, Capture::SummaryOnly)?;
                 Ok(outputs(&sim.summary))
             }
         }
@@ -455,8 +458,12 @@ impl<'a> Runner<'a> {
                 options,
                 orientation,
             } => {
-                let sim = s.run_3d(self.files, options, orientation)?;
-                Ok((sim.trace, sim.replay, s.law))
+                let sim = s.run_3d(self.files, options, orientation, Capture::Full)?;
+                let (trace, replay) = sim
+                    .trace
+                    .zip(sim.replay)
+                    .expect("a fully captured run has its trace and replay");
+                Ok((trace, replay, s.law))
             }
         }
     }

@@ -164,6 +164,21 @@ pub struct Options3d {
     pub coarse_step_s: Option<f64>,
     /// Solver iterations per coarse step.
     pub coarse_iterations: usize,
+    /// Whether the run keeps its trace and replay, or only its summary.
+    pub capture: Capture,
+}
+
+/// What a 3-D run keeps beyond its summary and 3-D results.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Capture {
+    /// The trace and the replay, resampled onto the trace grid (for `.rrd` files, reports and
+    /// trace outputs).
+    #[default]
+    Full,
+    /// The summary and the 3-D results only: [`Simulation3d::trace`] and
+    /// [`Simulation3d::replay`] are `None`. The numbers are the same; the resampling onto the
+    /// trace grid is skipped.
+    SummaryOnly,
 }
 
 impl Default for Options3d {
@@ -174,6 +189,7 @@ impl Default for Options3d {
             duration_s: None,
             coarse_step_s: Some(COARSE_STEP_S),
             coarse_iterations: COARSE_ITERATIONS,
+            capture: Capture::Full,
         }
     }
 }
@@ -224,10 +240,12 @@ pub struct Simulation3d {
     pub summary: Summary,
     /// The 3-D results beyond the summary.
     pub results: Results3d,
-    /// The 1-D channels plus the 3-D channels (`crash_recorder::channels`).
-    pub trace: Trace,
-    /// Bodies and contact per trace sample.
-    pub replay: Replay,
+    /// The 1-D channels plus the 3-D channels (`crash_recorder::channels`); `None` when the
+    /// options asked for [`Capture::SummaryOnly`].
+    pub trace: Option<Trace>,
+    /// Bodies and contact per trace sample; `None` when the options asked for
+    /// [`Capture::SummaryOnly`].
+    pub replay: Option<Replay>,
     /// Steps taken at the crash step and at the coarse step after separation.
     pub steps: [usize; 2],
     /// The deepest deformation the bumper law was loaded to while the bumpers were engaged, m
@@ -321,7 +339,7 @@ pub fn simulate_3d(
     };
     let record = run_steps(&mut world, &law, &settings)?;
     warnings.extend(crash.notes.iter().cloned());
-    let mut sim = summarise(crash, &law, &settings, &world, record, warnings);
+    let mut sim = summarise(crash, &law, &settings, &world, record, warnings, options.capture);
     sim.summary.overlap_fraction = Some(area_fraction);
     Ok(sim)
 }
@@ -389,7 +407,8 @@ fn law_for_orientation(
     Ok((law, scale.max(0.0), area_fraction, warnings))
 }
 
-/// The summary, the 3-D results, the trace and the replay of a finished step phase.
+/// The summary, the 3-D results and (as `capture` asks) the trace and the replay of a finished
+/// step phase.
 fn summarise(
     crash: &Crash3d,
     law: &BumperLaw,
@@ -397,6 +416,7 @@ fn summarise(
     world: &CrashWorld,
     record: StepRecord,
     mut warnings: Vec<String>,
+    capture: Capture,
 ) -> Simulation3d {
     let (t_sep, v_bullet_sep, v_target_sep) = record.separation;
     let (d_max, t_dmax, force_at_dmax) = record.max_deformation;
@@ -459,14 +479,19 @@ fn summarise(
         max_body_penetration_m: record.max_body_penetration_m,
         face_friction: settings.face_friction,
     };
-    let grid = record.recorder.resample(settings.sample_dt_s);
-    let replay = grid.replay(
-        &crash.bullet,
-        crash.target.as_ref(),
-        crash.offsets.vertical_m,
-        world,
-    );
-    let trace = grid.trace();
+    let (trace, replay) = match capture {
+        Capture::Full => {
+            let grid = record.recorder.resample(settings.sample_dt_s);
+            let replay = grid.replay(
+                &crash.bullet,
+                crash.target.as_ref(),
+                crash.offsets.vertical_m,
+                world,
+            );
+            (Some(grid.trace()), Some(replay))
+        }
+        Capture::SummaryOnly => (None, None),
+    };
     Simulation3d {
         summary,
         results,

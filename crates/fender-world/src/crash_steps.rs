@@ -24,7 +24,8 @@ pub const BODY_DAMPING_NSPM: f64 = 5.0e4;
 pub const COARSE_STEP_S: f64 = 2e-3;
 /// Default solver iterations per coarse step.
 pub const COARSE_ITERATIONS: usize = 2;
-/// Gap beyond which the bodies count as apart for coarse stepping, m.
+/// Gap beyond which the faces (from their permanent set) and the bodies count as apart for
+/// coarse stepping, m.
 const APART_GAP_M: f64 = 0.003;
 /// A contact normal tilted more than this from the horizontal means the bumpers ride over
 /// each other rather than push (45°).
@@ -184,6 +185,9 @@ struct StepRun {
     /// Time and deformation of the previous step.
     previous: (f64, f64),
     ledger_at_separation: Option<EnergyLedger>,
+    /// The crushed faces' permanent set at separation (where the rebound branch reaches zero
+    /// force), m: the law's faces are apart once the geometric deformation is below it.
+    permanent_set_m: f64,
     step: usize,
     coarse_steps: usize,
 }
@@ -229,6 +233,7 @@ impl StepRun {
             loaded: false,
             previous: (0.0, start.deformation_m),
             ledger_at_separation: None,
+            permanent_set_m: 0.0,
             step: 0,
             coarse_steps: 0,
         })
@@ -333,6 +338,7 @@ impl StepRun {
             world.vehicle_velocity(&world.target).x,
         ));
         self.ledger_at_separation = Some(close_ledger(world, &self.energy0, &self.works));
+        self.permanent_set_m = permanent.max(0.0);
     }
 
     /// Applies the forces, samples the trace, steps the world and integrates the works.
@@ -413,7 +419,10 @@ impl StepRun {
                 if t_next > end + 0.5 * settings.sample_dt_s {
                     return Ok(true);
                 }
-                let apart = -probe.chi > APART_GAP_M
+                // The bumper faces are apart when the rigid shapes' overlap is more than the gap
+                // below the crushed faces' permanent set (the law gives no force there); the
+                // bodies, when the body contact's pairs are that far apart.
+                let apart = self.permanent_set_m - probe.chi > APART_GAP_M
                     && probe.body.is_none_or(|b| -b.deformation_m > APART_GAP_M);
                 let (next, iterations) = match settings.coarse {
                     Some((step_s, iterations)) if apart => (step_s.max(self.fine_step), iterations),

@@ -27,7 +27,7 @@ pub use answer_bounds::{
     bounds_3d, simulate_3d_checked, ENERGY_TOLERANCE, MAX_BODY_OVERLAP_M, MOMENTUM_TOLERANCE,
 };
 pub use bumper_contact::BumperContact;
-pub use crash_run::{simulate_3d, Crash3d, Options3d, Results3d, Simulation3d};
+pub use crash_run::{simulate_3d, Capture, Crash3d, Options3d, Results3d, Simulation3d};
 pub use crash_steps::Override;
 pub use crash_world::{CrashWorld, Drivetrain, Offsets, Suspension, WorldOptions};
 

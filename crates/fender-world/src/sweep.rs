@@ -2,7 +2,7 @@
 //! parallel with rayon, tabulated for CSV and JSON.
 
 use super::answer_bounds::simulate_3d_checked;
-use super::crash_run::{Crash3d, Options3d, Results3d};
+use super::crash_run::{Capture, Crash3d, Options3d, Results3d};
 use super::crash_world::Offsets;
 use super::orientation::OrientationRule;
 use fender_core::law::BumperLaw;
@@ -118,20 +118,29 @@ pub fn run_sweep(
         .iter()
         .flat_map(|&v| lateral.iter().map(move |&l| (v, l)))
         .collect();
+    // Each run keeps its trace and replay only when they are wanted.
+    let options = Options3d {
+        capture: if keep_runs {
+            Capture::Full
+        } else {
+            Capture::SummaryOnly
+        },
+        ..*options
+    };
     grid.par_iter()
         .map(|&(v, l)| {
             let offsets = Offsets {
                 vertical_m: v,
                 lateral_m: l,
             };
-            let result = simulate_3d_checked(&crash.with_offsets(offsets), law, rule, options);
+            let result = simulate_3d_checked(&crash.with_offsets(offsets), law, rule, &options);
             on_done();
             let (summary, results, error, run) = match result {
                 Ok(sim) => (
                     Some(sim.summary),
                     Some(sim.results),
                     None,
-                    keep_runs.then_some((sim.trace, sim.replay)),
+                    sim.trace.zip(sim.replay),
                 ),
                 Err(e) => (None, None, Some(e.to_string()), None),
             };
