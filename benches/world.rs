@@ -20,7 +20,11 @@ use std::time::Duration;
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn case() -> Case {
-    Case::load(&Inputs::new(), &Path::new(ROOT).join("models/cases/A2.toml")).unwrap()
+    Case::load(
+        &Inputs::new(),
+        &Path::new(ROOT).join("models/cases/A2.toml"),
+    )
+    .unwrap()
 }
 
 /// CPU time (user + system, every thread) of one run of the `fender` binary with `args`, ms.
@@ -64,7 +68,11 @@ fn thread_cpu_ms() -> f64 {
 /// The median, minimum and maximum of `values`.
 fn spread(values: &mut [f64]) -> (f64, f64, f64) {
     values.sort_by(f64::total_cmp);
-    (values[values.len() / 2], values[0], values[values.len() - 1])
+    (
+        values[values.len() / 2],
+        values[0],
+        values[values.len() - 1],
+    )
 }
 
 /// The whole commands' CPU, as users pay it: medians of 7 round-robin runs.
@@ -80,11 +88,21 @@ fn whole_command() {
         ),
         (
             "fender simulate A2 --model 3d --json",
-            vec!["simulate", "models/cases/A2.toml", "--model", "3d", "--json", json],
+            vec![
+                "simulate",
+                "models/cases/A2.toml",
+                "--model",
+                "3d",
+                "--json",
+                json,
+            ],
         ),
     ];
     let load = || std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
-    println!("whole command, CPU of every thread (wait4), 7 runs round-robin; load {}", load().trim());
+    println!(
+        "whole command, CPU of every thread (wait4), 7 runs round-robin; load {}",
+        load().trim()
+    );
     let mut cpu = vec![Vec::new(); commands.len()];
     for _ in 0..7 {
         for (runs, (_, args)) in cpu.iter_mut().zip(&commands) {

@@ -7,7 +7,7 @@ use fender_core::model::{simulate, Collision, SimOptions, Summary};
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_world::{
-    parse_vehicle, simulate_3d, Crash3d, CrashWorld, Drivetrain, Offsets, Options3d,
+    parse_vehicle, simulate_3d, Capture, Crash3d, CrashWorld, Drivetrain, Offsets, Options3d,
     OrientationRule, Simulation3d, Suspension, WorldOptions,
 };
 use std::path::{Path, PathBuf};
@@ -205,7 +205,12 @@ fn a_malformed_extension_is_a_one_line_error_naming_line_link_and_attribute() {
 
 /// Peak-force time index of a trace.
 fn peak_index(sim: &Simulation3d) -> usize {
-    let f = sim.trace.as_ref().unwrap().values("contact_force_n").unwrap();
+    let f = sim
+        .trace
+        .as_ref()
+        .unwrap()
+        .values("contact_force_n")
+        .unwrap();
     (0..f.len()).max_by(|&a, &b| f[a].total_cmp(&f[b])).unwrap()
 }
 
@@ -225,9 +230,17 @@ fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force
         &options,
         Some(0.0),
     );
-    let moment = |sim: &Simulation3d, name: &str| sim.trace.as_ref().unwrap().values(name).unwrap()[peak_index(sim)];
+    let moment = |sim: &Simulation3d, name: &str| {
+        sim.trace.as_ref().unwrap().values(name).unwrap()[peak_index(sim)]
+    };
     let per_newton = |sim: &Simulation3d, name: &str| {
-        moment(sim, name) / sim.trace.as_ref().unwrap().values("contact_force_n").unwrap()[peak_index(sim)]
+        moment(sim, name)
+            / sim
+                .trace
+                .as_ref()
+                .unwrap()
+                .values("contact_force_n")
+                .unwrap()[peak_index(sim)]
     };
     // The contact moves up: about the target's centre of mass the push gains nose-down (+)
     // moment arm; about the bullet's the backward push gains nose-up (−) arm.
@@ -239,7 +252,13 @@ fn raising_the_bullet_bumper_5_cm_pitches_the_right_way_and_gives_vertical_force
     assert!(dt > 0.015 && dt < 0.03, "target arm change {dt}");
     assert!(db < -0.015 && db > -0.03, "bullet arm change {db}");
     // And the bodies follow: the target's pitch at peak force moves nose-down.
-    let pitch = |sim: &Simulation3d| sim.trace.as_ref().unwrap().values("target_pitch_deg").unwrap()[peak_index(sim)];
+    let pitch = |sim: &Simulation3d| {
+        sim.trace
+            .as_ref()
+            .unwrap()
+            .values("target_pitch_deg")
+            .unwrap()[peak_index(sim)]
+    };
     assert!(
         pitch(&raised) > pitch(&level),
         "{} vs {}",
@@ -274,7 +293,15 @@ fn a_lateral_offset_yaws_both_vehicles_nose_right_when_the_bullet_is_shifted_lef
         &Options3d::one_d_equivalent(),
         Some(0.0),
     );
-    let last = |name: &str| *sim.trace.as_ref().unwrap().values(name).unwrap().last().unwrap();
+    let last = |name: &str| {
+        *sim.trace
+            .as_ref()
+            .unwrap()
+            .values(name)
+            .unwrap()
+            .last()
+            .unwrap()
+    };
     // The contact lies left of the target's centre line and right of the bullet's: the push
     // on the target's left rear and the bullet's right front both turn the noses right (−z).
     println!(
@@ -554,15 +581,33 @@ fn a_braked_target_gains_less_speed_and_then_slides_to_rest_at_mu_g() {
     );
     assert!(held.summary.delta_v_target_mps < free.summary.delta_v_target_mps - 0.1);
     // After separation only the sliding tyres act: deceleration μ·g with μ = 0.9.
-    let v = held.trace.as_ref().unwrap().values("target_velocity_mps").unwrap();
+    let v = held
+        .trace
+        .as_ref()
+        .unwrap()
+        .values("target_velocity_mps")
+        .unwrap();
     let t0 = held.summary.pulse_duration_s + 0.01;
-    let (i0, i1) = (held.trace.as_ref().unwrap().index_at(t0), held.trace.as_ref().unwrap().index_at(t0 + 0.1));
-    let decel = (v[i0] - v[i1]) / (held.trace.as_ref().unwrap().time(i1) - held.trace.as_ref().unwrap().time(i0));
+    let (i0, i1) = (
+        held.trace.as_ref().unwrap().index_at(t0),
+        held.trace.as_ref().unwrap().index_at(t0 + 0.1),
+    );
+    let decel = (v[i0] - v[i1])
+        / (held.trace.as_ref().unwrap().time(i1) - held.trace.as_ref().unwrap().time(i0));
     println!("post-crash deceleration {decel:.3} m/s²");
     assert!(rel(decel, 0.9 * 9.80665) < 0.05, "deceleration {decel}");
     // The free-rolling target keeps its speed.
-    let w = free.trace.as_ref().unwrap().values("target_velocity_mps").unwrap();
-    let f0 = free.trace.as_ref().unwrap().index_at(free.summary.pulse_duration_s + 0.01);
+    let w = free
+        .trace
+        .as_ref()
+        .unwrap()
+        .values("target_velocity_mps")
+        .unwrap();
+    let f0 = free
+        .trace
+        .as_ref()
+        .unwrap()
+        .index_at(free.summary.pulse_duration_s + 0.01);
     assert!((w[f0] - w[w.len() - 1]).abs() < 0.02);
 }
 
@@ -1224,4 +1269,82 @@ fn every_shipped_vehicle_starts_the_crash_at_rest_on_its_tyres() {
             );
         }
     }
+}
+
+#[test]
+fn coarse_steps_after_separation_leave_the_crash_and_its_peaks_unchanged() {
+    // Coarse steps start once the faces are 3 mm below their permanent set: everything decided
+    // before separation must be the same as with the crash step throughout, and the peak pitch
+    // and yaw (reached after separation too) within max(0.001°, 1 %).
+    let fine_throughout = Options3d {
+        coarse_step_s: None,
+        ..Options3d::default()
+    };
+    let offsets = [
+        Offsets::default(),
+        Offsets {
+            vertical_m: 0.05,
+            lateral_m: 0.0,
+        },
+        Offsets {
+            vertical_m: -0.03,
+            lateral_m: 0.2,
+        },
+    ];
+    for name in ["A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"] {
+        let c = case(name);
+        for offsets in offsets {
+            let coarse = run_3d(&c, offsets, &Options3d::default());
+            let fine = run_3d(&c, offsets, &fine_throughout);
+            assert!(
+                coarse.steps[1] > 0,
+                "{name} {offsets:?}: no coarse step taken"
+            );
+            let (a, b) = (&coarse.summary, &fine.summary);
+            let decided = |s: &Summary| {
+                [
+                    s.delta_v_bullet_mps,
+                    s.delta_v_target_mps,
+                    s.max_deformation_m,
+                    s.peak_force_n,
+                    s.pulse_duration_s,
+                    s.restitution,
+                ]
+            };
+            assert_eq!(decided(a), decided(b), "{name} {offsets:?}");
+            let peaks = |s: &Summary| {
+                [
+                    s.peak_pitch_bullet_deg,
+                    s.peak_pitch_target_deg,
+                    s.peak_yaw_bullet_deg,
+                    s.peak_yaw_target_deg,
+                ]
+            };
+            for (x, y) in peaks(a).into_iter().zip(peaks(b)) {
+                let (x, y) = (x.unwrap(), y.unwrap());
+                assert!(
+                    (x - y).abs() <= (0.01 * y.abs()).max(1e-3),
+                    "{name} {offsets:?}: peak angle {x}° with coarse steps, {y}° without"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_summary_only_run_gives_the_full_runs_numbers_without_its_trace() {
+    let c = case("B3");
+    let full = run_3d(&c, Offsets::default(), &Options3d::default());
+    let summary_only = run_3d(
+        &c,
+        Offsets::default(),
+        &Options3d {
+            capture: Capture::SummaryOnly,
+            ..Options3d::default()
+        },
+    );
+    assert_eq!(full.to_json(), summary_only.to_json());
+    assert!(summary_only.trace.is_none() && summary_only.replay.is_none());
+    let (trace, replay) = (full.trace.unwrap(), full.replay.unwrap());
+    assert_eq!(replay.times_s.len(), trace.len());
 }

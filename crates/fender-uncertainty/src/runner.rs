@@ -149,7 +149,10 @@ impl Sampled {
             &Crash3d::from_case(files, &self.case)?,
             &self.law,
             orientation,
-            &Options3d { capture, ..*options },
+            &Options3d {
+                capture,
+                ..*options
+            },
         )
     }
 }

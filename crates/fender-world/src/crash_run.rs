@@ -339,7 +339,15 @@ pub fn simulate_3d(
     };
     let record = run_steps(&mut world, &law, &settings)?;
     warnings.extend(crash.notes.iter().cloned());
-    let mut sim = summarise(crash, &law, &settings, &world, record, warnings, options.capture);
+    let mut sim = summarise(
+        crash,
+        &law,
+        &settings,
+        &world,
+        record,
+        warnings,
+        options.capture,
+    );
     sim.summary.overlap_fraction = Some(area_fraction);
     Ok(sim)
 }
