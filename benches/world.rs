@@ -28,7 +28,8 @@ fn case() -> Case {
 }
 
 /// CPU time (user + system, every thread) of one run of the `fender` binary with `args`, ms.
-#[allow(unsafe_code)]
+/// The child is reaped by `wait4`, which also gives its CPU time (`Child::wait` does not).
+#[allow(unsafe_code, clippy::zombie_processes)]
 fn command_cpu_ms(args: &[&str]) -> f64 {
     let child = Command::new(env!("CARGO_BIN_EXE_fender"))
         .args(args)
