@@ -11,7 +11,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use fender_core::Case;
 use fender_core::Inputs;
-use fender_world::run_sweep;
+use fender_world::{run_sweep, sweep_grid};
 use fender_world::{simulate_3d, Crash3d, Options3d, OrientationRule, Suspension};
 use std::path::Path;
 use std::process::{Command, Stdio};
@@ -175,8 +175,7 @@ fn sweep(c: &mut Criterion) {
             &law,
             &OrientationRule::AreaScaling,
             &options,
-            &vertical,
-            &[0.0],
+            &sweep_grid(&vertical, &[0.0]),
             false,
             &|| {},
         )
