@@ -22,7 +22,7 @@ pub struct Args {
     pub parts: Vec<PathBuf>,
     /// Write the JSON of the whole study here (as `uncertainty --json`, or the sweep's
     /// PREFIX.json).
-    #[arg(long)]
+    #[arg(long, value_name = "OUT.json")]
     pub json: Option<PathBuf>,
     /// Sweep only: write the table of points here (the sweep's PREFIX.csv).
     #[arg(long, value_name = "OUT.csv")]
@@ -39,7 +39,7 @@ pub struct Args {
 
 /// Runs `merge`.
 pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
-    let parts = Parts::read(&args.parts)?;
+    let parts = Parts::read(inputs, &args.parts)?;
     let header = parts.header();
     let stored = std::iter::once("fender".to_string()).chain(header.arguments.iter().cloned());
     let unreadable = |problem: String| {

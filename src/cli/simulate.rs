@@ -5,7 +5,7 @@ use crate::output::Outputs;
 use fender_core::bounds::check_1d;
 use fender_core::model::replay_1d;
 use fender_core::model::{simulate_with_resistance, Collision, Resistance, SimOptions};
-use fender_core::recording::{self, PaperQuantities};
+use fender_core::recording::{self, trace_csv_text, PaperQuantities};
 use fender_core::Case;
 use fender_core::Inputs;
 use fender_core::Result;
@@ -22,6 +22,11 @@ pub struct Args {
     /// Write the JSON summary here.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Write the run's trace here as CSV: `time_s`, then every channel of the run (the
+    /// recording CSV's channels and the vehicles' velocities and positions), one row per
+    /// sampling interval.
+    #[arg(long, value_name = "OUT.csv")]
+    pub trace: Option<PathBuf>,
     /// Trace sampling interval, s (10 µs to 10 ms).
     #[arg(long, allow_hyphen_values = true, default_value_t = 2e-4, value_parser = fender_core::limits::parse_sample_dt)]
     pub dt: f64,
@@ -78,6 +83,7 @@ impl Args {
         Args {
             case,
             json: None,
+            trace: None,
             dt: 2e-4,
             model: Model::OneD,
             suspension: SuspensionArg::Sprung,
@@ -146,7 +152,12 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         .map(|spec| recording::load(inputs, spec))
         .transpose()?;
     let law = case.law_with(inputs, restitution_from(&case, recording.as_ref()))?;
-    outputs.check(args.json.as_deref().into_iter().chain(args.visuals.paths()))?;
+    outputs.check(
+        [&args.json, &args.trace]
+            .into_iter()
+            .filter_map(Option::as_deref)
+            .chain(args.visuals.paths()),
+    )?;
     // Warnings and the finiteness vetting go into the summary before any JSON is made of it.
     let rule_note = rebound_rule_note(&case, recording.as_ref());
     let unused = case.unused_inputs(args.model == Model::ThreeD);
@@ -155,8 +166,8 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         summary.warnings.extend(unused.iter().cloned());
         super::vet_summary(&args.case, summary)
     };
-    // The trace and the replay are built only for the views that draw them.
-    let visuals = args.visuals.any();
+    // The trace and the replay are built only for the outputs that use them.
+    let keeps_run = args.visuals.any() || args.trace.is_some();
     let (run, json, table) = match args.model {
         Model::OneD => {
             let options = SimOptions {
@@ -170,7 +181,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             check_1d(&args.case, &collision, &resistance, &law, &mut sim.summary)?;
             let json = sim.summary.to_json();
             let table = summary_table(&case.name, &sim.summary);
-            let run = visuals.then(|| {
+            let run = keeps_run.then(|| {
                 let replay = replay_1d(&sim, &collision);
                 (sim.trace, replay)
             });
@@ -180,7 +191,7 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
             let crash = Crash3d::from_case(inputs, &case)?;
             let rule = OrientationRule::for_case(inputs, &case)?;
             let options = Options3d {
-                capture: if visuals {
+                capture: if keeps_run {
                     Capture::Full
                 } else {
                     Capture::SummaryOnly
@@ -200,13 +211,18 @@ pub fn run(args: Args, inputs: &Inputs, outputs: &mut Outputs) -> Result<()> {
         super::write_json(outputs, path, &json)?;
     }
     if let Some((trace, replay)) = &run {
-        let mut view = RunView::new(&case.name, trace)
-            .with_replay(replay)
-            .with_law(&law);
-        if let Some(recording) = &recording {
-            view = view.with_recording(recording);
+        if let Some(path) = &args.trace {
+            outputs.write(path, trace_csv_text(trace).as_bytes())?;
         }
-        args.visuals.write(outputs, &view)?;
+        if args.visuals.any() {
+            let mut view = RunView::new(&case.name, trace)
+                .with_replay(replay)
+                .with_law(&law);
+            if let Some(recording) = &recording {
+                view = view.with_recording(recording);
+            }
+            args.visuals.write(outputs, &view)?;
+        }
     }
     Ok(())
 }

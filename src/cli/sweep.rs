@@ -135,6 +135,7 @@ pub fn run(args: Args, argv: &[OsString], inputs: &Inputs, outputs: &mut Outputs
         "--vertical-offset × --lateral-offset",
         args.force,
     )?;
+    estimate.announce_without_bar(&format!("sweep {}", study.case.name));
     super::warn_envelope(&study.case);
     for note in &study.crash.notes {
         eprintln!("note: {note}");
@@ -274,7 +275,7 @@ fn write_shard(
         count: runs.len(),
         total,
     };
-    let text = partial_json(identity, argv, shard, held, None, rows)?;
+    let text = partial_json(json, identity, argv, (shard, held), None, rows)?;
     super::write_json(outputs, json, &text)?;
     let failed = rows.iter().filter(|r| r.error.is_some()).count();
     crate::console::print(format_args!(

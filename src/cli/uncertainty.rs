@@ -27,8 +27,8 @@ pub struct Args {
     /// The case file (TOML) with an `[uncertainty]` table.
     pub case: PathBuf,
     /// Largest number of samples (default 10000 for 1d, 200 for 3d); fewer when --precision is
-    /// reached first.
-    #[arg(long, allow_hyphen_values = true)]
+    /// reached first. A count may be written with an exponent (1e4).
+    #[arg(long, allow_hyphen_values = true, value_parser = fender_core::limits::parse_count)]
     pub samples: Option<usize>,
     /// Seed of the sampling design; the same seed gives the same output.
     #[arg(long, allow_hyphen_values = true, default_value_t = 1)]
@@ -52,16 +52,17 @@ pub struct Args {
     pub percentiles: Vec<f64>,
     /// Rows of each Sobol' sensitivity matrix; costs rows × (inputs + 2) extra runs; 0 turns the
     /// sensitivity analysis off (default 1024 for 1d, 32 for 3d).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = fender_core::limits::parse_count)]
     pub sensitivity_samples: Option<usize>,
     /// Samples per batch: the precision is checked after each batch.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 1024)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 1024, value_parser = fender_core::limits::parse_count)]
     pub batch: usize,
     /// 3-D only: wheel attachment.
     #[arg(long, value_enum, default_value_t = SuspensionArg::Sprung)]
     pub suspension: SuspensionArg,
     /// Run even when the work is estimated at more than an hour (the estimate is the runs
-    /// times the measured time of one run of the case).
+    /// times the measured time of one run of the case). The memory limit holds even then: at
+    /// most 10⁷ samples and 10⁷ sensitivity runs.
     #[arg(long)]
     pub force: bool,
     /// Write the JSON result here.
@@ -131,6 +132,8 @@ struct Study<'a> {
     case: Case,
     runner: Runner<'a>,
     settings: Settings,
+    /// What the study's runs do not use, said as warnings once it has run.
+    unused: Vec<String>,
 }
 
 impl<'a> Study<'a> {
@@ -163,10 +166,25 @@ impl<'a> Study<'a> {
             batch: args.batch,
             progress: std::io::stderr().is_terminal(),
         };
+        let three_d = args.model == Model::ThreeD;
+        let mut unused = case.unused_inputs(three_d);
+        for input in runner.inputs() {
+            if let Some(why) = case.unused_key(&input.key, three_d) {
+                unused.push(format!(
+                    "[uncertainty] {} is sampled, but {why}: its sensitivity indices are 0 by \
+                     construction",
+                    input.key
+                ));
+            }
+        }
+        // The samples' summaries are not printed: the curve's rebound rows left out are said.
+        let law = case.law_with(inputs, fallback)?;
+        unused.extend(law.rebound_rows_note().map(str::to_string));
         Ok(Study {
             case,
             runner,
             settings,
+            unused,
         })
     }
 
@@ -197,8 +215,12 @@ impl<'a> Study<'a> {
             let _ = self.runner.run(&self.runner.values(&vec![0.5; k]));
         });
         estimate.check(&args.case, "--samples, --sensitivity-samples", args.force)?;
+        // The limits --force does not lift (the plan checks them), before the estimate is said.
+        Plan::new(&self.case, &self.runner, &self.settings)?;
         if self.settings.progress {
             eprintln!("uncertainty {}: {}", self.case.name, estimate.describe());
+        } else {
+            estimate.announce_without_bar(&format!("uncertainty {}", self.case.name));
         }
         Ok(())
     }
@@ -257,11 +279,11 @@ fn run_shard(
         total: plan.runs(),
     };
     let names = Some(OUTPUTS.iter().map(|s| s.to_string()).collect());
-    let json = partial_json(&identity, argv, shard, held, names, &results)?;
     let path = args
         .json
         .as_deref()
         .expect("clap requires --json with --shard");
+    let json = partial_json(path, &identity, argv, (shard, held), names, &results)?;
     super::write_json(outputs, path, &json)?;
     crate::console::print(format_args!(
         "uncertainty {} shard {}/{}: runs {}..{} of {} ({failed} failed); wrote {}\n",
@@ -285,7 +307,7 @@ fn report(
     started: Option<Instant>,
     outputs: &mut Outputs,
 ) -> Result<()> {
-    super::say_unused(&study.case.unused_inputs(args.model == Model::ThreeD));
+    super::say_unused(&study.unused);
     crate::console::print(format_args!("{}", text_table(analysis)));
     if let Some(started) = started {
         crate::console::print(format_args!(
@@ -372,10 +394,11 @@ fn text_table(a: &Analysis) -> String {
         let cells: Vec<String> = o
             .percentiles
             .iter()
-            .map(|(_, v, _)| format!("{v:>11.4}"))
+            .map(|(_, v, _)| format!(" {v:>10.4}"))
             .collect();
+        // Every number keeps a space before it, however wide it grows.
         s += &format!(
-            "{:<24}{:>11.4}{:>11.4}{}\n",
+            "{:<24} {:>10.4} {:>10.4}{}\n",
             o.name,
             o.sorted.mean,
             o.sorted.sd,

@@ -120,6 +120,10 @@ pub const MAX_DEFORMATION_M: Range = range(1e-4, 10.0, "m");
 /// the tyre's friction allows, below 1.2 for road tyres on dry asphalt and about 2 for racing
 /// slicks; "in gear" is an equivalent coefficient below it.
 pub const BRAKE_MU: Range = range(0.0, 2.0, "");
+/// The bullet's braking onset relative to first contact: a car braking at 1 g stops from
+/// 100 m/s within about 10 s, so no braking that the crash interrupts began longer before it;
+/// the 3-D model steps the approach from the onset at its crash step.
+pub const BRAKE_ONSET_S: Range = range(-10.0, 10.0, "s");
 /// A rolling-resistance coefficient: 0.01–0.02 for car tyres on asphalt, about 0.3 in loose
 /// sand; 0.5 is a flat tyre in soft ground.
 pub const ROLLING_RESISTANCE: Range = range(0.0, 0.5, "");
@@ -161,4 +165,30 @@ pub fn parse_sample_dt(text: &str) -> Result<f64, String> {
 /// The problem in words when `text` is not a number or lies outside [`MAX_DEFORMATION_M`].
 pub fn parse_max_deformation(text: &str) -> Result<f64, String> {
     parse_within(text, MAX_DEFORMATION_M)
+}
+
+/// Parses a count on the command line (a clap value parser for `uncertainty --samples`,
+/// `--sensitivity-samples` and `--batch`): a whole number, written out or with an exponent
+/// (`10000`, `1e4`, `2.5e3`). How many runs a count may ask for is the command's to judge.
+///
+/// # Errors
+///
+/// The problem in words when `text` is not a whole number of at least 0 that fits a count.
+pub fn parse_count(text: &str) -> Result<usize, String> {
+    let t = text.trim();
+    if let Ok(n) = t.parse::<usize>() {
+        return Ok(n);
+    }
+    let value: f64 = t
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number (e.g. 10000 or 1e4)"))?;
+    if !(value >= 0.0 && value.is_finite() && value.fract() == 0.0) {
+        return Err(format!(
+            "`{text}` is not a whole number of at least 0 (e.g. 10000 or 1e4)"
+        ));
+    }
+    if value >= usize::MAX as f64 {
+        return Err(format!("`{text}` is more than a count can hold"));
+    }
+    Ok(value as usize)
 }
