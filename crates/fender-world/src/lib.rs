@@ -20,6 +20,7 @@ mod sweep;
 mod urdf_extension;
 mod urdf_geometry;
 mod urdf_loader;
+mod urdf_robot;
 mod vehicle;
 mod vehicle_catalog;
 

@@ -1,5 +1,6 @@
-//! The `<fender:bumper>` and `<fender:suspension>` URDF extension elements, read by a second
-//! pass over the file with quick-xml (urdf-rs drops elements it does not know).
+//! The `<fender:bumper>` and `<fender:suspension>` URDF extension elements, read by a pass over
+//! the file with quick-xml of their own (the standard reader, [`super::urdf_robot`], keeps only
+//! the URDF elements it knows).
 //!
 //! ```xml
 //! <link name="rear_bumper">
@@ -10,7 +11,7 @@
 //!   <fender:suspension stiffness_npm="15000" damping_nspm="1100"/>
 //! </joint>
 //! ```
-//! The pass also records which links have an `<inertial>` element, because urdf-rs silently
+//! The pass also records which links have an `<inertial>` element, because the standard reader
 //! gives a link without one zero mass.
 
 use super::urdf_geometry::{check, Range, FACE_FRICTION, SUSPENSION_DAMPING, SUSPENSION_STIFFNESS};
@@ -157,11 +158,10 @@ fn misplaced(path: &Path, line: usize, element: &str) -> fender_core::Error {
     .into()
 }
 
-/// 1-based line number of byte `position` in `text`.
 /// The line number of byte positions that only move forward, counted incrementally (so a pass
 /// over the file stays linear in its length).
 #[derive(Debug, Default)]
-struct LineCounter {
+pub(crate) struct LineCounter {
     /// The byte position counted up to.
     counted_to: usize,
     /// Newlines before `counted_to`.
@@ -170,7 +170,7 @@ struct LineCounter {
 
 impl LineCounter {
     /// The 1-based line of byte `position` of `text` (not before the last position asked).
-    fn line_at(&mut self, text: &str, position: usize) -> usize {
+    pub(crate) fn line_at(&mut self, text: &str, position: usize) -> usize {
         let end = position.min(text.len()).max(self.counted_to);
         self.newlines += text.as_bytes()[self.counted_to..end]
             .iter()

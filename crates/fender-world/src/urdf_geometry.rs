@@ -2,6 +2,7 @@
 //! convex hull), their bounding box, and the range checks every URDF number goes through
 //! (finite, within a documented physical range, the error naming the file, link and key).
 
+use super::urdf_robot::{Geometry, Link};
 use super::vehicle::{BumperPart, PartShape, VehicleBox};
 use super::vehicle_catalog::read_text;
 use fender_core::limits;
@@ -133,7 +134,7 @@ pub fn bounding_box(parts: &[BumperPart]) -> VehicleBox {
 pub fn bumper_parts(
     inputs: &Inputs,
     path: &Path,
-    link: &urdf_rs::Link,
+    link: &Link,
     offset: [f64; 3],
 ) -> Result<Vec<BumperPart>> {
     let mut parts = Vec::new();
@@ -141,17 +142,17 @@ pub fn bumper_parts(
         let name = c.name.clone().unwrap_or_else(|| format!("part{index}"));
         let location = format!("link `{}`, <collision name=\"{name}\">", link.name);
         let shape = match &c.geometry {
-            urdf_rs::Geometry::Box { size } => {
+            Geometry::Box { size } => {
                 let mut half = [0.0; 3];
-                for (h, (s, axis)) in half.iter_mut().zip(size.0.iter().zip(["x", "y", "z"])) {
+                for (h, (s, axis)) in half.iter_mut().zip(size.iter().zip(["x", "y", "z"])) {
                     *h = 0.5 * check(path, &location, &format!("box size {axis}"), *s, BOX_SIZE)?;
                 }
                 PartShape::Box {
                     half_extents_m: half,
                 }
             }
-            urdf_rs::Geometry::Mesh { filename, scale } => {
-                let scale = scale.as_ref().map_or([1.0; 3], |s| s.0);
+            Geometry::Mesh { filename, scale } => {
+                let scale = scale.unwrap_or([1.0; 3]);
                 mesh_hull(inputs, path, &location, filename, scale)?
             }
             _ => {
@@ -171,19 +172,19 @@ pub fn bumper_parts(
                 path,
                 &location,
                 &key,
-                c.origin.xyz.0[i] + offset[i],
+                c.origin.xyz[i] + offset[i],
                 POSITION,
             )?;
         }
         for (i, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
-            let angle = c.origin.rpy.0[i];
+            let angle = c.origin.rpy[i];
             check(path, &location, &format!("origin rpy {axis}"), angle, ANGLE)?;
         }
         parts.push(BumperPart {
             name,
             shape,
             origin_m: origin,
-            rpy_rad: c.origin.rpy.0,
+            rpy_rad: c.origin.rpy,
         });
     }
     if parts.is_empty() {

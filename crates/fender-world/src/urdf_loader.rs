@@ -1,4 +1,4 @@
-//! Loads a [`Vehicle`] from a URDF file: the standard parts with urdf-rs, the
+//! Loads a [`Vehicle`] from a URDF file: the standard parts ([`super::urdf_robot`]), the
 //! `<fender:bumper>`/`<fender:suspension>` extension with a second pass
 //! ([`super::urdf_extension`]). See models/vehicles/README.md for the conventions.
 
@@ -7,6 +7,7 @@ use super::urdf_geometry::{
     bounding_box, bumper_parts, check, Range, BOX_SIZE, CHASSIS_INERTIA, CHASSIS_MASS, POSITION,
     WHEEL_INERTIA, WHEEL_MASS, WHEEL_RADIUS,
 };
+use super::urdf_robot::{read_robot, Geometry, Inertia, Joint, Link, Robot};
 use super::vehicle::{Bumper, BumperFace, Vehicle, VehicleBox, Wheel};
 use super::vehicle_catalog::read_text;
 use fender_core::Inputs;
@@ -27,7 +28,7 @@ pub fn load_vehicle(inputs: &Inputs, path: &Path) -> Result<Vehicle> {
 /// Parses vehicle URDF text; `path` is used in messages and to find its meshes, read through
 /// `inputs`.
 ///
-/// Stages: the robot (urdf-rs), its one root link (the chassis) and body box, each joint's
+/// Stages: the robot, its one root link (the chassis) and body box, each joint's
 /// child as a bumper or a wheel, the two faces and the wheels present, then the chassis mass,
 /// inertia and centre of mass.
 ///
@@ -39,7 +40,7 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     let ext = read_extensions(path, text)?;
     let robot = read_robot(path, text)?;
     let chassis = chassis_link(path, &robot)?;
-    let links: HashMap<&str, &urdf_rs::Link> =
+    let links: HashMap<&str, &Link> =
         robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     require_inertial(path, &ext, &chassis.name)?;
     let body = first_box(path, chassis, [0.0; 3])?.ok_or_else(|| {
@@ -111,25 +112,10 @@ fn bad(path: &Path, location: String, problem: String, fix: &str) -> fender_core
     InputError::at(path, location, problem, fix).into()
 }
 
-/// The standard URDF parts of the file.
-fn read_robot(path: &Path, text: &str) -> Result<urdf_rs::Robot> {
-    urdf_rs::read_from_string(text).map_err(|e| {
-        InputError::new(
-            path,
-            format!(
-                "not a valid URDF robot: {}",
-                e.to_string().replace('\n', " ")
-            ),
-            "check the file against the URDF specification and models/vehicles/README.md",
-        )
-        .into()
-    })
-}
-
 /// The one link that is no joint's child: the chassis.
-fn chassis_link<'r>(path: &Path, robot: &'r urdf_rs::Robot) -> Result<&'r urdf_rs::Link> {
-    let children: HashSet<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let roots: Vec<&urdf_rs::Link> = robot
+fn chassis_link<'r>(path: &Path, robot: &'r Robot) -> Result<&'r Link> {
+    let children: HashSet<&str> = robot.joints.iter().map(|j| j.child.as_str()).collect();
+    let roots: Vec<&Link> = robot
         .links
         .iter()
         .filter(|l| !children.contains(l.name.as_str()))
@@ -149,39 +135,39 @@ fn chassis_link<'r>(path: &Path, robot: &'r urdf_rs::Robot) -> Result<&'r urdf_r
 /// (unrotated) offset, m.
 fn joint_child<'r>(
     path: &Path,
-    links: &HashMap<&str, &'r urdf_rs::Link>,
-    chassis: &urdf_rs::Link,
-    joint: &urdf_rs::Joint,
-) -> Result<(&'r urdf_rs::Link, [f64; 3])> {
+    links: &HashMap<&str, &'r Link>,
+    chassis: &Link,
+    joint: &Joint,
+) -> Result<(&'r Link, [f64; 3])> {
     let location = format!("joint `{}`", joint.name);
-    if joint.parent.link != chassis.name {
+    if joint.parent != chassis.name {
         return Err(bad(
             path,
             location,
-            format!("parent `{}` is not the chassis", joint.parent.link),
+            format!("parent `{}` is not the chassis", joint.parent),
             "attach bumpers and wheels directly to the chassis link",
         ));
     }
     let child = links
-        .get(joint.child.link.as_str())
+        .get(joint.child.as_str())
         .copied()
         .ok_or_else(|| {
             bad(
                 path,
                 location.clone(),
-                format!("child link `{}` does not exist", joint.child.link),
+                format!("child link `{}` does not exist", joint.child),
                 "add the link or correct the name",
             )
         })?;
-    require_no_rotation(path, &location, &joint.origin.rpy.0)?;
-    Ok((child, joint.origin.xyz.0))
+    require_no_rotation(path, &location, &joint.origin.rpy)?;
+    Ok((child, joint.origin.xyz))
 }
 
 /// A bumper link: its parts, their bounding box and the extension's values, checked together.
 fn read_bumper(
     inputs: &Inputs,
     path: &Path,
-    child: &urdf_rs::Link,
+    child: &Link,
     offset: [f64; 3],
     b: &BumperExtension,
     body: &VehicleBox,
@@ -204,7 +190,7 @@ fn read_bumper(
 /// inertia a wheel can have.
 fn read_wheel(
     path: &Path,
-    child: &urdf_rs::Link,
+    child: &Link,
     offset: [f64; 3],
     s: &SuspensionExtension,
 ) -> Result<Wheel> {
@@ -212,8 +198,8 @@ fn read_wheel(
         .collision
         .iter()
         .find_map(|c| match c.geometry {
-            urdf_rs::Geometry::Cylinder { radius, .. } => Some(radius),
-            urdf_rs::Geometry::Sphere { radius } => Some(radius),
+            Geometry::Cylinder { radius, .. } => Some(radius),
+            Geometry::Sphere { radius } => Some(radius),
             _ => None,
         })
         .ok_or_else(|| {
@@ -232,7 +218,7 @@ fn read_wheel(
         radius,
         WHEEL_RADIUS,
     )?;
-    let mass = child.inertial.mass.value;
+    let mass = child.inertial.mass_kg;
     let mass = check(
         path,
         &wheel_at("<inertial>/<mass>"),
@@ -270,14 +256,14 @@ fn read_wheel(
 }
 
 /// The chassis mass, kg, centre of mass, m, and principal inertia, kg·m², each in range.
-fn chassis_inertial(path: &Path, chassis: &urdf_rs::Link) -> Result<(f64, [f64; 3], [f64; 3])> {
+fn chassis_inertial(path: &Path, chassis: &Link) -> Result<(f64, [f64; 3], [f64; 3])> {
     let inertial = &chassis.inertial;
     let chassis_at = |element: &str| format!("link `{}`, element {element}", chassis.name);
     let mass = check(
         path,
         &chassis_at("<inertial>/<mass>"),
         "value",
-        inertial.mass.value,
+        inertial.mass_kg,
         CHASSIS_MASS,
     )?;
     let inertia = principal_inertia(
@@ -286,7 +272,7 @@ fn chassis_inertial(path: &Path, chassis: &urdf_rs::Link) -> Result<(f64, [f64; 
         &inertial.inertia,
         CHASSIS_INERTIA,
     )?;
-    let mut com = inertial.origin.xyz.0;
+    let mut com = inertial.origin.xyz;
     for (value, key) in com.iter_mut().zip(["x", "y", "z"]) {
         *value = check(
             path,
@@ -303,7 +289,7 @@ fn chassis_inertial(path: &Path, chassis: &urdf_rs::Link) -> Result<(f64, [f64; 
 fn principal_inertia(
     path: &Path,
     location: &str,
-    i: &urdf_rs::Inertia,
+    i: &Inertia,
     range: Range,
 ) -> Result<[f64; 3]> {
     let mut inertia = [i.ixx, i.iyy, i.izz];
@@ -463,14 +449,14 @@ fn require_no_rotation(path: &Path, location: &str, rpy: &[f64; 3]) -> Result<()
 }
 
 /// The first box collision of `link`, shifted by the joint origin `offset`.
-fn first_box(path: &Path, link: &urdf_rs::Link, offset: [f64; 3]) -> Result<Option<VehicleBox>> {
+fn first_box(path: &Path, link: &Link, offset: [f64; 3]) -> Result<Option<VehicleBox>> {
     for c in &link.collision {
-        if let urdf_rs::Geometry::Box { size } = &c.geometry {
+        if let Geometry::Box { size } = &c.geometry {
             let location = format!("link `{}`, element <collision>", link.name);
-            require_no_rotation(path, &location, &c.origin.rpy.0)?;
-            let o = c.origin.xyz.0;
+            require_no_rotation(path, &location, &c.origin.rpy)?;
+            let o = c.origin.xyz;
             let mut half = [0.0; 3];
-            for (h, (s, axis)) in half.iter_mut().zip(size.0.iter().zip(["x", "y", "z"])) {
+            for (h, (s, axis)) in half.iter_mut().zip(size.iter().zip(["x", "y", "z"])) {
                 *h = 0.5 * check(path, &location, &format!("box size {axis}"), *s, BOX_SIZE)?;
             }
             return Ok(Some(VehicleBox {
