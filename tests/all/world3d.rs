@@ -1347,3 +1347,36 @@ fn a_summary_only_run_gives_the_full_runs_numbers_without_its_trace() {
     let (trace, replay) = (full.trace.unwrap(), full.replay.unwrap());
     assert_eq!(replay.times_s.len(), trace.len());
 }
+
+#[test]
+fn a_malformed_standard_urdf_element_is_a_one_line_error_with_its_line() {
+    let cases = [
+        (
+            tercel_text()
+                .replacen("<robot ", "<vehicle ", 1)
+                .replacen("</robot>", "</vehicle>", 1),
+            "not <robot>",
+        ),
+        (
+            tercel_text().replace("size=\"0.162 1.3 0.12\"", "size=\"0.162 1.3\""),
+            "holds 2 numbers, not 3",
+        ),
+        (
+            tercel_text().replacen("<mass value=\"20.0\"/>", "<mass value=\"heavy\"/>", 1),
+            "`heavy` is not a number",
+        ),
+        (
+            tercel_text().replacen("<child link=\"wheel_fl\"/>", "", 1),
+            "missing element <child>",
+        ),
+        (tercel_text().replacen("</robot>", "", 1), "line "),
+    ];
+    for (text, needle) in cases {
+        let e = urdf_error(&text);
+        assert!(!e.contains('\n'), "{e}");
+        assert!(
+            e.contains("broken.urdf") && e.contains("line ") && e.contains(needle),
+            "{e}"
+        );
+    }
+}

@@ -168,13 +168,7 @@ pub fn bumper_parts(
         let mut origin = [0.0; 3];
         for (i, axis) in ["x", "y", "z"].iter().enumerate() {
             let key = format!("origin xyz {axis}");
-            origin[i] = check(
-                path,
-                &location,
-                &key,
-                c.origin.xyz[i] + offset[i],
-                POSITION,
-            )?;
+            origin[i] = check(path, &location, &key, c.origin.xyz[i] + offset[i], POSITION)?;
         }
         for (i, axis) in ["roll", "pitch", "yaw"].iter().enumerate() {
             let angle = c.origin.rpy[i];

@@ -40,8 +40,7 @@ pub fn parse_vehicle(inputs: &Inputs, path: &Path, text: &str) -> Result<Vehicle
     let ext = read_extensions(path, text)?;
     let robot = read_robot(path, text)?;
     let chassis = chassis_link(path, &robot)?;
-    let links: HashMap<&str, &Link> =
-        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let links: HashMap<&str, &Link> = robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     require_inertial(path, &ext, &chassis.name)?;
     let body = first_box(path, chassis, [0.0; 3])?.ok_or_else(|| {
         bad(
@@ -148,17 +147,14 @@ fn joint_child<'r>(
             "attach bumpers and wheels directly to the chassis link",
         ));
     }
-    let child = links
-        .get(joint.child.as_str())
-        .copied()
-        .ok_or_else(|| {
-            bad(
-                path,
-                location.clone(),
-                format!("child link `{}` does not exist", joint.child),
-                "add the link or correct the name",
-            )
-        })?;
+    let child = links.get(joint.child.as_str()).copied().ok_or_else(|| {
+        bad(
+            path,
+            location.clone(),
+            format!("child link `{}` does not exist", joint.child),
+            "add the link or correct the name",
+        )
+    })?;
     require_no_rotation(path, &location, &joint.origin.rpy)?;
     Ok((child, joint.origin.xyz))
 }
@@ -286,12 +282,7 @@ fn chassis_inertial(path: &Path, chassis: &Link) -> Result<(f64, [f64; 3], [f64;
 }
 
 /// The principal moments `ixx`, `iyy`, `izz`, each checked against `range`.
-fn principal_inertia(
-    path: &Path,
-    location: &str,
-    i: &Inertia,
-    range: Range,
-) -> Result<[f64; 3]> {
+fn principal_inertia(path: &Path, location: &str, i: &Inertia, range: Range) -> Result<[f64; 3]> {
     let mut inertia = [i.ixx, i.iyy, i.izz];
     for (value, key) in inertia.iter_mut().zip(["ixx", "iyy", "izz"]) {
         *value = check(path, location, key, *value, range)?;

@@ -282,7 +282,10 @@ impl Element {
             return Err(bad(
                 path,
                 self,
-                format!("`{key}` = \"{text}\" holds {} numbers, not {N}", values.len()),
+                format!(
+                    "`{key}` = \"{text}\" holds {} numbers, not {N}",
+                    values.len()
+                ),
                 "give the numbers separated by spaces",
             ));
         }
