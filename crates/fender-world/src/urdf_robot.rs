@@ -213,23 +213,19 @@ impl Element {
     fn new(path: &Path, line: usize, start: &BytesStart) -> Result<Element> {
         let name = String::from_utf8_lossy(start.name().as_ref()).into_owned();
         let mut attributes = Vec::new();
+        let malformed = |what: &str, e: &dyn std::fmt::Display| {
+            fender_core::Error::from(InputError::at(
+                path,
+                format!("line {line}, element <{name}>"),
+                format!("malformed {what}: {e}"),
+                "fix the XML syntax",
+            ))
+        };
         for attribute in start.attributes() {
-            let attribute = attribute.map_err(|e| {
-                fender_core::Error::from(InputError::at(
-                    path,
-                    format!("line {line}, element <{name}>"),
-                    format!("malformed attribute: {e}"),
-                    "fix the XML syntax",
-                ))
-            })?;
-            let value = attribute.unescape_value().map_err(|e| {
-                fender_core::Error::from(InputError::at(
-                    path,
-                    format!("line {line}, element <{name}>"),
-                    format!("malformed attribute value: {e}"),
-                    "fix the XML syntax",
-                ))
-            })?;
+            let attribute = attribute.map_err(|e| malformed("attribute", &e))?;
+            let value = attribute
+                .unescape_value()
+                .map_err(|e| malformed("attribute value", &e))?;
             let key = String::from_utf8_lossy(attribute.key.as_ref()).into_owned();
             attributes.push((key, value.into_owned()));
         }
@@ -249,14 +245,8 @@ impl Element {
     }
 
     fn required(&self, path: &Path, key: &str) -> Result<&str> {
-        self.attribute(key).ok_or_else(|| {
-            bad(
-                path,
-                self,
-                format!("missing attribute `{key}`"),
-                "see the URDF specification and models/vehicles/README.md",
-            )
-        })
+        self.attribute(key)
+            .ok_or_else(|| self.missing(path, format!("missing attribute `{key}`")))
     }
 
     fn child(&self, name: &str) -> Option<&Element> {
@@ -264,14 +254,18 @@ impl Element {
     }
 
     fn required_child(&self, path: &Path, name: &str) -> Result<&Element> {
-        self.child(name).ok_or_else(|| {
-            bad(
-                path,
-                self,
-                format!("missing element <{name}>"),
-                "see the URDF specification and models/vehicles/README.md",
-            )
-        })
+        self.child(name)
+            .ok_or_else(|| self.missing(path, format!("missing element <{name}>")))
+    }
+
+    /// The error for something this element must hold and does not.
+    fn missing(&self, path: &Path, problem: String) -> fender_core::Error {
+        bad(
+            path,
+            self,
+            problem,
+            "see the URDF specification and models/vehicles/README.md",
+        )
     }
 
     /// The `N` space-separated numbers `text` of attribute `key`.
