@@ -85,9 +85,11 @@ impl Estimate {
     }
 }
 
-/// `seconds` in the largest fitting unit ("57.1 ms", "31 min", "2.3 days").
+/// `seconds` in the largest fitting unit ("35 µs", "57.1 ms", "31 min", "2.3 days").
 fn duration(seconds: f64) -> String {
-    if seconds < 1.0 {
+    if seconds < 1e-3 {
+        format!("{:.0} µs", seconds * 1e6)
+    } else if seconds < 1.0 {
         format!("{:.1} ms", seconds * 1e3)
     } else if seconds < 120.0 {
         format!("{seconds:.1} s")
