@@ -364,3 +364,26 @@ fn a_31_5_mps_vehicle_to_vehicle_test_runs_check_derive_curve_and_diagnose_with_
     }
     assert!(curve.exists() && dir.path().join("d.json").exists());
 }
+
+/// Found by `bounds_3d`: a 62 kg bullet on the shipped buck (whose wheels alone weigh 80 kg)
+/// into a 155 kg target ended its contact still closing (restitution −0.10). The answer check
+/// let the ground spin the wheels by Σ I/r²·|ΔV| however large, beyond what the tyres' friction
+/// can carry; capped at the tyres' Coulomb limit, the answer is refused.
+#[test]
+fn wheels_spun_beyond_the_tyres_friction_do_not_excuse_vehicles_still_closing() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("fuzz.csv"),
+        "deformation_m,force_n\n0,0\n0.01581487808107359,49686.427100022884\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("c.toml"),
+        "name = \"fuzz\"\n[bullet]\nmass_kg = 62.33990778056925\n\
+         impact_speed_mps = 2.9350312255069944\n[target]\nmass_kg = 155.30861412990436\n\
+         [bumper_system]\ncurve = \"fuzz.csv\"\nrestitution = 0.035919737544823374\n",
+    )
+    .unwrap();
+    let out = run(dir.path(), &["simulate", "c.toml", "--model", "3d"]);
+    assert_refused(&out, &["the 3-D answer breaks physics", "ΔV of the"]);
+}

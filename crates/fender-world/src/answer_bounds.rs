@@ -47,8 +47,8 @@ pub fn simulate_3d_checked(
 ///
 /// Each vehicle's external impulse over the pulse T is at most: the brakes and rolling
 /// resistance, (μ + c_rr)·m·g·T (fender applies them from the static load); the tyres'
-/// friction that spins the free-rolling wheels up or down with the body, Σ I/r² · |ΔV|
-/// (sprung); and, for wheels the options lock against spin, sliding friction on at most both
+/// friction that spins the free-rolling wheels up or down with the body, Σ I/r² · |ΔV|, but no
+/// more than the tyres' Coulomb limit μ_tyre·m·g·T (sprung); and, for wheels the options lock against spin, sliding friction on at most both
 /// vehicles' weight, μ_tyre·(m + m_other)·g·T. The body contact stops the closing energy E
 /// within √(2E/k) beyond the bumpers' depth, so the bodies interpenetrate at most by the two
 /// bumpers' depths plus that, and never by more than [`MAX_BODY_OVERLAP_M`] beyond them.
@@ -68,8 +68,11 @@ pub fn bounds_3d(
         let mass = vehicle.total_mass_kg();
         let weight_both = (m_b + m_t.unwrap_or(m_b)) * STANDARD_GRAVITY_MPS2;
         let resistance = (d.brake_mu + d.rolling_resistance) * mass * STANDARD_GRAVITY_MPS2;
+        // The ground spins the wheels up or down through the tyres' friction, which carries at
+        // most the tyre's coefficient times the vehicle's weight.
         let spin = if sprung {
-            wheel_spin_mass(vehicle) * delta_v.abs()
+            (wheel_spin_mass(vehicle) * delta_v.abs())
+                .min(options.world.tyre_friction * mass * STANDARD_GRAVITY_MPS2 * pulse)
         } else {
             0.0
         };
