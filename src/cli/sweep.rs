@@ -15,7 +15,7 @@ use fender_core::Result;
 use fender_viz::RunView;
 use fender_viz::{render_sweep_png, SweepAxis};
 use fender_world::{describe_rule, require_axis, run_sweep, sweep_csv, sweep_grid};
-use fender_world::{simulate_3d, Crash3d, Offsets, OrientationRule, SweepRow};
+use fender_world::{simulate_3d, Capture, Crash3d, Offsets, OrientationRule, SweepRow};
 use fender_world::{OffsetRange, SweepReport};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::ffi::OsString;
@@ -127,7 +127,15 @@ pub fn run(args: Args, argv: &[OsString], inputs: &Inputs, outputs: &mut Outputs
             }),
             &study.law,
             &study.rule,
-            &study.options,
+            // Timed as the sweep's points run: with their trace and replay only for `--rrd`.
+            &fender_world::Options3d {
+                capture: if args.rrd.is_some() {
+                    Capture::Full
+                } else {
+                    Capture::SummaryOnly
+                },
+                ..study.options
+            },
         );
     });
     estimate.check(
